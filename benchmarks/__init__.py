@@ -1,0 +1,1 @@
+"""The harness: suites -> trials -> isolated runs -> the SQLite results store, and the CLI."""

@@ -1,0 +1,80 @@
+"""The `antbench` command: one module per verb, imported only when that verb runs.
+
+Each verb module defines `add_arguments(parser)` and `run(args) -> int`. User errors (bad files,
+names, values) end as one line on stderr and a non-zero exit, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+# verb -> (module, one-line help)
+VERBS: dict[str, tuple[str, str]] = {
+    "planners": ("benchmarks.cli.planners_cmd", "list installed planners and where each comes from"),
+    "maps": ("benchmarks.cli.maps_cmd", "list, draw or generate maps"),
+    "plan": ("benchmarks.cli.plan_cmd", "run one planner on one query and print the metrics"),
+    "run": ("benchmarks.cli.run_cmd", "run a benchmark suite into a results store"),
+    "export": ("benchmarks.cli.export_cmd", "export a results store as CSV or an OMPL benchmark log"),
+    "report": ("benchmarks.cli.report_cmd", "write the HTML/Markdown report of a results store"),
+    "compare": ("benchmarks.cli.compare_cmd", "paired statistical comparison of two planners"),
+}
+
+
+def _user_errors() -> tuple[type[BaseException], ...]:
+    """Exception types that mean bad input, reported as one line with exit status 2."""
+    from maps.errors import MapError
+    from planners.errors import PlannerError
+
+    found: list[type[BaseException]] = [MapError, PlannerError, FileNotFoundError, IsADirectoryError]
+    try:
+        from benchmarks.errors import HarnessError
+
+        found.append(HarnessError)
+    except ImportError:
+        pass
+    return tuple(found)
+
+
+def build_parser(argv: Sequence[str]) -> tuple[argparse.ArgumentParser, object | None]:
+    parser = argparse.ArgumentParser(
+        prog="antbench", description="Compare path planners on 2D occupancy grids."
+    )
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        parser.add_argument("--version", action="version", version=version("antbench"))
+    except PackageNotFoundError:
+        pass
+    sub = parser.add_subparsers(dest="verb", metavar="VERB")
+    chosen = next((a for a in argv if not a.startswith("-")), None)
+    module = None
+    for verb, (module_name, help_text) in VERBS.items():
+        verb_parser = sub.add_parser(verb, help=help_text, description=help_text)
+        if verb == chosen:
+            module = importlib.import_module(module_name)
+            module.add_arguments(verb_parser)
+    return parser, module
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    try:
+        parser, module = build_parser(args_list)
+        args = parser.parse_args(args_list)
+        if module is None:
+            parser.print_help()
+            return 2
+        return int(module.run(args) or 0)
+    except KeyboardInterrupt:
+        print("antbench: interrupted", file=sys.stderr)
+        return 130
+    except _user_errors() as error:
+        print(f"antbench: error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,18 @@
+"""Errors about maps and map files; each names the file, line and what was expected."""
+
+from __future__ import annotations
+
+
+class MapError(ValueError):
+    """A map, motion model or map-related request is invalid."""
+
+
+class MapFormatError(MapError):
+    """A map or scenario file cannot be read: the message names the file, the line and the problem."""
+
+    def __init__(self, path: object, line: int | None, message: str) -> None:
+        self.path = str(path)
+        self.line = line
+        self.detail = message
+        where = f"{self.path}:{line}" if line is not None else self.path
+        super().__init__(f"{where}: {message}")

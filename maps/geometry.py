@@ -1,0 +1,100 @@
+"""Exact segment-against-grid tests, compiled: the one rule the harness and OMPL's motion checks share.
+
+Cell (r, c) is the closed square [r - 0.5, r + 0.5] x [c - 0.5, c + 0.5]. A segment is clear when
+
+- without corner cutting: it meets no blocked cell at all, not even at a corner point, so a diagonal
+  grid move needs both side cells free and no segment squeezes between two blocked cells that touch
+  diagonally (the MovingAI rule, applied to any segment);
+- with corner cutting: it meets the open interior of no blocked cell (touching edges and corners is
+  allowed, as in the MATLAB-style ACO papers).
+
+The test walks the columns the segment spans and, in each, the rows its clipped part spans: every
+cell it touches is looked at once, nothing is sampled. Both endpoints must lie inside the map's
+rectangle [-0.5, H - 0.5] x [-0.5, W - 0.5].
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, nogil=True)
+def _row_range(ya: float, yb: float, closed: bool, height: int) -> tuple[int, int]:
+    """Rows whose (closed or open) extent meets the y-interval [ya, yb], clamped to the map."""
+    if closed:
+        lo = math.ceil(ya - 0.5)
+        hi = math.floor(yb + 0.5)
+    elif ya == yb:
+        if (ya - 0.5) == math.floor(ya - 0.5):  # exactly on a row boundary: no interior met
+            return 0, -1
+        lo = hi = math.floor(ya + 0.5)
+    else:
+        lo = math.floor(ya - 0.5) + 1
+        hi = math.ceil(yb + 0.5) - 1
+    return max(lo, 0), min(hi, height - 1)
+
+
+@njit(cache=True, nogil=True)
+def segment_clear(
+    blocked: np.ndarray, y0: float, x0: float, y1: float, x1: float, closed: bool
+) -> bool:
+    """True when the segment (y0, x0)-(y1, x1) in (row, col) units keeps clear of blocked cells.
+
+    `closed=True` is the no-corner-cutting rule, `closed=False` allows corner cutting.
+    """
+    height, width = blocked.shape
+    if not (-0.5 <= y0 <= height - 0.5 and -0.5 <= y1 <= height - 0.5):
+        return False
+    if not (-0.5 <= x0 <= width - 0.5 and -0.5 <= x1 <= width - 0.5):
+        return False
+    if x0 > x1:
+        x0, x1, y0, y1 = x1, x0, y1, y0
+    dx = x1 - x0
+    if closed:
+        c_lo = math.ceil(x0 - 0.5)
+        c_hi = math.floor(x1 + 0.5)
+    elif dx == 0.0:
+        if (x0 - 0.5) == math.floor(x0 - 0.5):
+            return True  # runs along a column boundary: touches no interior
+        c_lo = c_hi = math.floor(x0 + 0.5)
+    else:
+        c_lo = math.floor(x0 - 0.5) + 1
+        c_hi = math.ceil(x1 + 0.5) - 1
+    c_lo = max(c_lo, 0)
+    c_hi = min(c_hi, width - 1)
+    for c in range(c_lo, c_hi + 1):
+        if dx == 0.0:
+            ya, yb = min(y0, y1), max(y0, y1)
+        else:
+            xa = max(x0, c - 0.5)
+            xb = min(x1, c + 0.5)
+            slope = (y1 - y0) / dx
+            ya = y0 + (xa - x0) * slope if xa != x0 else y0
+            yb = y0 + (xb - x0) * slope if xb != x1 else y1
+            if ya > yb:
+                ya, yb = yb, ya
+        r_lo, r_hi = _row_range(ya, yb, closed, height)
+        for r in range(r_lo, r_hi + 1):
+            if blocked[r, c]:
+                return False
+    return True
+
+
+@njit(cache=True, nogil=True)
+def first_blocked_segment(blocked: np.ndarray, path: np.ndarray, closed: bool) -> int:
+    """Index i of the first segment path[i]-path[i+1] that is not clear, or -1 when all are."""
+    for i in range(path.shape[0] - 1):
+        if not segment_clear(blocked, path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1], closed):
+            return i
+    if path.shape[0] == 1:
+        if not segment_clear(blocked, path[0, 0], path[0, 1], path[0, 0], path[0, 1], closed):
+            return 0
+    return -1
+
+
+def blocked_u8(blocked: np.ndarray) -> np.ndarray:
+    """The blocked array as contiguous uint8, the form the compiled tests take fastest."""
+    return np.ascontiguousarray(blocked, dtype=np.uint8)

@@ -1,0 +1,53 @@
+"""Whether a path is a valid answer to a query: the harness's judgement, never the planner's word."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from maps.geometry import blocked_u8, first_blocked_segment
+from maps.grid import Cell, GridMap
+
+
+def path_problem(
+    grid: GridMap, path: np.ndarray, start: Cell, goal: Cell, *, grid_moves: bool
+) -> str | None:
+    """None when `path` is valid for the query, else a one-line reason.
+
+    Valid means: at least one point, first point at the start cell's centre, last at the goal's,
+    every segment clear by the exact rule of `maps.geometry` for the map's motion model, and, when
+    `grid_moves` (grid planners), every segment one legal move of the motion model.
+    """
+    pts = np.asarray(path, dtype=np.float64)
+    if pts.ndim != 2 or pts.shape[1] != 2 or len(pts) == 0:
+        return f"path must be a non-empty (N, 2) array, got shape {pts.shape}"
+    if not np.all(np.isfinite(pts)):
+        return "path has a non-finite coordinate"
+    if not np.allclose(pts[0], start, atol=1e-9):
+        return f"path starts at {pts[0].tolist()}, not at the start {start}"
+    if not np.allclose(pts[-1], goal, atol=1e-9):
+        return f"path ends at {pts[-1].tolist()}, not at the goal {goal}"
+    closed = not grid.motion.corner_cutting
+    bad = first_blocked_segment(blocked_u8(grid.blocked), np.ascontiguousarray(pts), closed)
+    if bad >= 0:
+        a, b = pts[bad].tolist(), pts[min(bad + 1, len(pts) - 1)].tolist()
+        return f"segment {bad} {a} -> {b} meets a blocked cell"
+    if grid_moves:
+        return _grid_move_problem(grid, pts)
+    return None
+
+
+def _grid_move_problem(grid: GridMap, pts: np.ndarray) -> str | None:
+    if not np.array_equal(pts, np.round(pts)):
+        return "a grid planner's path must visit cell centres (integer points)"
+    cells = pts.astype(np.int64)
+    steps = np.diff(cells, axis=0)
+    offsets = {offset: k for k, offset in enumerate(grid.motion.offsets)}
+    for i, (dr, dc) in enumerate(steps):
+        k = offsets.get((int(dr), int(dc)))
+        r, c = cells[i]
+        if k is None or not grid.move_mask[k, r, c]:
+            return (
+                f"step {i} ({r}, {c}) -> ({r + dr}, {c + dc}) is not a legal move "
+                f"({grid.motion.describe()})"
+            )
+    return None

@@ -1,0 +1,32 @@
+"""antbench's plugin-facing package: the planner contract, the registry and the conformance checks.
+
+A plugin author writes a frozen dataclass subclassing `Planner` and declares it in the
+`antbench.planners` entry-point group. Nothing heavy is imported here.
+"""
+
+from planners.api import Budget, Capabilities, Deadline, Planner, Problem, Result, Status, Trace
+from planners.errors import (
+    DuplicatePlannerError,
+    InvalidParameterError,
+    InvalidProblemError,
+    PlannerError,
+    PluginImportError,
+    UnknownPlannerError,
+)
+
+__all__ = [
+    "Budget",
+    "Capabilities",
+    "Deadline",
+    "DuplicatePlannerError",
+    "InvalidParameterError",
+    "InvalidProblemError",
+    "Planner",
+    "PlannerError",
+    "PluginImportError",
+    "Problem",
+    "Result",
+    "Status",
+    "Trace",
+    "UnknownPlannerError",
+]

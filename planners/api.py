@@ -1,0 +1,258 @@
+"""The planner contract: the types every planner, built-in or plugin, speaks.
+
+Shaped after OMPL's Planner/ProblemDefinition/PlannerTerminationCondition: the world (GridMap) apart
+from the query (Problem), one method to write (`solve`), and a status that keeps "ran out of budget"
+apart from "no path exists". Only numpy is imported here.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import time
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, ClassVar
+
+import numpy as np
+
+from maps.grid import Cell, GridMap
+from planners.errors import InvalidProblemError
+
+
+class Status(enum.Enum):
+    """How a run ended. Only SOLVED carries a path the planner claims reaches the goal."""
+
+    SOLVED = "solved"
+    EXHAUSTED = "exhausted"  # the budget ran out before a path was found
+    INFEASIBLE = "infeasible"  # the planner proved that no path exists
+    FAILED = "failed"  # the planner could not run (bad parameters, internal error)
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    """What a planner promises; the conformance checks hold it to these promises."""
+
+    complete: bool = False  # finds a path whenever one exists, and proves when none does
+    optimal: bool = False  # returns a minimum-cost path under the map's motion model
+    continuous: bool = False  # plans in the plane, not along grid moves
+    stochastic: bool = True  # results depend on the seed
+
+
+def _as_cell(value: Any, which: str) -> Cell:
+    try:
+        row, col = value
+        cell = (int(row), int(col))
+    except (TypeError, ValueError):
+        raise InvalidProblemError(f"{which} must be a (row, col) pair of integers, got {value!r}")
+    if cell != (row, col):
+        raise InvalidProblemError(f"{which} must be integer (row, col), got {value!r}")
+    return cell
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One query on one map. An invalid query cannot be built: the error says which end and why."""
+
+    map: GridMap
+    start: Cell
+    goal: Cell
+    optimal_cost: float | None = None
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.map, GridMap):
+            raise InvalidProblemError(f"map must be a GridMap, got {type(self.map).__name__}")
+        for which in ("start", "goal"):
+            cell = _as_cell(getattr(self, which), which)
+            object.__setattr__(self, which, cell)
+            if not self.map.in_bounds(cell):
+                raise InvalidProblemError(
+                    f"{which} {cell} is outside map {self.map.name!r} "
+                    f"({self.map.height} rows x {self.map.width} cols)"
+                )
+            if self.map.blocked[cell]:
+                raise InvalidProblemError(
+                    f"{which} {cell} is a blocked cell of map {self.map.name!r}"
+                )
+        if self.optimal_cost is not None:
+            cost = float(self.optimal_cost)
+            if not math.isfinite(cost) or cost < 0:
+                raise InvalidProblemError(f"optimal_cost must be finite and >= 0, got {cost!r}")
+            object.__setattr__(self, "optimal_cost", cost)
+
+
+class Deadline:
+    """A started budget: call it with the iterations done so far; True means stop now."""
+
+    __slots__ = ("_started", "budget")
+
+    def __init__(self, budget: Budget) -> None:
+        self.budget = budget
+        self._started = time.perf_counter()
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self._started
+
+    def remaining_seconds(self) -> float:
+        """Seconds left (inf without a time limit, never negative)."""
+        if self.budget.seconds is None:
+            return math.inf
+        return max(0.0, self.budget.seconds - self.elapsed())
+
+    def remaining_iterations(self, done: int) -> int | None:
+        """Iterations left, or None without an iteration limit."""
+        if self.budget.iterations is None:
+            return None
+        return max(0, self.budget.iterations - done)
+
+    def __call__(self, iterations_done: int = 0) -> bool:
+        if self.budget.iterations is not None and iterations_done >= self.budget.iterations:
+            return True
+        return self.budget.seconds is not None and self.elapsed() >= self.budget.seconds
+
+
+@dataclass(frozen=True)
+class Budget:
+    """Limits on one run. None means no limit of that kind; the planner's own caps still apply.
+
+    What an iteration is belongs to the planner (a colony iteration for ACO, a tree extension for
+    RRT*, a node expansion for A*) and is written in its docs.
+    """
+
+    iterations: int | None = None
+    seconds: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.iterations is not None and (
+            isinstance(self.iterations, bool) or int(self.iterations) != self.iterations
+            or self.iterations < 1
+        ):
+            raise InvalidProblemError(f"budget iterations must be a whole number >= 1, got {self.iterations!r}")
+        if self.seconds is not None and not (float(self.seconds) > 0 and math.isfinite(self.seconds)):
+            raise InvalidProblemError(f"budget seconds must be > 0 and finite, got {self.seconds!r}")
+
+    def start(self) -> Deadline:
+        """Start the clock: a planner calls the returned deadline each iteration."""
+        return Deadline(self)
+
+
+def _readonly(array: Any, dtype: Any) -> np.ndarray:
+    out = np.array(array, dtype=dtype, copy=True).reshape(-1)
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True)
+class Trace:
+    """Columnar progress record: one row per recorded iteration.
+
+    `best_cost` is inf until a first solution. `extra` holds named series of the same length
+    (for example an ACO's mean ant cost or the share of ants that reached the goal).
+    """
+
+    iteration: np.ndarray = field(default_factory=lambda: _readonly([], np.int64))
+    seconds: np.ndarray = field(default_factory=lambda: _readonly([], np.float64))
+    best_cost: np.ndarray = field(default_factory=lambda: _readonly([], np.float64))
+    extra: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "iteration", _readonly(self.iteration, np.int64))
+        object.__setattr__(self, "seconds", _readonly(self.seconds, np.float64))
+        object.__setattr__(self, "best_cost", _readonly(self.best_cost, np.float64))
+        object.__setattr__(
+            self,
+            "extra",
+            MappingProxyType({str(k): _readonly(v, np.float64) for k, v in self.extra.items()}),
+        )
+
+    def __len__(self) -> int:
+        return len(self.iteration)
+
+    def to_dict(self) -> dict[str, list]:
+        """Plain lists, for JSON and the results store."""
+        out: dict[str, list] = {
+            "iteration": self.iteration.tolist(),
+            "seconds": self.seconds.tolist(),
+            "best_cost": self.best_cost.tolist(),
+        }
+        out.update({k: v.tolist() for k, v in self.extra.items()})
+        return out
+
+    def __eq__(self, other: object) -> bool:
+        """Same iterations, costs and extra series; wall-clock `seconds` never repeat, so not compared."""
+        if not isinstance(other, Trace):
+            return NotImplemented
+        return (
+            np.array_equal(self.iteration, other.iteration)
+            and np.array_equal(self.best_cost, other.best_cost)
+            and self.extra.keys() == other.extra.keys()
+            and all(np.array_equal(v, other.extra[k], equal_nan=True) for k, v in self.extra.items())
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+def _empty_path() -> np.ndarray:
+    return _readonly_path(np.zeros((0, 2)))
+
+
+def _readonly_path(path: Any) -> np.ndarray:
+    arr = np.array(path, dtype=np.float64, copy=True)
+    if arr.size == 0:
+        arr = arr.reshape(0, 2)
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ValueError(f"path must be an (N, 2) array of (row, col) points, got shape {arr.shape}")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True)
+class Result:
+    """What `solve` returns. `path` is an (N, 2) polyline of (row, col) points in cell units.
+
+    Grid planners give cell centres (integers); continuous planners any points. The harness, not the
+    planner, decides whether the path is valid and what it costs.
+    """
+
+    status: Status
+    path: np.ndarray = field(default_factory=_empty_path)
+    trace: Trace = field(default_factory=Trace)
+    stats: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
+    message: str = ""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.status, Status):
+            raise TypeError(f"status must be a Status, got {self.status!r}")
+        object.__setattr__(self, "path", _readonly_path(self.path))
+        object.__setattr__(self, "stats", MappingProxyType(dict(self.stats)))
+
+    @property
+    def solved(self) -> bool:
+        return self.status is Status.SOLVED
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+class Planner(ABC):
+    """Base of every planner: a frozen dataclass of hyperparameters and one method.
+
+    Rules (checked by `planners.testing`): no logic in `__init__` beyond storing fields (validate in
+    `__post_init__`); all randomness from `seed`; no state survives a call; the problem is not
+    mutated; the budget is honoured.
+    """
+
+    name: ClassVar[str] = ""
+    capabilities: ClassVar[Capabilities] = Capabilities()
+
+    @abstractmethod
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        """Plan one query within the budget, drawing every random choice from `seed`."""
+
+    def params(self) -> dict[str, Any]:
+        """Hyperparameters as plain values (dataclass fields), for provenance and reports."""
+        from dataclasses import asdict, is_dataclass
+
+        return asdict(self) if is_dataclass(self) else {}

@@ -1,0 +1,25 @@
+"""Shared fixtures. Data under ../shared exists on CI and the developers' machines, not in a clone."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def shared_dir() -> Path | None:
+    """The ../shared folder beside the repository (or $ANTBENCH_SHARED), if present."""
+    candidate = Path(os.environ.get("ANTBENCH_SHARED", REPO.parent / "shared"))
+    return candidate if (candidate / "maps").is_dir() else None
+
+
+@pytest.fixture(scope="session")
+def shared() -> Path:
+    """Path to ../shared; skips the test with the reason when it is absent."""
+    found = shared_dir()
+    if found is None:
+        pytest.skip("../shared (MovingAI and literature maps) is not beside this clone")
+    return found
