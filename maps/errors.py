@@ -8,7 +8,7 @@ class MapError(ValueError):
 
 
 class MapFormatError(MapError):
-    """A map or scenario file cannot be read: the message names the file, the line and the problem."""
+    """A map or scenario file cannot be read; the message names the file, the line and the fault."""
 
     def __init__(self, path: object, line: int | None, message: str) -> None:
         self.path = str(path)

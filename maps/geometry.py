@@ -1,4 +1,4 @@
-"""Exact segment-against-grid tests, compiled: the one rule the harness and OMPL's motion checks share.
+"""Exact, compiled segment-against-grid tests: the one rule the harness and OMPL checks share.
 
 Cell (r, c) is the closed square [r - 0.5, r + 0.5] x [c - 0.5, c + 0.5]. A segment is clear when
 
@@ -87,11 +87,15 @@ def segment_clear(
 def first_blocked_segment(blocked: np.ndarray, path: np.ndarray, closed: bool) -> int:
     """Index i of the first segment path[i]-path[i+1] that is not clear, or -1 when all are."""
     for i in range(path.shape[0] - 1):
-        if not segment_clear(blocked, path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1], closed):
+        if not segment_clear(
+            blocked, path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1], closed
+        ):
             return i
-    if path.shape[0] == 1:
-        if not segment_clear(blocked, path[0, 0], path[0, 1], path[0, 0], path[0, 1], closed):
-            return 0
+    single = path.shape[0] == 1
+    if single and not segment_clear(
+        blocked, path[0, 0], path[0, 1], path[0, 0], path[0, 1], closed
+    ):
+        return 0
     return -1
 
 

@@ -8,6 +8,7 @@ Coordinates are (row, col) with (0, 0) the top-left cell. Cell (r, c) is the clo
 from __future__ import annotations
 
 import hashlib
+import itertools
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -30,7 +31,8 @@ class MotionModel:
     """Which grid moves exist: 4- or 8-connected, and whether a diagonal may cut a blocked corner.
 
     Without corner cutting (the default, as in the MovingAI benchmarks) a diagonal move needs both
-    side cells free. With it (as in the MATLAB code of many ACO papers) only the target must be free.
+    side cells free. With it (as in the MATLAB code of many ACO papers) only the target must be
+    free.
     """
 
     connectivity: Literal[4, 8] = 8
@@ -60,8 +62,8 @@ def step_cost(dr: int, dc: int) -> float:
 class GridMap:
     """A read-only blocked-cell array, a name and a motion model.
 
-    Neighbour enumeration, edge lists and path cost live here once; planners and the harness use them
-    rather than re-deriving the motion rules.
+    Neighbour enumeration, edge lists and path cost live here once; planners and the harness use
+    them rather than re-deriving the motion rules.
     """
 
     __slots__ = ("__dict__", "_blocked", "motion", "name")
@@ -71,7 +73,9 @@ class GridMap:
     ) -> None:
         array = np.array(blocked, dtype=bool, copy=True)
         if array.ndim != 2 or array.shape[0] == 0 or array.shape[1] == 0:
-            raise MapError(f"map {name!r}: blocked array must be 2-D and non-empty, got {array.shape}")
+            raise MapError(
+                f"map {name!r}: blocked array must be 2-D and non-empty, got {array.shape}"
+            )
         array.setflags(write=False)
         self._blocked = array
         self.name = name
@@ -103,7 +107,9 @@ class GridMap:
     def key(self) -> str:
         """Content hash of cells and motion model, for caches keyed by map (graphs, optima)."""
         digest = hashlib.sha1(self._blocked.tobytes())
-        digest.update(f"{self.shape}|{self.motion.connectivity}|{self.motion.corner_cutting}".encode())
+        digest.update(
+            f"{self.shape}|{self.motion.connectivity}|{self.motion.corner_cutting}".encode()
+        )
         return digest.hexdigest()
 
     def with_motion(self, motion: MotionModel) -> GridMap:
@@ -180,10 +186,10 @@ class GridMap:
 
     # -- paths -----------------------------------------------------------------------------------
     def path_cost(self, cells: np.ndarray | list[Cell]) -> float:
-        """Cost of a cell path whose consecutive cells are legal moves; raises MapError otherwise."""
+        """Cost of a cell path of consecutive legal moves; raises MapError otherwise."""
         arr = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
         total = 0.0
-        for (r0, c0), (r1, c1) in zip(arr[:-1], arr[1:], strict=True):
+        for (r0, c0), (r1, c1) in itertools.pairwise(arr):
             dr, dc = int(r1 - r0), int(c1 - c0)
             if not self.move_allowed((int(r0), int(c0)), dr, dc):
                 raise MapError(

@@ -1,4 +1,4 @@
-"""Whether a path is a valid answer to a query: the harness's judgement, never the planner's word."""
+"""Whether a path answers a query validly: the harness's judgement, never the planner's word."""
 
 from __future__ import annotations
 

@@ -46,7 +46,9 @@ def _as_cell(value: Any, which: str) -> Cell:
         row, col = value
         cell = (int(row), int(col))
     except (TypeError, ValueError):
-        raise InvalidProblemError(f"{which} must be a (row, col) pair of integers, got {value!r}")
+        raise InvalidProblemError(
+            f"{which} must be a (row, col) pair of integers, got {value!r}"
+        ) from None
     if cell != (row, col):
         raise InvalidProblemError(f"{which} must be integer (row, col), got {value!r}")
     return cell
@@ -127,12 +129,19 @@ class Budget:
 
     def __post_init__(self) -> None:
         if self.iterations is not None and (
-            isinstance(self.iterations, bool) or int(self.iterations) != self.iterations
+            isinstance(self.iterations, bool)
+            or int(self.iterations) != self.iterations
             or self.iterations < 1
         ):
-            raise InvalidProblemError(f"budget iterations must be a whole number >= 1, got {self.iterations!r}")
-        if self.seconds is not None and not (float(self.seconds) > 0 and math.isfinite(self.seconds)):
-            raise InvalidProblemError(f"budget seconds must be > 0 and finite, got {self.seconds!r}")
+            raise InvalidProblemError(
+                f"budget iterations must be a whole number >= 1, got {self.iterations!r}"
+            )
+        if self.seconds is not None and not (
+            float(self.seconds) > 0 and math.isfinite(self.seconds)
+        ):
+            raise InvalidProblemError(
+                f"budget seconds must be > 0 and finite, got {self.seconds!r}"
+            )
 
     def start(self) -> Deadline:
         """Start the clock: a planner calls the returned deadline each iteration."""
@@ -182,14 +191,16 @@ class Trace:
         return out
 
     def __eq__(self, other: object) -> bool:
-        """Same iterations, costs and extra series; wall-clock `seconds` never repeat, so not compared."""
+        """Same iterations, costs and extras; wall-clock `seconds` never repeat: not compared."""
         if not isinstance(other, Trace):
             return NotImplemented
         return (
             np.array_equal(self.iteration, other.iteration)
             and np.array_equal(self.best_cost, other.best_cost)
             and self.extra.keys() == other.extra.keys()
-            and all(np.array_equal(v, other.extra[k], equal_nan=True) for k, v in self.extra.items())
+            and all(
+                np.array_equal(v, other.extra[k], equal_nan=True) for k, v in self.extra.items()
+            )
         )
 
     __hash__ = None  # type: ignore[assignment]
@@ -204,7 +215,9 @@ def _readonly_path(path: Any) -> np.ndarray:
     if arr.size == 0:
         arr = arr.reshape(0, 2)
     if arr.ndim != 2 or arr.shape[1] != 2:
-        raise ValueError(f"path must be an (N, 2) array of (row, col) points, got shape {arr.shape}")
+        raise ValueError(
+            f"path must be an (N, 2) array of (row, col) points, got shape {arr.shape}"
+        )
     arr.setflags(write=False)
     return arr
 

@@ -1,4 +1,4 @@
-"""Shared fixtures. Data under ../shared exists on CI and the developers' machines, not in a clone."""
+"""Shared fixtures. ../shared exists on CI and the developers' machines, not in a user's clone."""
 
 from __future__ import annotations
 

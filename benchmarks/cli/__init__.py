@@ -7,17 +7,24 @@ names, values) end as one line on stderr and a non-zero exit, never a traceback.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import sys
 from collections.abc import Sequence
 
 # verb -> (module, one-line help)
 VERBS: dict[str, tuple[str, str]] = {
-    "planners": ("benchmarks.cli.planners_cmd", "list installed planners and where each comes from"),
+    "planners": (
+        "benchmarks.cli.planners_cmd",
+        "list installed planners and where each comes from",
+    ),
     "maps": ("benchmarks.cli.maps_cmd", "list, draw or generate maps"),
     "plan": ("benchmarks.cli.plan_cmd", "run one planner on one query and print the metrics"),
     "run": ("benchmarks.cli.run_cmd", "run a benchmark suite into a results store"),
-    "export": ("benchmarks.cli.export_cmd", "export a results store as CSV or an OMPL benchmark log"),
+    "export": (
+        "benchmarks.cli.export_cmd",
+        "export a results store as CSV or an OMPL benchmark log",
+    ),
     "report": ("benchmarks.cli.report_cmd", "write the HTML/Markdown report of a results store"),
     "compare": ("benchmarks.cli.compare_cmd", "paired statistical comparison of two planners"),
 }
@@ -28,7 +35,12 @@ def _user_errors() -> tuple[type[BaseException], ...]:
     from maps.errors import MapError
     from planners.errors import PlannerError
 
-    found: list[type[BaseException]] = [MapError, PlannerError, FileNotFoundError, IsADirectoryError]
+    found: list[type[BaseException]] = [
+        MapError,
+        PlannerError,
+        FileNotFoundError,
+        IsADirectoryError,
+    ]
     try:
         from benchmarks.errors import HarnessError
 
@@ -44,10 +56,8 @@ def build_parser(argv: Sequence[str]) -> tuple[argparse.ArgumentParser, object |
     )
     from importlib.metadata import PackageNotFoundError, version
 
-    try:
+    with contextlib.suppress(PackageNotFoundError):
         parser.add_argument("--version", action="version", version=version("antbench"))
-    except PackageNotFoundError:
-        pass
     sub = parser.add_subparsers(dest="verb", metavar="VERB")
     chosen = next((a for a in argv if not a.startswith("-")), None)
     module = None
