@@ -180,6 +180,10 @@ class Trace:
     def __len__(self) -> int:
         return len(self.iteration)
 
+    def __reduce__(self) -> tuple:
+        # MappingProxyType does not pickle; rebuild from plain values (workers ship traces back).
+        return (Trace, (self.iteration, self.seconds, self.best_cost, dict(self.extra)))
+
     def to_dict(self) -> dict[str, list]:
         """Plain lists, for JSON and the results store."""
         out: dict[str, list] = {
@@ -245,6 +249,10 @@ class Result:
     @property
     def solved(self) -> bool:
         return self.status is Status.SOLVED
+
+    def __reduce__(self) -> tuple:
+        # MappingProxyType does not pickle; rebuild from plain values (workers ship results back).
+        return (Result, (self.status, self.path, self.trace, dict(self.stats), self.message))
 
     __hash__ = None  # type: ignore[assignment]
 

@@ -1,1 +1,1 @@
-"""Reports from a results store: tables, statistics, figures, HTML and Markdown. Imports no planner."""
+"""Reports from a results store: tables, statistics, figures, HTML, Markdown. Imports no planner."""

@@ -1,0 +1,168 @@
+"""`antbench maps list|show|generate`: the shipped maps, a drawing of any map, new maps."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from maps.errors import MapError
+
+MAP_OUTPUTS = (".map", ".txt", ".grid", ".png", ".pgm")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    actions = parser.add_subparsers(dest="maps_action", metavar="ACTION", required=True)
+    actions.add_parser("list", help="list the presets and the generators with their parameters")
+
+    show = actions.add_parser("show", help="draw a map (preset or file) with its start and goal")
+    show.add_argument("map", metavar="MAP", help="preset name or map file (.map .txt .png ...)")
+    show.add_argument("-o", "--output", required=True, help="figure file: .png, .svg or .pdf")
+    show.add_argument(
+        "--scenario", type=int, metavar="N", help="draw scenario N (from 0) of the map's .scen"
+    )
+    show.add_argument("--title", help="figure title (default: the map's name and size)")
+
+    generate = actions.add_parser("generate", help="generate a map and write it to a file")
+    generate.add_argument("generator", metavar="GENERATOR", help="generator name (see 'maps list')")
+    generate.add_argument("--height", type=int, required=True)
+    generate.add_argument("--width", type=int, required=True)
+    generate.add_argument("--seed", type=int, required=True)
+    generate.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="generator parameter (repeatable), e.g. --set density=0.25",
+    )
+    generate.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        help="output: .map (MovingAI, with a .map.scen holding the default query and its "
+        "optimum), .txt/.grid (0/1 text) or .png/.pgm (image)",
+    )
+
+
+def parse_value(text: str) -> Any:
+    """A --set value: true/false, an integer, a number, else the text itself."""
+    lowered = text.strip().lower()
+    if lowered in ("true", "false"):
+        return lowered == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def parse_settings(items: list[str]) -> dict[str, Any]:
+    settings: dict[str, Any] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise MapError(f"--set expects KEY=VALUE, got {item!r}")
+        settings[key.strip()] = parse_value(value)
+    return settings
+
+
+def run(args: argparse.Namespace) -> int:
+    return {"list": _list, "show": _show, "generate": _generate}[args.maps_action](args)
+
+
+def _list(args: argparse.Namespace) -> int:
+    from maps import generators, presets
+
+    rows = []
+    for name in presets.names():
+        loaded = presets.load(name)
+        grid = loaded.map
+        blocked = 100.0 * (1 - grid.free_count / (grid.height * grid.width))
+        rows.append((name, f"{grid.height}x{grid.width}", loaded.family, f"{blocked:.0f}%"))
+    widths = [max(len(row[k]) for row in rows) for k in range(4)]
+    print("presets (rows x cols, family, blocked share, description):")
+    for row, name in zip(rows, presets.names(), strict=True):
+        cells = "  ".join(value.ljust(width) for value, width in zip(row, widths, strict=True))
+        print(f"  {cells}  {presets.describe(name)}")
+    print("\ngenerators (antbench maps generate NAME --height H --width W --seed S --set k=v):")
+    for name in generators.GENERATORS:
+        print(f"  {name}: {generators.describe(name)}")
+    return 0
+
+
+def _show(args: argparse.Namespace) -> int:
+    from maps.loading import load
+    from report.mapplot import FIGURE_TYPES, save_map_figure
+
+    output = Path(args.output)
+    if output.suffix.lower() not in FIGURE_TYPES:
+        raise MapError(f"{output}: the figure must be .png, .svg or .pdf")
+    loaded = load(args.map)
+    start, goal = loaded.default_start, loaded.default_goal
+    if args.scenario is not None:
+        scenario = loaded.scenario(args.scenario)
+        start, goal = scenario.start, scenario.goal
+    grid = loaded.map
+    title = args.title or f"{grid.name} ({grid.height}x{grid.width})"
+    save_map_figure(output, grid, start=start, goal=goal, title=title)
+    query = f", start {start}, goal {goal}" if start is not None else ""
+    print(f"wrote {output} ({grid.name}, {grid.height}x{grid.width}{query})")
+    return 0
+
+
+def _generate(args: argparse.Namespace) -> int:
+    from maps.generators import generate
+
+    output = Path(args.output)
+    suffix = output.suffix.lower()
+    if suffix not in MAP_OUTPUTS:
+        raise MapError(
+            f"{output}: cannot write maps as {output.suffix!r}; use {', '.join(MAP_OUTPUTS)}"
+        )
+    settings = parse_settings(args.set)
+    for key in ("height", "width", "seed"):
+        if key in settings:
+            raise MapError(f"give {key} as --{key}, not --set {key}=...")
+    loaded = generate(
+        args.generator, height=args.height, width=args.width, seed=args.seed, **settings
+    )
+    grid = loaded.map
+    blocked = 100.0 * (1 - grid.free_count / (grid.height * grid.width))
+    start, goal = loaded.default_start, loaded.default_goal
+    written = [str(_write(output, suffix, loaded))]
+    if suffix == ".map" and loaded.scenarios:
+        from maps.formats.movingai import write_scen
+
+        scen = output.with_name(output.name + ".scen")
+        write_scen(
+            scen, loaded.scenarios[:1], map_file=output.name, width=grid.width, height=grid.height
+        )
+        written.append(str(scen))
+    optimum = loaded.scenarios[0].optimal_cost if loaded.scenarios else None
+    shown = f"optimal cost {optimum:.4f}" if optimum is not None else "goal unreachable from start"
+    print(
+        f"wrote {' and '.join(written)}: {grid.height}x{grid.width}, {blocked:.1f}% blocked, "
+        f"default start {start}, goal {goal}, {shown}"
+    )
+    return 0
+
+
+def _write(output: Path, suffix: str, loaded: Any) -> Path:
+    if suffix == ".map":
+        from maps.formats.movingai import write_map
+
+        return write_map(output, loaded.map)
+    if suffix in (".png", ".pgm"):
+        from maps.formats.image import write_image
+
+        return write_image(output, loaded.map)
+    from maps.formats.textgrid import write_text_grid
+
+    return write_text_grid(
+        output,
+        loaded.map,
+        start=loaded.default_start,
+        goal=loaded.default_goal,
+        description=loaded.source,
+    )

@@ -1,0 +1,91 @@
+"""Seeded, reproducible map generators, called by name: `generate("random", height=..., ...)`.
+
+Every generator is `fn(*, height, width, seed, **params) -> LoadedMap` with the default start and
+goal set (free and connected) and the family set; the same arguments give the same map.
+"""
+
+from __future__ import annotations
+
+import difflib
+import inspect
+from collections.abc import Callable
+from typing import Any
+
+from maps.errors import MapError
+from maps.generators.maze import dead_end_maze
+from maps.generators.random_obstacles import random_obstacles
+from maps.generators.rooms import rooms
+from maps.generators.traps import concave_traps, nested_traps
+from maps.loading import LoadedMap
+
+Generator = Callable[..., LoadedMap]
+
+GENERATORS: dict[str, Generator] = {
+    "random": random_obstacles,
+    "concave-traps": concave_traps,
+    "nested-traps": nested_traps,
+    "dead-end-maze": dead_end_maze,
+    "rooms": rooms,
+}
+
+REQUIRED = ("height", "width", "seed")
+
+
+def parameters(name: str) -> dict[str, Any]:
+    """The generator's optional parameters and their defaults (height, width, seed not included)."""
+    signature = inspect.signature(_generator(name))
+    return {
+        key: param.default
+        for key, param in signature.parameters.items()
+        if key not in REQUIRED and param.default is not inspect.Parameter.empty
+    }
+
+
+def describe(name: str) -> str:
+    """The first line of the generator's docstring and its parameters with defaults."""
+    fn = _generator(name)
+    summary = (inspect.getdoc(fn) or "").splitlines()[0]
+    params = ", ".join(f"{key}={value!r}" for key, value in parameters(name).items())
+    return f"{summary} Parameters: {params}" if params else summary
+
+
+def _generator(name: str) -> Generator:
+    try:
+        return GENERATORS[name]
+    except KeyError:
+        close = difflib.get_close_matches(str(name), GENERATORS, n=1)
+        hint = f" Did you mean {close[0]!r}?" if close else ""
+        raise MapError(
+            f"unknown map generator {name!r}.{hint} Generators: {', '.join(GENERATORS)}"
+        ) from None
+
+
+def generate(name: str, **params: Any) -> LoadedMap:
+    """Run generator `name`; an unknown generator or parameter is named with what exists."""
+    fn = _generator(name)
+    missing = [key for key in REQUIRED if key not in params]
+    if missing:
+        raise MapError(f"generator {name!r} needs {', '.join(missing)}")
+    known = parameters(name)
+    for key in params:
+        if key not in REQUIRED and key not in known:
+            close = difflib.get_close_matches(key, known, n=1)
+            hint = f" Did you mean {close[0]!r}?" if close else ""
+            listed = ", ".join([*REQUIRED, *known])
+            raise MapError(
+                f"generator {name!r} has no parameter {key!r}.{hint} Parameters: {listed}"
+            )
+    return fn(**params)
+
+
+__all__ = [
+    "GENERATORS",
+    "concave_traps",
+    "dead_end_maze",
+    "describe",
+    "generate",
+    "nested_traps",
+    "parameters",
+    "random_obstacles",
+    "rooms",
+]

@@ -1,0 +1,78 @@
+"""Drawing a grid map with paths, start and goal on a matplotlib Axes (object-oriented, no pyplot).
+
+Axes are (col, row): x is the column, y the row, row 0 at the top, so a path's (row, col) points
+are drawn as `plot(col, row)`. Cell (r, c) covers [c - 0.5, c + 0.5] x [r - 0.5, r + 0.5].
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+
+from maps.errors import MapError
+from maps.grid import Cell, GridMap
+
+FIGURE_TYPES = (".png", ".svg", ".pdf")
+_CELLS = ListedColormap(["#f7f7f4", "#2b2b2b"])  # free, blocked
+
+
+def draw_map(
+    ax: Axes,
+    grid: GridMap,
+    *,
+    paths: Mapping[str, np.ndarray] | None = None,
+    start: Cell | None = None,
+    goal: Cell | None = None,
+    title: str | None = None,
+) -> Axes:
+    """Obstacles dark, each path a labelled line, start and goal markers; a legend if paths."""
+    paths = paths or {}
+    h, w = grid.shape
+    ax.imshow(
+        grid.blocked.astype(np.uint8),
+        cmap=_CELLS,
+        vmin=0,
+        vmax=1,
+        origin="upper",
+        extent=(-0.5, w - 0.5, h - 0.5, -0.5),
+        interpolation="nearest",
+    )
+    for label, path in paths.items():
+        points = np.asarray(path, dtype=np.float64).reshape(-1, 2)
+        ax.plot(points[:, 1], points[:, 0], linewidth=1.8, label=str(label), zorder=3)
+    marker = max(4.0, min(10.0, 200.0 / max(h, w)))
+    if start is not None:
+        ax.plot(start[1], start[0], "o", color="#1a9850", markersize=marker, label="start")
+    if goal is not None:
+        ax.plot(goal[1], goal[0], "*", color="#d73027", markersize=marker * 1.5, label="goal")
+    ax.set_xlim(-0.5, w - 0.5)
+    ax.set_ylim(h - 0.5, -0.5)
+    ax.set_aspect("equal")
+    ax.set_xlabel("column")
+    ax.set_ylabel("row")
+    if title:
+        ax.set_title(title)
+    if paths:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+    return ax
+
+
+def save_map_figure(path: str | Path, grid: GridMap, **drawing: Any) -> Path:
+    """Draw the map (see `draw_map`) on a new Figure; save as PNG, SVG or PDF by suffix."""
+    path = Path(path)
+    if path.suffix.lower() not in FIGURE_TYPES:
+        raise MapError(f"{path}: cannot save a figure as {path.suffix!r}; use .png, .svg or .pdf")
+    h, w = grid.shape
+    side = 6.0
+    legend = 2.5 if drawing.get("paths") else 0.0
+    size = (side * min(1.0, w / h) + 1.0 + legend, side * min(1.0, h / w) + 0.8)
+    figure = Figure(figsize=size, layout="constrained")
+    draw_map(figure.add_subplot(), grid, **drawing)
+    figure.savefig(path, dpi=120)
+    return path

@@ -1,0 +1,117 @@
+"""`antbench maps list|show|generate` as a user runs it: outputs, files written, one-line errors."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from benchmarks.cli import main
+from maps import presets
+from maps.generators import GENERATORS, generate
+from maps.loading import load
+from maps.shortest import optimal_cost
+
+
+def run_ok(capsys, *argv: str) -> str:
+    code = main(list(argv))
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    return captured.out
+
+
+def run_error(capsys, *argv: str) -> str:
+    code = main(list(argv))
+    captured = capsys.readouterr()
+    assert code == 2
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("antbench: error: "), captured.err
+    return lines[0]
+
+
+def test_list_names_every_preset_and_generator(capsys):
+    out = run_ok(capsys, "maps", "list")
+    for name in presets.names():
+        line = next(line for line in out.splitlines() if line.split()[:1] == [name])
+        loaded = load(name)
+        assert f"{loaded.map.height}x{loaded.map.width}" in line and loaded.family in line
+    for name in GENERATORS:
+        assert f"  {name}: " in out
+
+
+def test_show_draws_a_preset_and_a_scenario_of_a_file(capsys, tmp_path):
+    out = run_ok(capsys, "maps", "show", "paper-20a", "-o", str(tmp_path / "a.png"))
+    assert "start (0, 0), goal (19, 19)" in out
+    with Image.open(tmp_path / "a.png") as image:
+        assert image.format == "PNG" and min(image.size) > 200
+    run_ok(capsys, "maps", "generate", "rooms", "--height", "30", "--width", "30", "--seed", "1",
+           "-o", str(tmp_path / "r.map"))  # fmt: skip
+    out = run_ok(capsys, "maps", "show", str(tmp_path / "r.map"), "--scenario", "0",
+                 "-o", str(tmp_path / "r.svg"))  # fmt: skip
+    assert "start (0, 0), goal (29, 29)" in out
+    assert (tmp_path / "r.svg").read_text().lstrip().startswith("<?xml")
+
+
+def test_generate_writes_a_map_and_its_scen_with_the_exact_optimum(capsys, tmp_path):
+    out_path = tmp_path / "t.map"
+    out = run_ok(capsys, "maps", "generate", "concave-traps", "--height", "40", "--width", "50",
+                 "--seed", "4", "--set", "shape=C", "--set", "count=2",
+                 "-o", str(out_path))  # fmt: skip
+    assert "t.map.scen" in out
+    made = generate("concave-traps", height=40, width=50, seed=4, shape="C", count=2)
+    loaded = load(out_path)
+    assert np.array_equal(loaded.map.blocked, made.map.blocked)
+    (scenario,) = loaded.scenarios
+    assert (scenario.start, scenario.goal) == (made.default_start, made.default_goal)
+    exact = optimal_cost(loaded.map, scenario.start, scenario.goal)
+    assert abs(scenario.optimal_cost - exact) < 1e-6
+    assert f"{exact:.4f}" in out
+
+
+@pytest.mark.parametrize("suffix", [".txt", ".png"])
+def test_generate_to_text_or_image(capsys, tmp_path, suffix):
+    path = tmp_path / f"m{suffix}"
+    run_ok(capsys, "maps", "generate", "random", "--height", "12", "--width", "15", "--seed", "2",
+           "--set", "density=0.2", "--set", "ensure_connected=false", "-o", str(path))  # fmt: skip
+    made = generate("random", height=12, width=15, seed=2, density=0.2, ensure_connected=False)
+    loaded = load(path)
+    assert np.array_equal(loaded.map.blocked, made.map.blocked)
+    if suffix == ".txt":
+        assert (loaded.default_start, loaded.default_goal) == ((0, 0), (11, 14))
+
+
+GEN = ["maps", "generate", "random", "--height", "9", "--width", "9", "--seed", "0"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "phrase"),
+    [
+        (["maps", "show", "paper-2Oa", "-o", "x.png"], "Did you mean 'paper-20a'"),
+        (["maps", "show", "missing.map", "-o", "x.png"], "no such map file: missing.map"),
+        (["maps", "show", "paper-20a", "-o", "x.gif"], "must be .png, .svg or .pdf"),
+        (["maps", "show", "paper-20a", "--scenario", "5", "-o", "x.png"], "scenarios 0..0"),
+        ([*GEN[:2], "roms", *GEN[3:], "-o", "x.map"], "Did you mean 'rooms'"),
+        ([*GEN, "--set", "density", "-o", "x.map"], "--set expects KEY=VALUE"),
+        ([*GEN, "--set", "density=2", "-o", "x.map"], "density must be a number in [0.0, 1.0)"),
+        ([*GEN, "--set", "seed=3", "-o", "x.map"], "give seed as --seed"),
+        ([*GEN, "-o", "x.bmp"], "cannot write maps as '.bmp'"),
+    ],
+)
+def test_user_errors_are_one_line_with_exit_2(capsys, tmp_path, monkeypatch, argv, phrase):
+    monkeypatch.chdir(tmp_path)
+    assert phrase in run_error(capsys, *argv)
+    assert not any(tmp_path.iterdir())  # nothing half-written
+
+
+def test_console_entry_point_in_a_subprocess(tmp_path):
+    ok = subprocess.run([sys.executable, "-m", "benchmarks.cli", "maps", "list"],
+                        capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert ok.returncode == 0 and "maze-256" in ok.stdout
+    bad = subprocess.run([sys.executable, "-m", "benchmarks.cli", "maps", "show",
+                          str(tmp_path / "nothing.txt"), "-o", str(tmp_path / "x.png")],
+                         capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert bad.returncode == 2
+    assert "Traceback" not in bad.stderr and "no such map file" in bad.stderr
