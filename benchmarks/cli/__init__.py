@@ -11,6 +11,7 @@ import contextlib
 import importlib
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 # verb -> (module, one-line help)
 VERBS: dict[str, tuple[str, str]] = {
@@ -50,8 +51,16 @@ def _user_errors() -> tuple[type[BaseException], ...]:
     return tuple(found)
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse's usage errors as one line too (sub-parsers inherit the class)."""
+
+    def error(self, message: str) -> NoReturn:
+        print(f"{self.prog}: error: {message} (see {self.prog} --help)", file=sys.stderr)
+        raise SystemExit(2)
+
+
 def build_parser(argv: Sequence[str]) -> tuple[argparse.ArgumentParser, object | None]:
-    parser = argparse.ArgumentParser(
+    parser = _OneLineParser(
         prog="antbench", description="Compare path planners on 2D occupancy grids."
     )
     from importlib.metadata import PackageNotFoundError, version
@@ -81,6 +90,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("antbench: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # The reader (e.g. `| head`) went away: stop quietly, as Unix tools do.
+        sys.stderr.close()
+        return 141
     except _user_errors() as error:
         print(f"antbench: error: {error}", file=sys.stderr)
         return 2

@@ -1,0 +1,78 @@
+"""Breadth-first search over the map's grid moves: fewest moves, not shortest length.
+
+A deliberately small planner that follows the whole contract: a frozen dataclass of
+hyperparameters, everything else local to `solve`, both budgets honoured (one iteration is one
+node expansion), INFEASIBLE only after the search has run out of cells.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from planners.api import Budget, Capabilities, Planner, Problem, Result, Status, Trace
+
+
+@dataclass(frozen=True)
+class BreadthFirst(Planner):
+    """Breadth-first search; `prefer_diagonals` tries diagonal moves before orthogonal ones."""
+
+    name: ClassVar[str] = "example-bfs"
+    # Complete (it searches every reachable cell), but fewest moves is not minimum length on an
+    # 8-connected grid, and it draws nothing at random.
+    capabilities: ClassVar[Capabilities] = Capabilities(
+        complete=True, optimal=False, continuous=False, stochastic=False
+    )
+
+    prefer_diagonals: bool = False
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        deadline = budget.start()
+        grid = problem.map
+        width = grid.width
+        moves = list(enumerate(grid.motion.offsets))
+        if self.prefer_diagonals:
+            moves.reverse()
+        mask = grid.move_mask
+        start = problem.start[0] * width + problem.start[1]
+        goal = problem.goal[0] * width + problem.goal[1]
+        parent = np.full(grid.height * width, -1, dtype=np.int64)
+        parent[start] = start
+        frontier = deque([start])
+        expansions = 0
+        while frontier:
+            if deadline(expansions):
+                return self._result(Status.EXHAUSTED, [], expansions, deadline.elapsed())
+            cell = frontier.popleft()
+            expansions += 1
+            if cell == goal:
+                return self._result(
+                    Status.SOLVED, _walk_back(parent, goal), expansions, deadline.elapsed(), width
+                )
+            row, col = divmod(cell, width)
+            for k, (dr, dc) in moves:
+                if mask[k, row, col]:
+                    nxt = cell + dr * width + dc
+                    if parent[nxt] < 0:
+                        parent[nxt] = cell
+                        frontier.append(nxt)
+        return self._result(Status.INFEASIBLE, [], expansions, deadline.elapsed())
+
+    @staticmethod
+    def _result(
+        status: Status, cells: list[int], expansions: int, seconds: float, width: int = 1
+    ) -> Result:
+        path = np.array([divmod(c, width) for c in cells], dtype=np.float64).reshape(-1, 2)
+        cost = float(np.sum(np.hypot(*np.diff(path, axis=0).T))) if len(path) else np.inf
+        trace = Trace(iteration=[expansions], seconds=[seconds], best_cost=[cost])
+        return Result(status, path, trace, stats={"expansions": expansions})
+
+
+def _walk_back(parent: np.ndarray, goal: int) -> list[int]:
+    cells = [goal]
+    while parent[cells[-1]] != cells[-1]:
+        cells.append(int(parent[cells[-1]]))
+    return cells[::-1]
