@@ -1,0 +1,196 @@
+"""One colony engine for both ACO planners: from a GridMap and a parameter set to a Result.
+
+The map's own `move_mask` and `motion.offsets` give the moves (4/8-connected, corner cutting or
+not); nothing here re-derives the motion rules. The loop itself is `planners.aco.kernel.run_colony`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from maps.grid import GridMap, step_cost
+from planners.aco import kernel
+from planners.aco.configs import PAPER_TURNING_OPERATOR
+from planners.api import Budget, Problem, Result, Status, Trace
+
+if TYPE_CHECKING:
+    from planners.aco.configs import ColonyParams
+
+# h(theta) table angles (degrees) that a turning-operator tuple gives values for.
+OPERATOR_ANGLES = (0.0, 45.0, 90.0, 135.0, 180.0)
+
+# Trace extra series: name -> row of the kernel's series array.
+EXTRA_SERIES = {
+    "best_length": kernel.S_BEST_LENGTH,
+    "iteration_best": kernel.S_ITERATION_BEST,
+    "mean_ant_cost": kernel.S_MEAN_ANT_COST,
+    "goal_share": kernel.S_GOAL_SHARE,
+    "dead_ends": kernel.S_DEAD_ENDS,
+    "backtracks": kernel.S_BACKTRACKS,
+    "cells_marked": kernel.S_CELLS_MARKED,
+    "stagnation": kernel.S_STAGNATION,
+    "random_moves": kernel.S_RANDOM_MOVES,
+    "roulette_moves": kernel.S_ROULETTE_MOVES,
+    "greedy_moves": kernel.S_GREEDY_MOVES,
+}
+
+STAT_NAMES = {
+    "ant_steps": kernel.ANT_STEPS,
+    "iterations_run": kernel.ITERATIONS_RUN,
+    "iteration_of_best": kernel.ITERATION_OF_BEST,
+    "dead_ends": kernel.DEAD_ENDS,
+    "backtracks": kernel.BACKTRACKS,
+    "cells_marked": kernel.CELLS_MARKED,
+    "random_moves": kernel.RANDOM_MOVES,
+    "roulette_moves": kernel.ROULETTE_MOVES,
+    "greedy_moves": kernel.GREEDY_MOVES,
+    "ants_at_goal": kernel.ANTS_AT_GOAL,
+    "walks_cut": kernel.WALKS_CUT,
+    "renormalisations": kernel.RENORMALISATIONS,
+    "stopped_by_time": kernel.STOPPED_BY_TIME,
+}
+
+_UNLIMITED = 1 << 62
+
+
+def heading_change_deg(a: tuple[int, int], b: tuple[int, int]) -> float:
+    """Angle in degrees between two move offsets (0 straight on, 180 straight back)."""
+    cos = (a[0] * b[0] + a[1] * b[1]) / (math.hypot(*a) * math.hypot(*b))
+    return math.degrees(math.acos(max(-1.0, min(1.0, cos))))
+
+
+def operator_table(offsets: tuple[tuple[int, int], ...], operator: tuple[float, ...]) -> np.ndarray:
+    """h(theta) for every (incoming move, next move); row len(offsets) is "no heading yet" (h=1)."""
+    n = len(offsets)
+    table = np.ones((n + 1, n), dtype=np.float64)
+    for i, a in enumerate(offsets):
+        for j, b in enumerate(offsets):
+            table[i, j] = np.interp(heading_change_deg(a, b), OPERATOR_ANGLES, operator)
+    return table
+
+
+def heuristic_weight(grid: GridMap, goal: tuple[int, int], kind: str, beta: float) -> np.ndarray:
+    """eta^beta = (1 / d)^beta for every (cell, move), flat like the pheromone array; 0 if illegal.
+
+    "step": d = d_ij, the length of the move (the paper's text). "goal": d = the straight-line
+    distance from the move's target cell to the goal (most grid ACO code); the goal cell itself
+    counts as 0.5 away, half the shortest move, so an ant next to the goal strongly prefers it.
+    The power is taken once per cell, not per move: this runs once per solve, over the whole map.
+    """
+    h, w = grid.shape
+    offsets = grid.motion.offsets
+    legal = np.moveaxis(grid.move_mask, 0, -1)  # (h, w, moves)
+    if kind == "step":
+        per_move = np.array([step_cost(dr, dc) ** -beta for dr, dc in offsets])
+        return np.where(legal, per_move, 0.0).reshape(-1)
+    rows, cols = np.indices((h, w))
+    dist = np.hypot(rows - goal[0], cols - goal[1])
+    dist[goal] = 0.5
+    cell_weight = dist**-beta
+    padded = np.pad(cell_weight, 1, constant_values=0.0)
+    per_move = [padded[1 + dr : 1 + dr + h, 1 + dc : 1 + dc + w] for dr, dc in offsets]
+    return np.where(legal, np.stack(per_move, axis=-1), 0.0).reshape(-1)
+
+
+def _stage_bounds(params: ColonyParams, iterations: int) -> tuple[int, int]:
+    early, late = params.stage_bounds
+    return round(early * iterations), round(late * iterations)
+
+
+def _seed_state(seed: int) -> np.ndarray:
+    return np.random.SeedSequence(int(seed) & ((1 << 128) - 1)).generate_state(1, np.uint64)
+
+
+def solve_colony(params: ColonyParams, problem: Problem, budget: Budget, seed: int) -> Result:
+    """Run one colony on one query within the budget; the common body of both planners."""
+    return _run(params, problem, budget, seed)[0]
+
+
+def pheromone_after(
+    params: ColonyParams, problem: Problem, budget: Budget, seed: int
+) -> np.ndarray:
+    """The true pheromone tau[r, c, k] on move k of `motion.offsets` after a run (for tests)."""
+    tau = _run(params, problem, budget, seed)[1]
+    return tau.reshape(*problem.map.shape, len(problem.map.motion.offsets))
+
+
+def _run(
+    params: ColonyParams, problem: Problem, budget: Budget, seed: int
+) -> tuple[Result, np.ndarray]:
+    t0 = time.perf_counter()
+    deadline = budget.start()
+    grid = problem.map
+    h, w = grid.shape
+    start = problem.start[0] * w + problem.start[1]
+    goal = problem.goal[0] * w + problem.goal[1]
+    if start == goal:
+        stats = dict.fromkeys(STAT_NAMES, 0)
+        result = Result(Status.SOLVED, path=[problem.start], stats=stats, message="start is goal")
+        return result, np.full(h * w * len(grid.motion.offsets), float(params.tau0))
+
+    iterations = params.iterations
+    if budget.iterations is not None:
+        iterations = min(iterations, int(budget.iterations))
+    offsets = grid.motion.offsets
+    n_moves = len(offsets)
+
+    legal = np.ascontiguousarray(np.moveaxis(grid.move_mask, 0, -1)).reshape(-1).astype(np.uint8)
+    move_delta = np.array([dr * w + dc for dr, dc in offsets], dtype=np.int64)
+    step_len = np.array([step_cost(dr, dc) for dr, dc in offsets], dtype=np.float64)
+    eta_beta = heuristic_weight(grid, problem.goal, params.heuristic, float(params.beta))
+    use_turn = params.turning_operator is not None
+    turn_beta = (
+        operator_table(offsets, params.turning_operator) ** params.beta
+        if use_turn
+        else np.ones((n_moves + 1, n_moves))
+    )
+    turn_cost = 1.0 - operator_table(offsets, PAPER_TURNING_OPERATOR)
+    turn_cost[n_moves, :] = 0.0
+    tau = np.full(h * w * n_moves, float(params.tau0), dtype=np.float64)
+    keep = params.rho if params.rho_form == "residue" else 1.0 - params.rho
+    early_end, late_start = _stage_bounds(params, iterations)
+
+    series = np.full((kernel.N_SERIES, iterations), np.nan, dtype=np.float64)
+    stats = np.zeros(kernel.N_STATS, dtype=np.int64)
+    best_path = np.zeros(h * w, dtype=np.int64)
+    best_dir = np.zeros(h * w, dtype=np.int64)
+    remaining = deadline.remaining_seconds()
+    stop_at = time.perf_counter() + remaining if math.isfinite(remaining) else math.inf
+
+    best_len = kernel.run_colony(
+        legal, move_delta, step_len, eta_beta, turn_beta, turn_cost, tau,
+        start, goal, int(params.ants), int(iterations),
+        float(params.alpha), float(keep), float(params.q), float(params.turn_weight), use_turn,
+        params.dead_end == "backtrack",
+        _UNLIMITED if params.max_backtrack is None else int(params.max_backtrack),
+        bool(params.mark_dead_ends), params.mark_rule == "dead_end",
+        0 if params.mark_lifetime is None else int(params.mark_lifetime),
+        bool(params.staged), early_end, late_start,
+        float(params.early_random), float(params.late_greedy),
+        _UNLIMITED if params.max_steps is None else int(params.max_steps),
+        10.0 ** (-100.0 / max(1.0, float(params.alpha))),
+        _seed_state(seed), t0, stop_at,
+        best_path, best_dir, series, stats,
+    )  # fmt: skip
+
+    done = int(stats[kernel.ITERATIONS_RUN])
+    trace = Trace(
+        iteration=np.arange(1, done + 1),
+        seconds=series[kernel.S_SECONDS, :done],
+        best_cost=series[kernel.S_BEST_COST, :done],
+        extra={name: series[row, :done] for name, row in EXTRA_SERIES.items()},
+    )
+    out_stats: dict[str, float] = {name: int(stats[i]) for name, i in STAT_NAMES.items()}
+    out_stats["early_stage_end"] = early_end if params.staged else 0
+    out_stats["late_stage_start"] = late_start if params.staged else 0
+    if best_len == 0:
+        why = "time budget" if stats[kernel.STOPPED_BY_TIME] else f"{done} iterations"
+        message = f"no ant reached the goal in {why}"
+        return Result(Status.EXHAUSTED, trace=trace, stats=out_stats, message=message), tau
+    cells = best_path[:best_len]
+    path = np.stack([cells // w, cells % w], axis=1).astype(np.float64)
+    return Result(Status.SOLVED, path=path, trace=trace, stats=out_stats), tau

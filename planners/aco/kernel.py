@@ -1,0 +1,511 @@
+"""The compiled colony loop: every ant walk, choice and pheromone update of both ACO planners.
+
+Everything here is numba `@njit(cache=True)` over flat arrays; `planners.aco.engine` builds the
+arrays from a GridMap and a parameter set and turns the outputs into a Result. Cost per iteration
+is proportional to the ants' walks, never to the map's area:
+
+- pheromone is stored as `tau_stored`, the true value being `tau_stored * scale`; evaporation
+  multiplies `scale` only, deposits add `delta / scale` to the edges that were walked, and a full
+  pass (`renormalise`) happens only when `scale` nears underflow (every ~140 iterations with the
+  paper's residue 0.2). The transition rule needs no rescaling: a common factor cancels in eq. 1.
+- tabu lists are visit stamps: `closed[cell] == walk` means "this ant has been here"; a new walk
+  takes a new stamp instead of clearing an array. Dead-end marks live in the same array as a
+  stamp beyond the current walk (until the mark expires), so decaying marks need no pass either.
+- move weights tau^alpha * eta^beta are cached per edge and refreshed only where pheromone was
+  deposited (a common scale factor does not change a choice).
+
+Randomness is a splitmix64 stream whose state is one uint64 passed in by the caller: nothing
+global, nothing kept between runs, the same seed gives the same walk in any process.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from numba import njit, objmode
+
+# Indices of the int64 `stats` output.
+ANT_STEPS = 0
+ITERATIONS_RUN = 1
+ITERATION_OF_BEST = 2
+DEAD_ENDS = 3
+BACKTRACKS = 4
+CELLS_MARKED = 5
+RANDOM_MOVES = 6
+ROULETTE_MOVES = 7
+GREEDY_MOVES = 8
+ANTS_AT_GOAL = 9
+WALKS_CUT = 10
+RENORMALISATIONS = 11
+STOPPED_BY_TIME = 12
+N_STATS = 13
+
+# Rows of the float64 `series` output, one column per iteration.
+S_SECONDS = 0
+S_BEST_COST = 1
+S_BEST_LENGTH = 2
+S_ITERATION_BEST = 3
+S_MEAN_ANT_COST = 4
+S_GOAL_SHARE = 5
+S_DEAD_ENDS = 6
+S_BACKTRACKS = 7
+S_CELLS_MARKED = 8
+S_STAGNATION = 9
+S_RANDOM_MOVES = 10
+S_ROULETTE_MOVES = 11
+S_GREEDY_MOVES = 12
+N_SERIES = 13
+
+# Choice modes of the staged rule.
+MODE_ROULETTE = 0
+MODE_RANDOM = 1
+MODE_GREEDY = 2
+
+# Pheromone kept at or above this after a renormalisation, so that weights never underflow to 0.
+TAU_FLOOR = 1e-250
+# How many ant steps between clock reads inside an iteration (when a time limit is set).
+STEPS_PER_CLOCK_READ = 16384
+
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_MIX1 = np.uint64(0xBF58476D1CE4E5B9)
+_MIX2 = np.uint64(0x94D049BB133111EB)
+_TO_UNIT = 1.0 / 9007199254740992.0  # 2**-53
+
+
+@njit(cache=True)
+def next_uniform(state: np.uint64) -> tuple[np.uint64, float]:
+    """splitmix64: the advanced state and a uniform float in [0, 1).
+
+    Scalars in and out, so that the hot loop keeps the state in a register (an array argument
+    would cost a reference-count round trip per call).
+    """
+    state = state + _GOLDEN
+    z = state
+    z = (z ^ (z >> np.uint64(30))) * _MIX1
+    z = (z ^ (z >> np.uint64(27))) * _MIX2
+    z = z ^ (z >> np.uint64(31))
+    return state, float(z >> np.uint64(11)) * _TO_UNIT
+
+
+@njit(cache=True)
+def _clock() -> float:
+    with objmode(now="float64"):
+        now = time.perf_counter()
+    return now
+
+
+@njit(cache=True)
+def pheromone_update(
+    tau_stored: np.ndarray,
+    scale: float,
+    delta: np.ndarray,
+    touched: np.ndarray,
+    n_touched: int,
+    keep: float,
+    scale_floor: float,
+) -> tuple[float, bool]:
+    """Eq. 2 on every edge at once: tau <- keep * tau + sum of deposits.
+
+    `keep` is the paper's residue rho, or 1 - rho in the evaporation form. Only the scale and the
+    walked edges are touched. Returns the new scale and whether a full renormalisation ran.
+    """
+    scale *= keep
+    for i in range(n_touched):
+        edge = touched[i]
+        tau_stored[edge] += delta[edge] / scale
+        delta[edge] = 0.0
+    if scale < scale_floor:
+        renormalise(tau_stored, scale)
+        return 1.0, True
+    return scale, False
+
+
+@njit(cache=True)
+def renormalise(tau_stored: np.ndarray, scale: float) -> None:
+    """Fold the scale into the stored values (the only pass over every edge; rare)."""
+    for edge in range(tau_stored.size):
+        value = tau_stored[edge] * scale
+        tau_stored[edge] = value if value > TAU_FLOOR else TAU_FLOOR
+
+
+@njit(cache=True)
+def refresh_weights(
+    weight: np.ndarray,
+    tau_stored: np.ndarray,
+    eta_beta: np.ndarray,
+    alpha: float,
+    edges: np.ndarray,
+    n_edges: int,
+) -> None:
+    """weight = tau^alpha * eta^beta (eq. 1's numerator up to the common scale) on `edges`."""
+    for i in range(n_edges):
+        edge = edges[i]
+        tau = tau_stored[edge]
+        weight[edge] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[edge]
+
+
+@njit(cache=True)
+def refresh_all_weights(
+    weight: np.ndarray, tau_stored: np.ndarray, eta_beta: np.ndarray, alpha: float
+) -> None:
+    for edge in range(weight.size):
+        tau = tau_stored[edge]
+        weight[edge] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[edge]
+
+
+@njit(cache=True)
+def _path_cost(
+    path_dir: np.ndarray, length: int, step_len: np.ndarray, turn_cost: np.ndarray
+) -> tuple[float, float]:
+    """(length, weighted turn cost) of a walked path given the move index into each cell."""
+    total = 0.0
+    turns = 0.0
+    for i in range(1, length):
+        total += step_len[path_dir[i]]
+        if i >= 2:
+            turns += turn_cost[path_dir[i - 1], path_dir[i]]
+    return total, turns
+
+
+@njit(cache=True)
+def _stagnation(
+    best_path: np.ndarray,
+    best_dir: np.ndarray,
+    best_len: int,
+    legal: np.ndarray,
+    move_delta: np.ndarray,
+    closed: np.ndarray,
+    open_below: int,
+    weight: np.ndarray,
+    turn_beta: np.ndarray,
+    use_turn: bool,
+) -> float:
+    """Mean normalised entropy of the choice at each cell of the best path (1 uniform, 0 settled).
+
+    A move counts when it is legal and its target is not marked (closed[target] < open_below).
+    """
+    n_moves = move_delta.size
+    total = 0.0
+    counted = 0
+    for i in range(best_len - 1):
+        cell = best_path[i]
+        heading = best_dir[i]
+        s = 0.0
+        count = 0
+        for k in range(n_moves):
+            edge = cell * n_moves + k
+            if legal[edge] and closed[cell + move_delta[k]] < open_below:
+                s += weight[edge] * (turn_beta[heading, k] if use_turn else 1.0)
+                count += 1
+        if count < 2 or s <= 0.0:
+            continue
+        h = 0.0
+        for k in range(n_moves):
+            edge = cell * n_moves + k
+            if legal[edge] and closed[cell + move_delta[k]] < open_below:
+                p = weight[edge] * (turn_beta[heading, k] if use_turn else 1.0) / s
+                if p > 0.0:
+                    h -= p * math.log(p)
+        total += h / math.log(count)
+        counted += 1
+    return total / counted if counted > 0 else math.nan
+
+
+@njit(cache=True)
+def run_colony(
+    legal: np.ndarray,  # uint8 (cells * moves): move k legal from cell c at c * moves + k
+    move_delta: np.ndarray,  # int64 (moves): index offset of each move
+    step_len: np.ndarray,  # float64 (moves)
+    eta_beta: np.ndarray,  # float64 (cells * moves): static heuristic ** beta, 0 where illegal
+    turn_beta: np.ndarray,  # float64 (moves + 1, moves): turning operator ** beta by heading
+    turn_cost: np.ndarray,  # float64 (moves + 1, moves): 1 - h(theta) for the path cost
+    tau_stored: np.ndarray,  # float64 (cells * moves): pheromone, updated in place
+    start: int,
+    goal: int,
+    ants: int,
+    iterations: int,
+    alpha: float,
+    keep: float,
+    q: float,
+    turn_weight: float,
+    use_turn: bool,
+    backtrack: bool,
+    max_backtrack: int,
+    mark: bool,
+    mark_only_dead_ends: bool,  # False: mark every cell an ant got stuck in (the paper's words)
+    mark_lifetime: int,  # iterations a mark lasts; <= 0: the rest of the run
+    staged: bool,
+    early_end: int,
+    late_start: int,
+    early_random: float,
+    late_greedy: float,
+    max_steps: int,
+    scale_floor: float,
+    rng: np.ndarray,  # uint64 (1): splitmix64 state
+    t0: float,
+    deadline: float,  # perf_counter() value to stop at; inf for none
+    best_path: np.ndarray,  # int64 (cells) out
+    best_dir: np.ndarray,  # int64 (cells) out
+    series: np.ndarray,  # float64 (N_SERIES, iterations) out
+    stats: np.ndarray,  # int64 (N_STATS) out
+) -> int:
+    """Run the colony; returns the best path's length in cells (0 when no ant reached the goal).
+
+    `closed[cell]` merges the tabu list and the dead-end marks into one stamp compared with the
+    walk number: a cell is open to walk w when closed[cell] < w. Visiting stamps it with w; a mark
+    stamps it with the last walk number of the mark's last iteration (or "forever"). Illegal
+    moves point back at the ant's own cell, which is always closed, so the candidate loop has no
+    branch on legality.
+    """
+    n_moves = move_delta.size
+    n_cells = legal.size // n_moves
+    no_heading = n_moves
+    timed = deadline < math.inf
+    forever = 1 << 62
+
+    closed = np.zeros(n_cells, dtype=np.int64)
+    path = np.empty(n_cells, dtype=np.int64)
+    path_dir = np.empty(n_cells, dtype=np.int64)
+    delta = np.zeros(tau_stored.size, dtype=np.float64)
+    touched = np.empty(tau_stored.size, dtype=np.int32)
+    weight = np.empty(tau_stored.size, dtype=np.float64)
+    refresh_all_weights(weight, tau_stored, eta_beta, alpha)
+    cum = np.empty(n_moves, dtype=np.float64)
+    cand_w = np.empty(n_moves, dtype=np.float64)
+    state = rng[0]
+
+    scale = 1.0
+    walk = 0
+    best_cost = math.inf
+    best_length = math.inf
+    best_len = 0
+    marks_total = 0
+    clock_countdown = STEPS_PER_CLOCK_READ
+    stopped = False
+    done = 0
+
+    for it in range(iterations):
+        if timed and _clock() >= deadline:
+            stopped = True
+            break
+        mode_early = staged and it < early_end
+        mode_late = staged and it >= late_start
+        mark_until = (it + mark_lifetime) * ants if mark_lifetime > 0 else forever
+        n_touched = 0
+        it_best = math.inf
+        cost_sum = 0.0
+        reached_count = 0
+        it_dead = 0
+        it_back = 0
+        it_marks = 0
+        it_random = 0
+        it_roulette = 0
+        it_greedy = 0
+        aborted = False
+
+        for _ant in range(ants):
+            walk += 1
+            cur = start
+            path[0] = start
+            path_dir[0] = no_heading
+            plen = 1
+            closed[start] = walk
+            backs_left = max_backtrack
+            steps = 0
+            reached = False
+            while True:
+                if cur == goal:
+                    reached = True
+                    break
+                if steps >= max_steps:
+                    stats[WALKS_CUT] += 1
+                    break
+                if timed:
+                    clock_countdown -= 1
+                    if clock_countdown <= 0:
+                        clock_countdown = STEPS_PER_CLOCK_READ
+                        if _clock() >= deadline:
+                            aborted = True
+                            break
+                heading = path_dir[plen - 1]
+                count = 0
+                total = 0.0
+                base = cur * n_moves
+                for k in range(n_moves):
+                    edge = base + k
+                    ok = closed[cur + move_delta[k] * legal[edge]] < walk
+                    count += ok
+                    w = weight[edge] * turn_beta[heading, k] if use_turn else weight[edge]
+                    w = w if ok else 0.0
+                    cand_w[k] = w
+                    total += w
+                    cum[k] = total
+                if count == 0:
+                    it_dead += 1
+                    if mark and cur != start:
+                        if mark_only_dead_ends:
+                            # a dead end for every ant: at most one legal unmarked neighbour,
+                            # the ant's own trail counting as open (visits are stamps <= walk)
+                            exits = 0
+                            for k in range(n_moves):
+                                nxt = cur + move_delta[k] * legal[base + k]
+                                exits += legal[base + k] != 0 and closed[nxt] <= walk
+                            do_mark = exits <= 1
+                        else:
+                            do_mark = True
+                        if do_mark:
+                            closed[cur] = mark_until
+                            it_marks += 1
+                    if backtrack and plen > 1 and backs_left > 0:
+                        plen -= 1
+                        cur = path[plen - 1]
+                        backs_left -= 1
+                        it_back += 1
+                        steps += 1
+                        continue
+                    break
+                mode = MODE_ROULETTE
+                if mode_early:
+                    state, u = next_uniform(state)
+                    if u < early_random:
+                        mode = MODE_RANDOM
+                elif mode_late:
+                    state, u = next_uniform(state)
+                    if u < late_greedy:
+                        mode = MODE_GREEDY
+                if mode == MODE_RANDOM:
+                    it_random += 1
+                elif mode == MODE_GREEDY:
+                    it_greedy += 1
+                else:
+                    it_roulette += 1
+                    if not (total > 0.0 and total < math.inf):
+                        mode = MODE_RANDOM  # weights unusable: fall back to a uniform choice
+                # The choice, written out here: the hot path (a call with array arguments costs
+                # more than the choice itself).
+                state, u = next_uniform(state)
+                if mode == MODE_ROULETTE:
+                    # The paper's roulette: subtract each probability from R until R <= 0, i.e.
+                    # the first move whose running sum of weights exceeds R * total.
+                    target = u * total
+                    k = 0
+                    while k < n_moves - 1 and cum[k] <= target:
+                        k += 1
+                elif mode == MODE_RANDOM:
+                    nth = min(int(u * count), count - 1)
+                    k = 0
+                    while True:
+                        if closed[cur + move_delta[k] * legal[base + k]] < walk:
+                            if nth == 0:
+                                break
+                            nth -= 1
+                        k += 1
+                else:
+                    # The most probable move; ties broken uniformly by a second draw.
+                    k = -1
+                    ties = 0
+                    for j in range(n_moves):
+                        if closed[cur + move_delta[j] * legal[base + j]] >= walk:
+                            continue
+                        if k < 0 or cand_w[j] > cand_w[k]:
+                            k = j
+                            ties = 1
+                        elif cand_w[j] == cand_w[k]:
+                            ties += 1
+                            state, u = next_uniform(state)
+                            if u * ties < 1.0:
+                                k = j
+                cur = cur + move_delta[k]
+                path[plen] = cur
+                path_dir[plen] = k
+                plen += 1
+                closed[cur] = walk
+                steps += 1
+            stats[ANT_STEPS] += steps
+            if aborted:
+                break
+            if not reached:
+                continue
+            length, turns = _path_cost(path_dir, plen, step_len, turn_cost)
+            cost = length + turn_weight * turns
+            reached_count += 1
+            cost_sum += cost
+            if cost < it_best:
+                it_best = cost
+            if cost < best_cost:
+                best_cost = cost
+                best_length = length
+                best_len = plen
+                best_path[:plen] = path[:plen]
+                best_dir[:plen] = path_dir[:plen]
+                stats[ITERATION_OF_BEST] = it
+            amount = q / cost if cost > 0.0 else q
+            for i in range(1, plen):  # eq. 3: Q / L_k on every move of the ant's path
+                edge = path[i - 1] * n_moves + path_dir[i]
+                if delta[edge] == 0.0:
+                    touched[n_touched] = edge
+                    n_touched += 1
+                delta[edge] += amount
+
+        if aborted:
+            for i in range(n_touched):  # an unfinished iteration leaves no pheromone
+                delta[touched[i]] = 0.0
+            stopped = True
+            break
+
+        scale, renormalised = pheromone_update(
+            tau_stored, scale, delta, touched, n_touched, keep, scale_floor
+        )
+        if renormalised:
+            stats[RENORMALISATIONS] += 1
+            refresh_all_weights(weight, tau_stored, eta_beta, alpha)
+        else:
+            refresh_weights(weight, tau_stored, eta_beta, alpha, touched, n_touched)
+        marks_total += it_marks
+        stats[DEAD_ENDS] += it_dead
+        stats[BACKTRACKS] += it_back
+        stats[RANDOM_MOVES] += it_random
+        stats[ROULETTE_MOVES] += it_roulette
+        stats[GREEDY_MOVES] += it_greedy
+        stats[ANTS_AT_GOAL] += reached_count
+
+        series[S_SECONDS, it] = _clock() - t0
+        series[S_BEST_COST, it] = best_cost
+        series[S_BEST_LENGTH, it] = best_length
+        series[S_ITERATION_BEST, it] = it_best
+        series[S_MEAN_ANT_COST, it] = cost_sum / reached_count if reached_count > 0 else math.nan
+        series[S_GOAL_SHARE, it] = reached_count / ants
+        series[S_DEAD_ENDS, it] = it_dead
+        series[S_BACKTRACKS, it] = it_back
+        series[S_CELLS_MARKED, it] = marks_total
+        series[S_STAGNATION, it] = (
+            _stagnation(
+                best_path,
+                best_dir,
+                best_len,
+                legal,
+                move_delta,
+                closed,
+                walk + 1,
+                weight,
+                turn_beta,
+                use_turn,
+            )
+            if best_len > 0
+            else math.nan
+        )
+        series[S_RANDOM_MOVES, it] = it_random
+        series[S_ROULETTE_MOVES, it] = it_roulette
+        series[S_GREEDY_MOVES, it] = it_greedy
+        done = it + 1
+
+    rng[0] = state
+    stats[ITERATIONS_RUN] = done
+    stats[CELLS_MARKED] = marks_total
+    stats[STOPPED_BY_TIME] = 1 if stopped else 0
+    # leave tau_stored holding true values, so a caller (or a test) can read them directly
+    if scale != 1.0:
+        renormalise(tau_stored, scale)
+    return best_len

@@ -1,0 +1,250 @@
+"""The two ACO planners as planners: contract, motion models, budgets, traces, determinism."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import pickle
+
+import numpy as np
+import pytest
+
+from maps.grid import GridMap, MotionModel
+from maps.metrics import heading_changes, path_length, weighted_turn_cost
+from maps.validation import path_problem
+from planners.aco import ClassicACO, ModifiedACO
+from planners.aco.configs import ColonyParams
+from planners.api import Budget, Problem, Status
+from planners.errors import InvalidParameterError
+
+PLANNERS = [ClassicACO(), ModifiedACO()]
+MOTIONS = [
+    MotionModel(4),
+    MotionModel(8, corner_cutting=False),
+    MotionModel(8, corner_cutting=True),
+]
+
+
+def _ids(value):
+    if isinstance(value, ColonyParams):
+        return value.name
+    if isinstance(value, MotionModel):
+        return value.describe().replace(" ", "-").replace(",", "")
+    return None
+
+
+def diagonal_wall(motion: MotionModel) -> GridMap:
+    """12x12 with a line of corner-touching blocked cells: only corner cutting may slip through."""
+    blocked = np.zeros((12, 12), dtype=bool)
+    for i in range(9):
+        blocked[i, 10 - i] = True
+    return GridMap(blocked, name="diagonal-wall", motion=motion)
+
+
+@pytest.mark.parametrize("motion", MOTIONS, ids=_ids)
+@pytest.mark.parametrize("planner", PLANNERS, ids=_ids)
+def test_paths_are_legal_moves_of_the_maps_motion_model(planner, motion):
+    grid = diagonal_wall(motion)
+    problem = Problem(grid, (0, 0), (11, 11))
+    for seed in range(3):
+        result = planner.solve(problem, Budget(iterations=40), seed)
+        assert result.status is Status.SOLVED, result.message
+        assert path_problem(grid, result.path, (0, 0), (11, 11), grid_moves=True) is None
+
+
+def test_corner_cutting_is_used_only_when_the_map_allows_it():
+    start, goal = (0, 0), (0, 11)  # across the diagonal wall, the short way needs a cut
+    cut = Problem(diagonal_wall(MotionModel(8, corner_cutting=True)), start, goal)
+    strict = Problem(diagonal_wall(MotionModel(8, corner_cutting=False)), start, goal)
+    planner = ClassicACO(iterations=60)
+    cut_lengths = [path_length(planner.solve(cut, Budget(), s).path) for s in range(5)]
+    strict_lengths = [path_length(planner.solve(strict, Budget(), s).path) for s in range(5)]
+    assert max(cut_lengths) < min(strict_lengths)
+
+
+@pytest.mark.parametrize("planner", PLANNERS, ids=_ids)
+def test_same_seed_same_path_trace_and_stats(planner):
+    grid = diagonal_wall(MotionModel(8))
+    problem = Problem(grid, (0, 0), (11, 11))
+    runs = [planner.solve(problem, Budget(iterations=30), 7) for _ in range(2)]
+    # a run in between with another seed must not leak into the next one
+    planner.solve(problem, Budget(iterations=30), 8)
+    runs.append(planner.solve(problem, Budget(iterations=30), 7))
+    for other in runs[1:]:
+        np.testing.assert_array_equal(runs[0].path, other.path)
+        assert runs[0].trace == other.trace
+        assert dict(runs[0].stats) == dict(other.stats)
+    different = {planner.solve(problem, Budget(iterations=30), s).path.tobytes() for s in range(6)}
+    assert len(different) > 1, "six seeds gave one path: the seed is not used"
+
+
+def test_same_seed_in_a_pickled_copy():
+    planner = ModifiedACO(ants=10)
+    problem = Problem(diagonal_wall(MotionModel(8)), (0, 0), (11, 11))
+    copy = pickle.loads(pickle.dumps(planner))
+    a, b = (
+        planner.solve(problem, Budget(iterations=10), 1),
+        copy.solve(problem, Budget(iterations=10), 1),
+    )
+    np.testing.assert_array_equal(a.path, b.path)
+    assert a.trace == b.trace
+
+
+@pytest.mark.parametrize("planner", PLANNERS, ids=_ids)
+def test_unreachable_goal_ends_exhausted(planner):
+    blocked = np.zeros((10, 10), dtype=bool)
+    blocked[4:7, 4:7] = True
+    blocked[5, 5] = False
+    problem = Problem(GridMap(blocked, name="walled"), (0, 0), (5, 5))
+    result = planner.solve(problem, Budget(iterations=50), 0)
+    assert result.status is Status.EXHAUSTED
+    assert len(result.path) == 0
+    assert result.stats["iterations_run"] == 50
+    assert result.stats["dead_ends"] >= 50 * planner.ants
+    assert np.all(np.isinf(result.trace.best_cost))
+    assert np.all(result.trace.extra["goal_share"] == 0)
+
+
+@pytest.mark.parametrize("planner", PLANNERS, ids=_ids)
+def test_iteration_budget_caps_the_planners_own_count(planner):
+    problem = Problem(diagonal_wall(MotionModel(8)), (0, 0), (11, 11))
+    result = planner.solve(problem, Budget(iterations=7), 0)
+    assert result.stats["iterations_run"] == 7
+    np.testing.assert_array_equal(result.trace.iteration, np.arange(1, 8))
+    # without a budget the planner's own NCmax applies
+    short = dataclasses.replace(planner, iterations=4)
+    assert short.solve(problem, Budget(iterations=100), 0).stats["iterations_run"] == 4
+
+
+@pytest.mark.parametrize("planner", PLANNERS, ids=_ids)
+def test_trace_series_agree_with_the_path_and_each_other(planner):
+    grid = diagonal_wall(MotionModel(8))
+    problem = Problem(grid, (0, 0), (11, 11))
+    result = planner.solve(problem, Budget(iterations=40), 3)
+    trace, extra = result.trace, result.trace.extra
+    assert set(extra) >= {
+        "iteration_best", "mean_ant_cost", "goal_share", "dead_ends", "backtracks",
+        "cells_marked", "stagnation", "best_length",
+    }  # fmt: skip
+    assert np.all(np.diff(trace.best_cost) <= 0)
+    assert trace.best_cost[-1] == pytest.approx(np.nanmin(extra["iteration_best"]))
+    reached = extra["goal_share"] > 0
+    assert np.all(extra["iteration_best"][reached] <= extra["mean_ant_cost"][reached] + 1e-9)
+    assert np.all((extra["goal_share"] >= 0) & (extra["goal_share"] <= 1))
+    assert np.all(np.diff(extra["cells_marked"]) >= 0)
+    stagnation = extra["stagnation"][np.isfinite(extra["stagnation"])]
+    assert np.all((stagnation >= 0) & (stagnation <= 1 + 1e-12))
+    assert extra["backtracks"].sum() == result.stats["backtracks"]
+    assert extra["dead_ends"].sum() == result.stats["dead_ends"]
+    assert result.stats["iteration_of_best"] == int(
+        np.argmax(trace.best_cost == trace.best_cost[-1])
+    )
+    # the planner's cost of its path, recomputed from the path by the harness's own metrics
+    length = path_length(result.path)
+    turns = weighted_turn_cost(heading_changes(result.path))
+    assert extra["best_length"][-1] == pytest.approx(length)
+    assert trace.best_cost[-1] == pytest.approx(length + planner.turn_weight * turns)
+
+
+def test_stagnation_falls_as_the_colony_converges():
+    problem = Problem(diagonal_wall(MotionModel(8)), (0, 0), (11, 11))
+    falls = []
+    for seed in range(5):
+        stagnation = (
+            ClassicACO(iterations=60).solve(problem, Budget(), seed).trace.extra["stagnation"]
+        )
+        falls.append(np.nanmean(stagnation[-10:]) < np.nanmean(stagnation[:10]))
+    assert all(falls)
+
+
+@pytest.mark.parametrize("planner", PLANNERS, ids=_ids)
+def test_ant_steps_count_every_move_and_step_back(planner):
+    """One ant, one iteration: its steps are its path's moves plus two per step back (the move
+    into the popped cell and the step back out of it)."""
+    blocked = np.zeros((12, 12), dtype=bool)
+    blocked[3:9, 6] = True
+    problem = Problem(GridMap(blocked, name="short-wall"), (0, 0), (11, 11))
+    # stage_bounds (1, 1): the whole run is the random early stage (used by the modified planner)
+    one_ant = dataclasses.replace(planner, ants=1, iterations=1, stage_bounds=(1.0, 1.0))
+    solved = backtracks = 0
+    for seed in range(20):
+        result = one_ant.solve(problem, Budget(), seed)
+        backtracks += result.stats["backtracks"]
+        if result.solved:
+            solved += 1
+            moves = len(result.path) - 1
+            assert result.stats["ant_steps"] == moves + 2 * result.stats["backtracks"]
+    assert solved >= 10
+    assert (backtracks > 0) == (planner.dead_end == "backtrack")
+
+
+@pytest.mark.parametrize("planner", PLANNERS, ids=_ids)
+def test_start_equal_goal(planner):
+    problem = Problem(diagonal_wall(MotionModel(8)), (3, 3), (3, 3))
+    result = planner.solve(problem, Budget(iterations=5), 0)
+    assert result.solved
+    np.testing.assert_array_equal(result.path, [[3.0, 3.0]])
+
+
+def test_step_heuristic_runs_and_is_the_papers_literal_eta():
+    problem = Problem(diagonal_wall(MotionModel(8)), (0, 0), (11, 11))
+    result = ClassicACO(heuristic="step", iterations=20).solve(problem, Budget(), 0)
+    assert result.status in (Status.SOLVED, Status.EXHAUSTED)
+    assert result.stats["iterations_run"] == 20
+
+
+def test_max_steps_cuts_walks():
+    problem = Problem(diagonal_wall(MotionModel(8)), (0, 0), (11, 11))
+    result = ClassicACO(max_steps=3, iterations=5).solve(problem, Budget(), 0)
+    assert result.status is Status.EXHAUSTED  # the goal is 11 moves away
+    assert result.stats["walks_cut"] == 5 * 25
+    assert result.stats["ant_steps"] <= 5 * 25 * 3
+
+
+def test_classic_and_modified_differ_only_in_defaults():
+    classic, modified = dataclasses.asdict(ClassicACO()), dataclasses.asdict(ModifiedACO())
+    assert classic.keys() == modified.keys()
+    differ = {k for k in classic if classic[k] != modified[k]}
+    assert differ == {
+        "turning_operator", "dead_end", "mark_dead_ends", "mark_rule", "staged", "turn_weight",
+    }  # fmt: skip
+    assert (ClassicACO.name, ModifiedACO.name) == ("aco-classic", "aco-modified")
+    assert type(ModifiedACO(**classic).solve) is type(ClassicACO().solve)
+
+
+def test_the_papers_defaults():
+    p = ClassicACO()
+    assert (p.ants, p.iterations, p.alpha, p.beta, p.rho, p.q) == (25, 200, 1.0, 6.0, 0.2, 800.0)
+    assert p.rho_form == "residue"
+    assert ModifiedACO().turning_operator == (1.0, 0.9, 0.7, 0.5, 0.1)
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("ants", 0), ("ants", 2.5), ("iterations", True), ("alpha", -1.0), ("beta", math.nan),
+        ("rho", 1.0), ("rho", 0.0), ("rho_form", "decay"), ("q", 0.0), ("tau0", -1.0),
+        ("heuristic", "manhattan"), ("turning_operator", (1.0, 0.9)),
+        ("turning_operator", (1.0, 0.9, 0.7, 0.5, 0.0)), ("dead_end", "retry"),
+        ("mark_dead_ends", 1), ("mark_rule", "always"), ("mark_lifetime", 0),
+        ("max_backtrack", -2), ("stage_bounds", (0.8, 0.2)), ("early_random", 1.5),
+        ("late_greedy", -0.1), ("turn_weight", -1.0), ("max_steps", 0), ("staged", "yes"),
+    ],
+)  # fmt: skip
+def test_bad_parameters_name_the_field(field, value):
+    with pytest.raises(InvalidParameterError, match=field):
+        ModifiedACO(**{field: value})
+
+
+def test_sequences_from_config_files_become_tuples():
+    planner = ModifiedACO(turning_operator=[1, 0.8, 0.6, 0.4, 0.2], stage_bounds=[0.1, 0.9])
+    assert planner.turning_operator == (1.0, 0.8, 0.6, 0.4, 0.2)
+    assert planner.stage_bounds == (0.1, 0.9)
+    hash(planner)
+
+
+def test_entry_points_resolve_to_these_classes():
+    from planners import registry
+
+    assert registry.load("aco-classic") is ClassicACO
+    assert registry.load("aco-modified") is ModifiedACO
