@@ -1,0 +1,97 @@
+"""`antbench compare`: paired tests of a candidate planner against a baseline; exit 1 when worse.
+
+    antbench compare results.db --baseline aco-classic --candidate aco-modified --metric turns
+    antbench compare new.db --against old.db   # the same labels before and after a change
+
+Exit status: 0 the candidate is not significantly worse on any chosen metric, 1 it is, 2 bad input.
+The decision rule is in docs/statistics.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from report.compare import DEFAULT_METRICS, METRICS
+
+    parser.add_argument("db", type=Path, help="results file (with --against: the new one)")
+    parser.add_argument("--baseline", help="baseline planner label (default aco-classic)")
+    parser.add_argument("--candidate", help="candidate planner label (default aco-modified)")
+    parser.add_argument(
+        "--against",
+        type=Path,
+        metavar="OLD_DB",
+        help="compare each planner label of DB with the same label in OLD_DB (same suite)",
+    )
+    parser.add_argument(
+        "--label",
+        action="append",
+        metavar="LABEL",
+        help="with --against: only this label (repeatable; default: every shared label)",
+    )
+    parser.add_argument(
+        "--metric",
+        default=",".join(DEFAULT_METRICS),
+        help=f"comma-separated metrics from {', '.join(METRICS)} (default %(default)s)",
+    )
+    parser.add_argument(
+        "--alpha", type=float, default=0.05, help="significance level after Holm (default 0.05)"
+    )
+    parser.add_argument(
+        "--threshold",
+        metavar="[METRIC=]X[,...]",
+        help="smallest difference that counts as worse, for every metric (X) or per metric "
+        "(length=0.5,success=0.05); default 0",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="bootstrap seed (default 0)")
+    parser.add_argument("--csv", type=Path, help="also write the comparison rows to this CSV file")
+
+
+def run(args: argparse.Namespace) -> int:
+    from report.compare import (
+        COLUMNS,
+        as_dicts,
+        compare_labels,
+        compare_stores,
+        format_comparison,
+        parse_metrics,
+        parse_thresholds,
+    )
+    from report.errors import ReportError
+    from report.store_reader import load_results
+    from report.tables import write_csv
+
+    try:
+        metrics = parse_metrics(args.metric)
+        thresholds = parse_thresholds(args.threshold, metrics)
+        options = dict(alpha=args.alpha, thresholds=thresholds, seed=args.seed)
+        new = load_results(args.db)
+        if args.against is not None:
+            if args.baseline or args.candidate:
+                raise ReportError("--against compares the same labels; drop --baseline/--candidate")
+            comparisons = compare_stores(
+                new, load_results(args.against), metrics, labels=args.label, **options
+            )
+        else:
+            if args.label:
+                raise ReportError("--label goes with --against; use --baseline and --candidate")
+            comparisons = [
+                compare_labels(
+                    new,
+                    args.baseline or "aco-classic",
+                    args.candidate or "aco-modified",
+                    metrics,
+                    **options,
+                )
+            ]
+    except ReportError as error:
+        print(f"antbench: error: {error}", file=sys.stderr)
+        return 2
+    print("\n\n".join(format_comparison(c) for c in comparisons))
+    if args.csv is not None:
+        rows = [row for c in comparisons for row in as_dicts(c)]
+        write_csv(rows, args.csv, ("baseline_label", "candidate_label", *COLUMNS))
+    return 1 if any(c.worse_metrics for c in comparisons) else 0

@@ -1,0 +1,36 @@
+"""`antbench report results.db -o DIR`: the HTML and Markdown report of a results store."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("db", type=Path, help="results file written by `antbench run`")
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=Path("antbench-report"),
+        help="folder for index.html, report.md, figures/ and tables/ (default: antbench-report)",
+    )
+    parser.add_argument(
+        "--seed", type=int, default=0, help="seed of the bootstrap resampling (default 0)"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    from report.build import build_report
+    from report.errors import ReportError
+
+    try:
+        written = build_report(args.db, args.output, seed=args.seed)
+    except ReportError as error:
+        print(f"antbench: error: {error}", file=sys.stderr)
+        return 2
+    figures = sum(p.suffix == ".png" for p in written)
+    tables = sum(p.suffix == ".csv" for p in written)
+    print(f"wrote {written[0]} and {written[1]} ({figures} figures, {tables} tables)")
+    return 0

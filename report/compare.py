@@ -1,0 +1,438 @@
+"""Paired comparison of two planners and the regression decision (docs/statistics.md).
+
+Trials pair when they ran the same suite, problem and seed: either two labels in one store, or one
+label in two stores (before and after a change). Per metric, every map is one test and all maps
+pooled is one more; Holm's correction runs over those tests. The candidate is worse on a metric
+when any test's adjusted p is below alpha and its difference points the worse way by more than
+the metric's threshold.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from report.errors import ReportError
+from report.stats import holm, mcnemar_exact, paired_numeric
+from report.store_reader import Results, TrialRecord
+from report.tables import NOISE
+
+ALL_MAPS = "(all maps)"
+
+
+@dataclass(frozen=True)
+class Metric:
+    name: str
+    column: str  # trials attribute; "success" is the binary metric
+    description: str
+    higher_is_better: bool = False
+    successful_only: bool = True  # a path metric: pairs where both trials succeeded
+
+    def value(self, trial: TrialRecord) -> float:
+        """The trial's value, nan when it does not count (a path metric of a failed trial)."""
+        if self.successful_only and not trial.success:
+            return math.nan
+        return trial.metric(self.column)
+
+
+METRICS: dict[str, Metric] = {
+    m.name: m
+    for m in (
+        Metric("success", "success", "success rate (McNemar)", higher_is_better=True),
+        Metric("length", "length", "path length"),
+        Metric("gap", "gap", "length / optimum - 1"),
+        Metric("turns", "turns", "number of heading changes"),
+        Metric("turning", "total_turning_deg", "total absolute turning, degrees"),
+        Metric("turn-cost", "weighted_turn_cost", "the paper's weighted turn cost"),
+        Metric("runtime", "wall_s", "wall time of solve, s", successful_only=False),
+        Metric("cpu", "cpu_s", "CPU time of solve, s", successful_only=False),
+        Metric("iter-best", "iter_best", "iteration of the final best path"),
+        Metric("time-best", "time_best_s", "time of the final best path, s"),
+    )
+}
+DEFAULT_METRICS = ("success", "length", "turns")
+
+
+def parse_metrics(text: str | Sequence[str] | None) -> list[Metric]:
+    """'turns,length,success' -> Metric list; ReportError naming an unknown metric."""
+    if text is None:
+        names = list(DEFAULT_METRICS)
+    elif isinstance(text, str):
+        names = [n.strip() for n in text.split(",") if n.strip()]
+    else:
+        names = list(text)
+    unknown = [n for n in names if n not in METRICS]
+    if unknown or not names:
+        raise ReportError(
+            f"unknown metric {unknown[0]!r}; choose from {', '.join(METRICS)}"
+            if unknown
+            else "no metric given"
+        )
+    return [METRICS[n] for n in dict.fromkeys(names)]
+
+
+def parse_thresholds(text: str | None, metrics: Sequence[Metric]) -> dict[str, float]:
+    """'0.5' (every metric) or 'length=0.5,success=0.05' -> {metric: threshold >= 0}."""
+    out = {m.name: 0.0 for m in metrics}
+    if not text:
+        return out
+    for part in (p.strip() for p in text.split(",") if p.strip()):
+        name, sep, value = part.rpartition("=")
+        try:
+            number = float(value)
+        except ValueError:
+            raise ReportError(f"threshold {part!r}: {value!r} is not a number") from None
+        if not math.isfinite(number) or number < 0:
+            raise ReportError(f"threshold {part!r}: must be a finite number >= 0")
+        if not sep:
+            out = dict.fromkeys(out, number)
+        elif name not in out:
+            raise ReportError(f"threshold {part!r}: {name!r} is not one of the chosen metrics")
+        else:
+            out[name] = number
+    return out
+
+
+@dataclass(frozen=True)
+class Row:
+    """One test: one metric on one map (or all maps pooled)."""
+
+    metric: str
+    map: str
+    family: str
+    n_pairs: int
+    baseline: float  # median (success: rate) over the pairs used
+    candidate: float
+    difference: float  # candidate - baseline: median difference (success: rate difference)
+    ci_low: float
+    ci_high: float
+    pvalue: float
+    p_holm: float
+    effect: float  # rank-biserial r (success: (c - b) / (b + c))
+    worse: bool
+    better: bool
+    detail: str = ""  # success: the discordant counts
+
+
+@dataclass
+class Comparison:
+    baseline: str
+    candidate: str
+    alpha: float
+    thresholds: dict[str, float]
+    n_pairs: int = 0
+    rows: list[Row] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def worse_metrics(self) -> list[str]:
+        return list(dict.fromkeys(r.metric for r in self.rows if r.worse))
+
+
+PairKey = tuple[str, str, int]
+
+
+def _by_pair_key(
+    trials: Iterable[TrialRecord], notes: list[str], side: str
+) -> dict[PairKey, TrialRecord]:
+    """Suite, problem, seed -> trial; a repeated key (the suite changed a label's parameters and
+    ran into the same store) keeps the latest trial and says so."""
+    out: dict[PairKey, TrialRecord] = {}
+    repeated = 0
+    for trial in trials:
+        key = (trial.suite_name, trial.problem_key, trial.seed)
+        repeated += key in out
+        out[key] = trial
+    if repeated:
+        notes.append(
+            f"{side}: {repeated} repeated trial(s) of the same problem and seed; kept the latest"
+        )
+    return out
+
+
+def _decide(
+    metric: Metric, difference: float, p_holm: float, alpha: float, threshold: float
+) -> tuple[bool, bool]:
+    if math.isnan(p_holm) or math.isnan(difference) or p_holm >= alpha:
+        return False, False
+    worse_by = -difference if metric.higher_is_better else difference
+    return worse_by > threshold, -worse_by > threshold
+
+
+def _metric_rows(
+    metric: Metric,
+    groups: list[tuple[str, str, list[tuple[TrialRecord, TrialRecord]]]],
+    alpha: float,
+    threshold: float,
+    seed: int,
+) -> list[Row]:
+    raw: list[dict] = []
+    for map_name, family, pairs in groups:
+        if metric.column == "success":
+            outcome = mcnemar_exact([b.success for b, _ in pairs], [c.success for _, c in pairs])
+            discordant = outcome.baseline_only + outcome.candidate_only
+            n = outcome.n
+            raw.append(
+                dict(
+                    map=map_name,
+                    family=family,
+                    n_pairs=n,
+                    baseline=(sum(b.success for b, _ in pairs) / n) if n else math.nan,
+                    candidate=(sum(c.success for _, c in pairs) / n) if n else math.nan,
+                    difference=outcome.rate_difference,
+                    ci_low=math.nan,
+                    ci_high=math.nan,
+                    pvalue=outcome.pvalue if n else math.nan,
+                    effect=((outcome.candidate_only - outcome.baseline_only) / discordant)
+                    if discordant
+                    else 0.0,
+                    detail=f"b={outcome.baseline_only} c={outcome.candidate_only}",
+                )
+            )
+        else:
+            base = np.array([metric.value(b) for b, _ in pairs], dtype=float)
+            cand = np.array([metric.value(c) for _, c in pairs], dtype=float)
+            summary = paired_numeric(base, cand, seed=seed)
+            raw.append(
+                dict(
+                    map=map_name,
+                    family=family,
+                    n_pairs=summary.n_pairs,
+                    baseline=summary.baseline_median,
+                    candidate=summary.candidate_median,
+                    difference=summary.median_difference,
+                    ci_low=summary.ci_low,
+                    ci_high=summary.ci_high,
+                    pvalue=summary.pvalue,
+                    effect=summary.effect,
+                )
+            )
+    adjusted = holm([r["pvalue"] for r in raw])
+    rows = []
+    for r, p_adj in zip(raw, adjusted, strict=True):
+        worse, better = _decide(metric, r["difference"], p_adj, alpha, threshold)
+        rows.append(Row(metric=metric.name, p_holm=float(p_adj), worse=worse, better=better, **r))
+    return rows
+
+
+def compare_pairs(
+    pairs: Sequence[tuple[TrialRecord, TrialRecord]],
+    map_info: Mapping[str, tuple[str, str]],
+    *,
+    baseline: str,
+    candidate: str,
+    metrics: Sequence[Metric],
+    alpha: float = 0.05,
+    thresholds: Mapping[str, float] | None = None,
+    seed: int = 0,
+    notes: Sequence[str] = (),
+) -> Comparison:
+    """Tests per metric on each map and all maps pooled; `map_info`: map_key -> (name, family)."""
+    if not 0 < alpha < 1:
+        raise ReportError(f"alpha must be between 0 and 1, got {alpha}")
+    if not pairs:
+        raise ReportError(
+            f"no paired trials of {baseline!r} and {candidate!r} (same problem and seed)"
+        )
+    limits = {m.name: 0.0 for m in metrics} | dict(thresholds or {})
+    by_map: dict[str, list[tuple[TrialRecord, TrialRecord]]] = {}
+    for pair in pairs:
+        by_map.setdefault(pair[0].map_key, []).append(pair)
+    groups = [
+        (*map_info.get(key, (key, "unknown")), group)
+        for key, group in sorted(by_map.items(), key=lambda kv: map_info.get(kv[0], (kv[0],))[0])
+    ]
+    if len(groups) > 1:
+        groups.append((ALL_MAPS, "", list(pairs)))
+    result = Comparison(baseline, candidate, alpha, dict(limits), len(pairs), notes=list(notes))
+    for metric in metrics:
+        result.rows.extend(_metric_rows(metric, groups, alpha, limits[metric.name], seed))
+    return result
+
+
+def _map_info(results: Results) -> dict[str, tuple[str, str]]:
+    return {key: (m.name, m.family) for key, m in results.maps.items()}
+
+
+def _check_label(results: Results, label: str) -> None:
+    if label not in results.labels:
+        known = ", ".join(results.labels) or "none"
+        raise ReportError(f"{results.path}: no trials of planner label {label!r} (labels: {known})")
+
+
+def compare_labels(
+    results: Results,
+    baseline: str,
+    candidate: str,
+    metrics: Sequence[Metric],
+    *,
+    alpha: float = 0.05,
+    thresholds: Mapping[str, float] | None = None,
+    seed: int = 0,
+) -> Comparison:
+    """Two planner labels of one store, paired on suite, problem and seed."""
+    for label in (baseline, candidate):
+        _check_label(results, label)
+    if baseline == candidate:
+        raise ReportError(f"baseline and candidate are the same label {baseline!r}")
+    notes: list[str] = []
+    base = _by_pair_key((t for t in results.trials if t.planner_label == baseline), notes, baseline)
+    cand = _by_pair_key(
+        (t for t in results.trials if t.planner_label == candidate), notes, candidate
+    )
+    pairs = [(base[k], cand[k]) for k in base if k in cand]
+    unpaired = len(base) + len(cand) - 2 * len(pairs)
+    if unpaired:
+        notes.append(f"{unpaired} trial(s) without a partner were left out")
+    return compare_pairs(
+        pairs,
+        _map_info(results),
+        baseline=baseline,
+        candidate=candidate,
+        metrics=metrics,
+        alpha=alpha,
+        thresholds=thresholds,
+        seed=seed,
+        notes=notes,
+    )
+
+
+def compare_stores(
+    new: Results,
+    old: Results,
+    metrics: Sequence[Metric],
+    *,
+    labels: Sequence[str] | None = None,
+    alpha: float = 0.05,
+    thresholds: Mapping[str, float] | None = None,
+    seed: int = 0,
+) -> list[Comparison]:
+    """Each planner label in both stores: old (baseline) against new (candidate)."""
+    new_suites = {t.suite_name for t in new.trials}
+    old_suites = {t.suite_name for t in old.trials}
+    if not new_suites & old_suites:
+        raise ReportError(
+            f"{new.path} (suite {', '.join(sorted(new_suites)) or 'none'}) and {old.path} "
+            f"(suite {', '.join(sorted(old_suites)) or 'none'}) hold different suites"
+        )
+    chosen = list(labels) if labels else [label for label in new.labels if label in old.labels]
+    if not chosen:
+        raise ReportError(f"{new.path} and {old.path} share no planner label")
+    notes = []
+    new_hashes = {r.suite_hash for r in new.runs if r.suite_name in old_suites}
+    old_hashes = {r.suite_hash for r in old.runs if r.suite_name in new_suites}
+    if new_hashes and old_hashes and not new_hashes & old_hashes:
+        notes.append("the suite file's text differs between the two stores")
+    comparisons = []
+    info = _map_info(old) | _map_info(new)
+    for label in chosen:
+        _check_label(new, label)
+        _check_label(old, label)
+        label_notes = list(notes)
+        base = _by_pair_key((t for t in old.trials if t.planner_label == label), label_notes, "old")
+        cand = _by_pair_key((t for t in new.trials if t.planner_label == label), label_notes, "new")
+        pairs = [(base[k], cand[k]) for k in base if k in cand]
+        if len(pairs) < max(len(base), len(cand)):
+            label_notes.append(
+                f"{max(len(base), len(cand)) - len(pairs)} trial(s) without a partner"
+            )
+        comparisons.append(
+            compare_pairs(
+                pairs,
+                info,
+                baseline=f"{label} (old)",
+                candidate=f"{label} (new)",
+                metrics=metrics,
+                alpha=alpha,
+                thresholds=thresholds,
+                seed=seed,
+                notes=label_notes,
+            )
+        )
+    return comparisons
+
+
+COLUMNS = (
+    "metric",
+    "map",
+    "family",
+    "n_pairs",
+    "baseline",
+    "candidate",
+    "difference",
+    "ci_low",
+    "ci_high",
+    "pvalue",
+    "p_holm",
+    "effect",
+    "verdict",
+    "detail",
+)
+
+
+def verdict(row: Row) -> str:
+    return "WORSE" if row.worse else "better" if row.better else "-"
+
+
+def as_dicts(comparison: Comparison) -> list[dict]:
+    """Rows as plain dicts (COLUMNS plus baseline/candidate labels) for CSV and HTML."""
+    out = []
+    for row in comparison.rows:
+        values = {name: getattr(row, name) for name in COLUMNS if name != "verdict"}
+        values["verdict"] = verdict(row)
+        out.append(
+            {"baseline_label": comparison.baseline, "candidate_label": comparison.candidate}
+            | values
+        )
+    return out
+
+
+def format_comparison(comparison: Comparison) -> str:
+    """Plain-text table for the terminal, one block per metric."""
+
+    def num(x: float, digits: int = 4, snap: bool = True) -> str:
+        if isinstance(x, float) and math.isnan(x):
+            return "-"
+        return "0" if snap and abs(x) < NOISE else f"{x:.{digits}g}"
+
+    lines = [
+        f"paired comparison: baseline {comparison.baseline!r}, candidate {comparison.candidate!r}; "
+        f"{comparison.n_pairs} pairs; alpha {comparison.alpha} (Holm across maps)",
+    ]
+    lines += [f"note: {note}" for note in comparison.notes]
+    width = max([len(r.map) for r in comparison.rows] + [3])
+    for metric in dict.fromkeys(r.metric for r in comparison.rows):
+        description = METRICS[metric].description
+        threshold = comparison.thresholds.get(metric, 0.0)
+        lines.append("")
+        limit = -threshold if METRICS[metric].higher_is_better else threshold
+        bound = f"{'below' if METRICS[metric].higher_is_better else 'above'} {limit + 0.0:g}"
+        lines.append(
+            f"{metric}: {description}; worse when significant and the difference is {bound}"
+        )
+        header = ("map", "n", "base", "cand", "diff", "95% CI", "p", "p_holm", "effect")
+        lines.append(
+            "  {:<{w}}  {:>4}  {:>8}  {:>8}  {:>8}  {:>19}  {:>8}  {:>8}  {:>6}  verdict".format(
+                *header, w=width
+            )
+        )
+        for row in (r for r in comparison.rows if r.metric == metric):
+            ci = "" if math.isnan(row.ci_low) else f"[{num(row.ci_low)}, {num(row.ci_high)}]"
+            lines.append(
+                f"  {row.map:<{width}}  {row.n_pairs:>4}  {num(row.baseline):>8}  "
+                f"{num(row.candidate):>8}  {num(row.difference):>8}  {ci or row.detail:>19}  "
+                f"{num(row.pvalue, 3, snap=False):>8}  {num(row.p_holm, 3, snap=False):>8}  "
+                f"{num(row.effect, 2):>6}  "
+                f"{verdict(row)}"
+            )
+    worse = comparison.worse_metrics
+    lines.append("")
+    lines.append(
+        f"result: candidate significantly worse on {', '.join(worse)}"
+        if worse
+        else "result: candidate not significantly worse on any chosen metric"
+    )
+    return "\n".join(lines)

@@ -1,0 +1,1 @@
+"""Report figures: each module builds `matplotlib.figure.Figure` objects (no pyplot state)."""

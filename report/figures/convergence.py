@@ -1,0 +1,121 @@
+"""Convergence: best cost against iteration (ACO planners) and against time (every planner).
+
+The cost is the planner's own best cost from its trace: for the modified ACO with turn_weight > 0
+it is length + turn_weight * weighted turn cost, so its curve sits above its path length.
+
+Costs are divided by the problem's exact optimum when every problem of the family has one, so that
+several maps share one axis; the line is the median over trials and the band the interquartile
+range. Before a trial's first solution its best cost is infinite: the median line starts once more
+than half of the trials have a path, the band's upper edge once more than a quarter do.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
+
+from report.figures.style import Styles, new_figure
+from report.store_reader import Results, Trace, TrialRecord
+
+TIME_POINTS = 200
+
+
+def is_aco(trial: TrialRecord) -> bool:
+    return trial.planner_name.startswith("aco")
+
+
+def step_values(xs: np.ndarray, ys: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """The step function (the last y recorded at or before each grid x); inf before the first."""
+    if xs.size == 0:
+        return np.full(grid.shape, np.inf)
+    idx = np.searchsorted(xs, grid, side="right") - 1
+    out = np.where(idx >= 0, ys[np.clip(idx, 0, None)], np.inf)
+    return out
+
+
+def band(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """25th, 50th and 75th percentiles per column, no interpolation (inf stays inf), inf -> nan."""
+    q = np.quantile(curves, [0.25, 0.5, 0.75], axis=0, method="inverted_cdf")
+    q[~np.isfinite(q)] = np.nan
+    return q[0], q[1], q[2]
+
+
+def _plot(ax: Axes, grid: np.ndarray, curves: np.ndarray, label: str, styles: Styles) -> None:
+    low, mid, high = band(curves)
+    ax.plot(grid, mid, label=f"{label} (n={len(curves)})", linewidth=1.8, **styles.line(label))
+    ax.fill_between(grid, low, high, color=styles.colour(label), alpha=0.18, linewidth=0)
+
+
+def convergence_figure(results: Results, family: str, styles: Styles) -> Figure | None:
+    trials = [t for t in results.trials if results.family_of(t) == family]
+    if not trials:
+        return None
+    traces = results.traces(t.trial_key for t in trials)
+    optima = {t.problem_key: results.problems.get(t.problem_key) for t in trials}
+    relative = all(p is not None and p.optimal_cost for p in optima.values())
+
+    def scaled(trial: TrialRecord) -> Trace | None:
+        trace = traces.get(trial.trial_key)
+        if trace is None or len(trace.best_cost) == 0:
+            return None
+        if not relative:
+            return trace
+        return Trace(
+            trace.iteration, trace.seconds, trace.best_cost / optima[trial.problem_key].optimal_cost
+        )
+
+    by_label: dict[str, list[Trace]] = {}
+    for trial in trials:
+        trace = scaled(trial)
+        if trace is not None:
+            by_label.setdefault(trial.planner_label, []).append(trace)
+    labels = [label for label in results.labels if label in by_label]
+    aco_labels = {t.planner_label for t in trials if is_aco(t)}
+
+    figure = new_figure(11.0, 4.2)
+    by_iter, by_time = figure.subplots(1, 2)
+    ylabel = "best cost / optimum" if relative else "best cost"
+    max_iter = max(
+        (tr.iteration.max() for lb in aco_labels for tr in by_label.get(lb, [])), default=0.0
+    )
+    iter_grid = np.arange(0, max_iter + 1)
+    for label in labels:
+        if label in aco_labels and iter_grid.size > 1:
+            curves = np.array(
+                [step_values(t.iteration, t.best_cost, iter_grid) for t in by_label[label]]
+            )
+            _plot(by_iter, iter_grid, curves, label, styles)
+    if not any(label in aco_labels for label in labels):
+        by_iter.text(
+            0.5,
+            0.5,
+            "no ACO planner in this family",
+            ha="center",
+            va="center",
+            transform=by_iter.transAxes,
+        )
+    by_iter.set_xlabel("iteration")
+    by_iter.set_ylabel(ylabel)
+    by_iter.set_title(f"{family}: best cost by iteration (ACO)")
+
+    seconds = np.concatenate([t.seconds for lb in labels for t in by_label[lb]] or [np.zeros(0)])
+    positive = seconds[seconds > 0]
+    if positive.size:
+        time_grid = np.geomspace(positive.min(), positive.max() * 1.0001, TIME_POINTS)
+        for label in labels:
+            curves = np.array(
+                [step_values(t.seconds, t.best_cost, time_grid) for t in by_label[label]]
+            )
+            _plot(by_time, time_grid, curves, label, styles)
+        by_time.set_xscale("log")
+        by_time.xaxis.set_minor_formatter(NullFormatter())
+    by_time.set_xlabel("time, s (log scale)")
+    by_time.set_ylabel(ylabel)
+    by_time.set_title(f"{family}: best cost by time")
+    for ax in (by_iter, by_time):
+        ax.grid(True, alpha=0.3)
+        if ax.get_lines():
+            ax.legend(fontsize="small", title="median, IQR band")
+    return figure

@@ -1,0 +1,91 @@
+"""Per-map figure: each planner's representative path over the map (as the paper's figures 3, 4).
+
+The representative path of a planner is its median-length successful trial on the map's main
+problem, the one with the most trials (lower median; ties broken by the lower seed), so that one
+lucky or unlucky seed does not speak for the planner.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from maps.grid import GridMap, MotionModel
+from report.figures.style import Styles, new_figure
+from report.mapplot import draw_map
+from report.store_reader import MapRecord, ProblemRecord, Results, TrialRecord
+
+
+def representative_trials(results: Results, problem_key: str) -> dict[str, TrialRecord]:
+    """Label -> the median-length successful trial of that label on the problem."""
+    by_label: dict[str, list[TrialRecord]] = {}
+    for trial in results.trials:
+        if trial.problem_key == problem_key and trial.success:
+            by_label.setdefault(trial.planner_label, []).append(trial)
+    out = {}
+    for label in results.labels:
+        trials = sorted(by_label.get(label, []), key=lambda t: (t.length, t.seed))
+        if trials:
+            out[label] = trials[(len(trials) - 1) // 2]
+    return out
+
+
+def main_problem(results: Results, map_key: str) -> ProblemRecord | None:
+    """The map's problem with the most trials (the first in the store when tied)."""
+    counts: dict[str, int] = {}
+    for trial in results.trials:
+        if trial.map_key == map_key and trial.problem_key in results.problems:
+            counts[trial.problem_key] = counts.get(trial.problem_key, 0) + 1
+    if not counts:
+        return None
+    best = max(counts.values())
+    key = next(k for k, n in counts.items() if n == best)
+    return results.problems[key]
+
+
+def _grid(record: MapRecord) -> GridMap:
+    motion = MotionModel(connectivity=record.connectivity, corner_cutting=record.corner_cutting)  # type: ignore[arg-type]
+    return GridMap(record.blocked, name=record.name, motion=motion)
+
+
+def _draw(
+    ax: Axes,
+    record: MapRecord,
+    paths: Mapping[str, np.ndarray],
+    problem: ProblemRecord,
+    title: str,
+    styles: Styles,
+) -> None:
+    draw_map(
+        ax, _grid(record), paths=dict(paths), start=problem.start, goal=problem.goal, title=title
+    )
+    for line in ax.get_lines():  # the report's planner styles, the same in every figure
+        if line.get_label() in paths:
+            line.set(**styles.line(str(line.get_label()).split(" (")[0]))
+    if paths:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+
+
+def path_overlay_figure(results: Results, map_key: str, styles: Styles) -> Figure | None:
+    """The map with one representative path per planner, start and goal, and a legend."""
+    record = results.maps[map_key]
+    problem = main_problem(results, map_key)
+    if problem is None:
+        return None
+    chosen = representative_trials(results, problem.problem_key)
+    loaded = results.paths(t.trial_key for t in chosen.values())
+    paths = {
+        f"{label} (length {t.length:.2f}, {int(t.turns)} turns)": loaded[t.trial_key]
+        for label, t in chosen.items()
+        if t.trial_key in loaded and len(loaded[t.trial_key])
+    }
+    aspect = max(0.6, min(1.6, record.width / max(record.height, 1)))
+    figure = new_figure(6.0 * aspect + 3.8, 6.0)  # room for the legend beside the map
+    ax = figure.add_subplot()
+    optimum = "" if problem.optimal_cost is None else f", optimum {problem.optimal_cost:.2f}"
+    title = f"{record.name} ({record.family}): {problem.name}{optimum}"
+    _draw(ax, record, paths, problem, title, styles)
+    return figure

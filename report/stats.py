@@ -1,0 +1,185 @@
+"""Paired statistics for planner comparisons; the definitions are in docs/statistics.md.
+
+Every function takes plain arrays. A difference is always candidate minus baseline, so for a
+lower-is-better metric a positive median difference means the candidate is worse.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import stats
+
+
+def holm(pvalues: Sequence[float]) -> np.ndarray:
+    """Holm's step-down adjusted p-values, in the input order (nan stays nan, not counted).
+
+    Sorted ascending p(1) <= ... <= p(m): adj(i) = max over j <= i of min(1, (m - j + 1) p(j)).
+    """
+    p = np.asarray(pvalues, dtype=float)
+    out = np.full(p.shape, math.nan)
+    finite = np.flatnonzero(~np.isnan(p))
+    m = finite.size
+    if m == 0:
+        return out
+    order = finite[np.argsort(p[finite], kind="stable")]
+    scaled = np.minimum(1.0, (m - np.arange(m)) * p[order])
+    out[order] = np.maximum.accumulate(scaled)
+    return out
+
+
+def rank_biserial(differences: Sequence[float]) -> float:
+    """Matched-pairs rank-biserial correlation r = (T+ - T-) / (T+ + T-), zero differences dropped.
+
+    T+ and T- are the sums of the (average) ranks of |d| over positive and negative differences.
+    r is in [-1, 1]; 0 when no difference is non-zero.
+    """
+    d = np.asarray(differences, dtype=float)
+    d = d[~np.isnan(d) & (d != 0)]
+    if d.size == 0:
+        return 0.0
+    ranks = stats.rankdata(np.abs(d))
+    plus, minus = ranks[d > 0].sum(), ranks[d < 0].sum()
+    return float((plus - minus) / (plus + minus))
+
+
+@dataclass(frozen=True)
+class WilcoxonOutcome:
+    statistic: float  # scipy's two-sided statistic: min(T+, T-)
+    pvalue: float
+    n_nonzero: int
+
+
+def wilcoxon_signed_rank(differences: Sequence[float]) -> WilcoxonOutcome:
+    """Two-sided Wilcoxon signed-rank test of the paired differences (zeros dropped: "wilcox").
+
+    No non-zero difference means no evidence of a difference: p = 1.
+    """
+    d = np.asarray(differences, dtype=float)
+    d = d[~np.isnan(d)]
+    nonzero = int(np.count_nonzero(d))
+    if nonzero == 0:
+        return WilcoxonOutcome(0.0, 1.0, 0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        result = stats.wilcoxon(d, zero_method="wilcox", alternative="two-sided")
+    return WilcoxonOutcome(float(result.statistic), float(result.pvalue), nonzero)
+
+
+def median_difference_ci(
+    differences: Sequence[float],
+    *,
+    confidence: float = 0.95,
+    n_resamples: int = 2000,
+    seed: int = 0,
+) -> tuple[float, float, float]:
+    """Median of the differences and its percentile bootstrap interval (seeded, reproducible).
+
+    With fewer than two values, or all values equal, the interval is the median itself.
+    """
+    d = np.asarray(differences, dtype=float)
+    d = d[~np.isnan(d)]
+    if d.size == 0:
+        return math.nan, math.nan, math.nan
+    median = float(np.median(d))
+    if d.size < 2 or np.all(d == d[0]):
+        return median, median, median
+    result = stats.bootstrap(
+        (d,),
+        np.median,
+        n_resamples=n_resamples,
+        confidence_level=confidence,
+        method="percentile",
+        vectorized=True,
+        rng=np.random.default_rng(seed),
+    )
+    ci = result.confidence_interval
+    return median, float(ci.low), float(ci.high)
+
+
+@dataclass(frozen=True)
+class McNemarOutcome:
+    n: int  # pairs
+    baseline_only: int  # b: baseline succeeded, candidate failed
+    candidate_only: int  # c: candidate succeeded, baseline failed
+    pvalue: float
+
+    @property
+    def rate_difference(self) -> float:
+        """Candidate success rate minus baseline success rate over the pairs: (c - b) / n."""
+        return (self.candidate_only - self.baseline_only) / self.n if self.n else math.nan
+
+
+def mcnemar_exact(baseline: Sequence[bool], candidate: Sequence[bool]) -> McNemarOutcome:
+    """Exact McNemar test: two-sided binomial test of b successes in b + c trials at p = 1/2."""
+    base = np.asarray(baseline, dtype=bool)
+    cand = np.asarray(candidate, dtype=bool)
+    if base.shape != cand.shape:
+        raise ValueError(f"paired success arrays differ in length: {base.size} vs {cand.size}")
+    b = int(np.count_nonzero(base & ~cand))
+    c = int(np.count_nonzero(cand & ~base))
+    pvalue = 1.0 if b + c == 0 else float(stats.binomtest(b, b + c, 0.5).pvalue)
+    return McNemarOutcome(int(base.size), b, c, pvalue)
+
+
+def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval of a success rate (scipy's binomtest); nan for n = 0."""
+    if n == 0:
+        return math.nan, math.nan
+    ci = stats.binomtest(int(successes), int(n)).proportion_ci(
+        confidence_level=confidence, method="wilson"
+    )
+    return float(ci.low), float(ci.high)
+
+
+@dataclass(frozen=True)
+class PairedNumeric:
+    """A numeric metric over pairs where both planners have a value (both succeeded)."""
+
+    n_pairs: int
+    baseline_median: float
+    candidate_median: float
+    median_difference: float
+    ci_low: float
+    ci_high: float
+    statistic: float
+    pvalue: float
+    effect: float  # rank-biserial; > 0 means the candidate's values tend to be larger
+
+
+def paired_numeric(
+    baseline: Sequence[float],
+    candidate: Sequence[float],
+    *,
+    confidence: float = 0.95,
+    n_resamples: int = 2000,
+    seed: int = 0,
+) -> PairedNumeric:
+    """Median difference with bootstrap CI, Wilcoxon signed-rank and rank-biserial, on the pairs
+    where both values are present (a nan on either side drops the pair)."""
+    base = np.asarray(baseline, dtype=float)
+    cand = np.asarray(candidate, dtype=float)
+    if base.shape != cand.shape:
+        raise ValueError(f"paired arrays differ in length: {base.size} vs {cand.size}")
+    keep = ~np.isnan(base) & ~np.isnan(cand)
+    base, cand = base[keep], cand[keep]
+    diff = cand - base
+    median, low, high = median_difference_ci(
+        diff, confidence=confidence, n_resamples=n_resamples, seed=seed
+    )
+    test = wilcoxon_signed_rank(diff)
+    return PairedNumeric(
+        n_pairs=int(diff.size),
+        baseline_median=float(np.median(base)) if base.size else math.nan,
+        candidate_median=float(np.median(cand)) if cand.size else math.nan,
+        median_difference=median,
+        ci_low=low,
+        ci_high=high,
+        statistic=test.statistic if diff.size else math.nan,
+        pvalue=test.pvalue if diff.size else math.nan,
+        effect=rank_biserial(diff),
+    )

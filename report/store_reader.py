@@ -1,0 +1,397 @@
+"""Read a results store (docs/results-schema.md) with plain sqlite3 into plain records.
+
+Only the schema is shared with the harness: nothing here imports a planner or the harness. Paths
+and traces are read on demand, because a large store holds far more of them than a report draws.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sqlite3
+from collections.abc import Iterable, Sequence
+from contextlib import closing
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from report.errors import ReportError
+
+SCHEMA_VERSION = "1"
+
+
+_TRIAL_COLUMNS = (
+    "trial_key",
+    "run_id",
+    "suite_name",
+    "problem_key",
+    "map_key",
+    "planner_label",
+    "planner_name",
+    "params_json",
+    "seed",
+    "status",
+    "success",
+    "valid",
+    "invalid_reason",
+    "length",
+    "turns",
+    "turn_histogram_json",
+    "total_turning_deg",
+    "weighted_turn_cost",
+    "gap",
+    "wall_s",
+    "cpu_s",
+    "peak_rss_mb",
+    "time_first_s",
+    "iter_first",
+    "time_best_s",
+    "iter_best",
+    "budget_iterations",
+    "budget_seconds",
+    "finished_at",
+)
+
+
+def _json(text: str | None, default: Any) -> Any:
+    if text is None or text == "":
+        return default
+    try:
+        return json.loads(text)
+    except ValueError:
+        return default
+
+
+def _float(value: Any) -> float:
+    """A REAL column as a float; NULL becomes nan so that arrays stay numeric."""
+    return math.nan if value is None else float(value)
+
+
+@dataclass(frozen=True)
+class MapRecord:
+    map_key: str
+    name: str
+    family: str
+    height: int
+    width: int
+    connectivity: int
+    corner_cutting: bool
+    blocked: np.ndarray
+    spec: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class ProblemRecord:
+    problem_key: str
+    map_key: str
+    name: str
+    start: tuple[int, int]
+    goal: tuple[int, int]
+    optimal_cost: float | None
+    optimal_source: str | None
+
+
+@dataclass(frozen=True)
+class SuiteRun:
+    run_id: int
+    suite_name: str
+    suite_path: str
+    suite_text: str
+    suite_hash: str
+    antbench_version: str
+    versions: dict[str, str]
+    python: str
+    host: str
+    cpu: str
+    git_commit: str | None
+    started_at: str | None
+    ended_at: str | None
+    status: str
+
+
+@dataclass
+class TrialRecord:
+    """One finished trial. Scalar metrics are floats (nan for NULL); JSON parses on access."""
+
+    trial_key: str
+    run_id: int
+    suite_name: str
+    problem_key: str
+    map_key: str
+    planner_label: str
+    planner_name: str
+    seed: int
+    status: str
+    success: bool
+    valid: bool | None
+    invalid_reason: str | None
+    length: float
+    turns: float
+    total_turning_deg: float
+    weighted_turn_cost: float
+    gap: float
+    wall_s: float
+    cpu_s: float
+    peak_rss_mb: float
+    time_first_s: float
+    iter_first: float
+    time_best_s: float
+    iter_best: float
+    budget_iterations: float
+    budget_seconds: float
+    finished_at: str | None
+    params_json: str | None = None
+    turn_histogram_json: str | None = None
+
+    @cached_property
+    def params(self) -> dict[str, Any]:
+        return _json(self.params_json, {})
+
+    @cached_property
+    def turn_histogram(self) -> dict[float, int]:
+        """Heading changes by angle in degrees -> count (keys as floats: "45" -> 45.0)."""
+        raw = _json(self.turn_histogram_json, {})
+        out: dict[float, int] = {}
+        for key, count in raw.items() if isinstance(raw, dict) else ():
+            try:
+                out[float(key)] = int(count)
+            except (TypeError, ValueError):
+                continue
+        return out
+
+    def metric(self, column: str) -> float:
+        return float(getattr(self, column))
+
+
+@dataclass(frozen=True)
+class Trace:
+    """A trial's progress record: best cost (inf before a first solution) by iteration and time."""
+
+    iteration: np.ndarray
+    seconds: np.ndarray
+    best_cost: np.ndarray
+
+    @classmethod
+    def from_json(cls, text: str | None) -> Trace:
+        data = _json(text, {})
+        if not isinstance(data, dict):
+            data = {}
+
+        def column(name: str) -> np.ndarray:
+            values = data.get(name) or []
+            return np.array([math.inf if v is None else float(v) for v in values], dtype=float)
+
+        iteration, seconds, best = column("iteration"), column("seconds"), column("best_cost")
+        n = min(len(iteration), len(seconds), len(best))
+        return cls(iteration[:n], seconds[:n], best[:n])
+
+
+@dataclass
+class Results:
+    """Everything a report needs from one store, keyed for quick lookup."""
+
+    path: Path
+    runs: list[SuiteRun]
+    maps: dict[str, MapRecord]
+    problems: dict[str, ProblemRecord]
+    trials: list[TrialRecord]
+
+    @property
+    def labels(self) -> list[str]:
+        """Planner labels, sorted (the store's row order is the order trials finished in)."""
+        return sorted({t.planner_label for t in self.trials})
+
+    @property
+    def families(self) -> list[str]:
+        return sorted({self.family_of(t) for t in self.trials})
+
+    def family_of(self, trial: TrialRecord) -> str:
+        record = self.maps.get(trial.map_key)
+        return record.family if record is not None else "unknown"
+
+    def planner_names(self) -> dict[str, str]:
+        """Label -> registry name (the last trial's, if a label was reused)."""
+        return {t.planner_label: t.planner_name for t in self.trials}
+
+    def paths(self, trial_keys: Iterable[str]) -> dict[str, np.ndarray]:
+        """Trial key -> (N, 2) path, read on demand (paths are the bulk of a store)."""
+        return _read_json_column(self.path, "path_json", trial_keys, _as_path)
+
+    def traces(self, trial_keys: Iterable[str]) -> dict[str, Trace]:
+        """Trial key -> Trace, read on demand."""
+        return _read_json_column(self.path, "trace_json", trial_keys, Trace.from_json)
+
+
+def _as_path(text: str | None) -> np.ndarray:
+    data = _json(text, [])
+    try:
+        array = np.array(data, dtype=float)
+    except (TypeError, ValueError):
+        return np.zeros((0, 2))
+    return array.reshape(-1, 2) if array.size and array.ndim == 2 else np.zeros((0, 2))
+
+
+def _read_json_column(db: Path, column: str, keys: Iterable[str], parse: Any) -> dict[str, Any]:
+    wanted = list(dict.fromkeys(keys))
+    out: dict[str, Any] = {}
+    with closing(_connect(db)) as conn:
+        for start in range(0, len(wanted), 500):
+            chunk = wanted[start : start + 500]
+            marks = ",".join("?" * len(chunk))
+            query = f"SELECT trial_key, {column} FROM trials WHERE trial_key IN ({marks})"
+            for key, text in conn.execute(query, chunk):
+                out[key] = parse(text)
+    return out
+
+
+def _connect(db: Path) -> sqlite3.Connection:
+    """Open read-only, so that reading never creates a file or takes a write lock."""
+    db = Path(db)
+    if not db.exists():
+        raise ReportError(f"{db}: no such results file")
+    if db.is_dir():
+        raise ReportError(f"{db}: is a directory, not a results file")
+    try:
+        conn = sqlite3.connect(f"{db.resolve().as_uri()}?mode=ro", uri=True)
+        conn.execute("SELECT 1 FROM sqlite_master LIMIT 1")
+    except sqlite3.DatabaseError as error:
+        raise ReportError(f"{db}: not an SQLite results file ({error})") from None
+    return conn
+
+
+def _check_schema(conn: sqlite3.Connection, db: Path) -> None:
+    tables = {row[0] for row in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+    missing = {"meta", "suite_runs", "maps", "problems", "trials"} - tables
+    if missing:
+        raise ReportError(f"{db}: not an antbench results file (missing tables {sorted(missing)})")
+    row = conn.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()
+    if row is None:
+        raise ReportError(f"{db}: meta has no schema_version")
+    if str(row[0]) != SCHEMA_VERSION:
+        raise ReportError(
+            f"{db}: schema_version {row[0]} is not supported (this antbench reads {SCHEMA_VERSION})"
+        )
+
+
+def _rows(conn: sqlite3.Connection, table: str, columns: Sequence[str]) -> list[dict[str, Any]]:
+    cursor = conn.execute(f"SELECT {', '.join(columns)} FROM {table} ORDER BY rowid")
+    return [dict(zip(columns, row, strict=True)) for row in cursor]
+
+
+def _map_record(row: dict[str, Any], db: Path) -> MapRecord:
+    height, width = int(row["height"]), int(row["width"])
+    bits = np.unpackbits(np.frombuffer(row["blocked"] or b"", dtype=np.uint8), count=height * width)
+    if bits.size != height * width:
+        raise ReportError(
+            f"{db}: map {row['name']!r} has a blocked BLOB shorter than {height}x{width}"
+        )
+    return MapRecord(
+        map_key=row["map_key"],
+        name=row["name"] or row["map_key"],
+        family=row["family"] or "unknown",
+        height=height,
+        width=width,
+        connectivity=int(row["connectivity"] or 8),
+        corner_cutting=bool(row["corner_cutting"]),
+        blocked=bits.reshape(height, width).astype(bool),
+        spec=_json(row["spec_json"], {}),
+    )
+
+
+def _trial_record(row: dict[str, Any]) -> TrialRecord:
+    floats = {
+        name: _float(row[name])
+        for name in (
+            "length",
+            "turns",
+            "total_turning_deg",
+            "weighted_turn_cost",
+            "gap",
+            "wall_s",
+            "cpu_s",
+            "peak_rss_mb",
+            "time_first_s",
+            "iter_first",
+            "time_best_s",
+            "iter_best",
+            "budget_iterations",
+            "budget_seconds",
+        )
+    }
+    return TrialRecord(
+        trial_key=row["trial_key"],
+        run_id=int(row["run_id"] or 0),
+        suite_name=row["suite_name"] or "",
+        problem_key=row["problem_key"],
+        map_key=row["map_key"],
+        planner_label=row["planner_label"],
+        planner_name=row["planner_name"] or row["planner_label"],
+        seed=int(row["seed"]),
+        status=row["status"] or "",
+        success=bool(row["success"]),
+        valid=None if row["valid"] is None else bool(row["valid"]),
+        invalid_reason=row["invalid_reason"],
+        finished_at=row["finished_at"],
+        params_json=row["params_json"],
+        turn_histogram_json=row["turn_histogram_json"],
+        **floats,
+    )
+
+
+def load_results(db: str | Path) -> Results:
+    """Load runs, maps, problems and trial metrics; ReportError when the file is not a store."""
+    db = Path(db)
+    conn = _connect(db)
+    try:
+        _check_schema(conn, db)
+        try:
+            run_columns = [f.name for f in SuiteRun.__dataclass_fields__.values()]
+            run_columns[run_columns.index("versions")] = "versions_json"
+            runs = [
+                SuiteRun(versions=_json(row.pop("versions_json"), {}), **row)
+                for row in _rows(conn, "suite_runs", run_columns)
+            ]
+            map_columns = [
+                "map_key",
+                "name",
+                "family",
+                "height",
+                "width",
+                "connectivity",
+                "corner_cutting",
+                "blocked",
+                "spec_json",
+            ]
+            maps = {r["map_key"]: _map_record(r, db) for r in _rows(conn, "maps", map_columns)}
+            problem_columns = [
+                "problem_key",
+                "map_key",
+                "name",
+                "start_row",
+                "start_col",
+                "goal_row",
+                "goal_col",
+                "optimal_cost",
+                "optimal_source",
+            ]
+            problems = {
+                r["problem_key"]: ProblemRecord(
+                    problem_key=r["problem_key"],
+                    map_key=r["map_key"],
+                    name=r["name"] or r["problem_key"],
+                    start=(int(r["start_row"]), int(r["start_col"])),
+                    goal=(int(r["goal_row"]), int(r["goal_col"])),
+                    optimal_cost=None if r["optimal_cost"] is None else float(r["optimal_cost"]),
+                    optimal_source=r["optimal_source"],
+                )
+                for r in _rows(conn, "problems", problem_columns)
+            }
+            trials = [_trial_record(r) for r in _rows(conn, "trials", _TRIAL_COLUMNS)]
+        except sqlite3.OperationalError as error:
+            raise ReportError(f"{db}: does not match results schema 1 ({error})") from None
+    finally:
+        conn.close()
+    return Results(path=db, runs=runs, maps=maps, problems=problems, trials=trials)

@@ -1,0 +1,130 @@
+"""Summary tables per map family (or per map) and planner label, and a plain CSV writer.
+
+Length, gap, turns and iterations to the best path summarise the successful trials (a failed
+trial has no path to measure); runtime summarises every trial that was timed.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from report.stats import wilson_interval
+from report.store_reader import Results, TrialRecord
+
+# (column prefix, trials attribute, successful trials only)
+SUMMARISED: tuple[tuple[str, str, bool], ...] = (
+    ("length", "length", True),
+    ("gap", "gap", True),
+    ("turns", "turns", True),
+    ("turn_cost", "weighted_turn_cost", True),
+    ("runtime_s", "wall_s", False),
+    ("iter_best", "iter_best", True),
+)
+
+
+def quartiles(values: Iterable[float]) -> tuple[float, float, float]:
+    """(25th percentile, median, 75th percentile) of the non-nan values; nan when none."""
+    array = np.asarray([v for v in values if not math.isnan(v)], dtype=float)
+    if array.size == 0:
+        return math.nan, math.nan, math.nan
+    q1, q2, q3 = np.percentile(array, [25, 50, 75])
+    return float(q1), float(q2), float(q3)
+
+
+def summary_row(trials: Sequence[TrialRecord]) -> dict[str, Any]:
+    """Success rate with its Wilson interval, and median and quartiles of each summarised metric."""
+    n = len(trials)
+    wins = sum(t.success for t in trials)
+    low, high = wilson_interval(wins, n)
+    row: dict[str, Any] = {
+        "trials": n,
+        "successes": wins,
+        "success_rate": wins / n if n else math.nan,
+        "success_ci_low": low,
+        "success_ci_high": high,
+    }
+    for prefix, attribute, successful_only in SUMMARISED:
+        chosen = [t for t in trials if t.success] if successful_only else trials
+        q1, median, q3 = quartiles(getattr(t, attribute) for t in chosen)
+        row[f"{prefix}_median"] = median
+        row[f"{prefix}_q1"] = q1
+        row[f"{prefix}_q3"] = q3
+    return row
+
+
+def _grouped(
+    results: Results, group: Callable[[TrialRecord], str], group_name: str
+) -> list[dict[str, Any]]:
+    names = results.planner_names()
+    buckets: dict[tuple[str, str], list[TrialRecord]] = {}
+    for trial in results.trials:
+        buckets.setdefault((group(trial), trial.planner_label), []).append(trial)
+    order = {label: i for i, label in enumerate(results.labels)}
+    rows = []
+    for (key, label), trials in sorted(buckets.items(), key=lambda kv: (kv[0][0], order[kv[0][1]])):
+        head = {group_name: key, "planner_label": label, "planner_name": names[label]}
+        rows.append(head | summary_row(trials))
+    return rows
+
+
+def family_table(results: Results) -> list[dict[str, Any]]:
+    """One row per (map family, planner label)."""
+    return _grouped(results, results.family_of, "family")
+
+
+def map_table(results: Results) -> list[dict[str, Any]]:
+    """One row per (map, planner label); the map column is the map's name."""
+
+    def map_name(trial: TrialRecord) -> str:
+        record = results.maps.get(trial.map_key)
+        return record.name if record is not None else trial.map_key
+
+    return _grouped(results, map_name, "map")
+
+
+# Below this magnitude a length, gap or difference is rounding noise (a gap of -2e-16 is 0).
+# Never applied to p-values (columns named in P_COLUMNS), which are legitimately tiny.
+NOISE = 1e-12
+P_COLUMNS = ("pvalue", "p_holm")
+
+
+def _cell(value: Any, snap: bool = True) -> Any:
+    if isinstance(value, float):
+        if math.isnan(value):
+            return ""
+        return "0" if snap and abs(value) < NOISE else f"{value:.6g}"
+    return value
+
+
+def write_csv(
+    rows: Sequence[dict[str, Any]], path: Path, columns: Sequence[str] | None = None
+) -> Path:
+    """Write dict rows as CSV (nan as an empty field); columns default to the first row's keys."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fields = list(columns if columns is not None else (rows[0].keys() if rows else []))
+    with path.open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.DictWriter(handle, fieldnames=fields, extrasaction="ignore")
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: _cell(row.get(k), k not in P_COLUMNS) for k in fields})
+    return path
+
+
+def format_number(value: Any, digits: int = 4, snap: bool = True) -> str:
+    """Short text for tables in HTML and Markdown (nan as an en dash)."""
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "–"
+        return "0" if snap and abs(value) < NOISE else f"{value:.{digits}g}"
+    return str(value)

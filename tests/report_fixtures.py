@@ -1,0 +1,300 @@
+"""A small writer of results stores, row for row per docs/results-schema.md, for the report tests.
+
+It does not use the harness, so the report is tested against the written schema, not against
+whatever the harness happens to write (tests on a real `antbench run` store do the latter).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import sqlite3
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+SCHEMA = """
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT);
+CREATE TABLE suite_runs (
+    run_id INTEGER PRIMARY KEY, suite_name TEXT, suite_path TEXT, suite_text TEXT,
+    suite_hash TEXT, antbench_version TEXT, versions_json TEXT, python TEXT, host TEXT, cpu TEXT,
+    git_commit TEXT, started_at TEXT, ended_at TEXT, status TEXT);
+CREATE TABLE maps (
+    map_key TEXT PRIMARY KEY, name TEXT, family TEXT, height INTEGER, width INTEGER,
+    connectivity INTEGER, corner_cutting INTEGER, blocked BLOB, spec_json TEXT);
+CREATE TABLE problems (
+    problem_key TEXT PRIMARY KEY, map_key TEXT, name TEXT, start_row INTEGER, start_col INTEGER,
+    goal_row INTEGER, goal_col INTEGER, optimal_cost REAL, optimal_source TEXT);
+CREATE TABLE trials (
+    trial_key TEXT PRIMARY KEY, run_id INTEGER, suite_name TEXT, problem_key TEXT, map_key TEXT,
+    planner_label TEXT, planner_name TEXT, params_json TEXT, seed INTEGER,
+    budget_iterations INTEGER, budget_seconds REAL, timeout_s REAL, status TEXT, success INTEGER,
+    valid INTEGER, invalid_reason TEXT, error TEXT, length REAL, turns INTEGER,
+    turn_histogram_json TEXT, total_turning_deg REAL, weighted_turn_cost REAL, gap REAL,
+    wall_s REAL, cpu_s REAL, peak_rss_mb REAL, time_first_s REAL, iter_first INTEGER,
+    time_best_s REAL, iter_best INTEGER, path_json TEXT, trace_json TEXT, stats_json TEXT,
+    provenance_json TEXT, worker TEXT, finished_at TEXT);
+"""
+
+
+def _hash(*parts: Any) -> str:
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:16]
+
+
+@dataclass
+class FixtureMap:
+    name: str
+    family: str
+    blocked: np.ndarray
+    start: tuple[int, int]
+    goal: tuple[int, int]
+    optimal_cost: float
+
+    @property
+    def key(self) -> str:
+        return _hash("map", self.name, self.blocked.astype(int).tolist())
+
+    @property
+    def problem_key(self) -> str:
+        return _hash("problem", self.key, self.start, self.goal)
+
+
+@dataclass
+class FixtureTrial:
+    map: FixtureMap
+    label: str
+    seed: int
+    success: bool = True
+    length: float | None = None
+    turns: int | None = None
+    wall_s: float = 0.01
+    planner_name: str | None = None
+    params: Mapping[str, Any] = field(default_factory=dict)
+    path: Sequence[Sequence[float]] | None = None
+    trace: Mapping[str, list] | None = None
+    histogram: Mapping[str, int] | None = None
+    iter_best: int | None = None
+    suite_name: str = "fixture"
+
+
+def wall_map(name: str = "wall-12", family: str = "trap", size: int = 12) -> FixtureMap:
+    """A square map with a vertical wall and a gap at the bottom; start top-left, goal top-right."""
+    blocked = np.zeros((size, size), dtype=bool)
+    blocked[: size - 3, size // 2] = True
+    # the shortest path goes down to row size-3 and back up: roughly 2*(size-3) + size
+    optimum = 2 * (size - 3) - 2 + (size - 1) - 2 + 2 * math.sqrt(2)
+    return FixtureMap(name, family, blocked, (0, 0), (0, size - 1), optimum)
+
+
+def open_map(name: str = "open-10", family: str = "random", size: int = 10) -> FixtureMap:
+    blocked = np.zeros((size, size), dtype=bool)
+    blocked[3:6, 3:6] = True
+    return FixtureMap(
+        name, family, blocked, (0, 0), (size - 1, size - 1), (size - 1) * math.sqrt(2) + 2
+    )
+
+
+def detour_path(m: FixtureMap, wiggle: int) -> list[list[float]]:
+    """A start-to-goal polyline (drawn, not validated): down the left, across, up to the goal."""
+    h, _ = m.blocked.shape
+    low = min(h - 1, h - 2 + wiggle % 2)
+    return [
+        list(map(float, m.start)),
+        [float(low), float(m.start[1])],
+        [float(low), float(m.goal[1])],
+        list(map(float, m.goal)),
+    ]
+
+
+def _trace(final: float, iterations: int, rng: np.random.Generator) -> dict[str, list]:
+    first = int(rng.integers(0, 5))
+    best = [math.inf] * first + list(final * (1 + 0.5 * np.exp(-np.arange(iterations - first) / 8)))
+    return {
+        "iteration": list(range(iterations)),
+        "seconds": [0.001 * (i + 1) for i in range(iterations)],
+        "best_cost": [None if math.isinf(b) else float(b) for b in best],
+        "mean_ant_cost": [float(final * 1.5)] * iterations,
+    }
+
+
+def write_store(
+    path: Path,
+    trials: Iterable[FixtureTrial],
+    *,
+    schema_version: str = "1",
+    suite_text: str = 'name = "fixture"\nseeds = 20\n',
+) -> Path:
+    """Write a complete store with one suite run holding `trials` (and their maps and problems)."""
+    path = Path(path)
+    conn = sqlite3.connect(path)
+    conn.executescript(SCHEMA)
+    conn.execute("INSERT INTO meta VALUES ('schema_version', ?)", (schema_version,))
+    conn.execute("INSERT INTO meta VALUES ('created_at', '2026-12-14T12:00:00Z')")
+    trials = list(trials)
+    suites = sorted({t.suite_name for t in trials}) or ["fixture"]
+    for run_id, suite in enumerate(suites, start=1):
+        conn.execute(
+            "INSERT INTO suite_runs VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+            (
+                run_id,
+                suite,
+                f"/suites/{suite}.toml",
+                suite_text,
+                hashlib.sha256(suite_text.encode()).hexdigest(),
+                "0.1.0",
+                json.dumps({"numpy": np.__version__, "scipy": "1.x"}),
+                "3.11.0 (fixture)",
+                "fixture-host",
+                "Fixture CPU x2",
+                None,
+                "2026-12-14T12:00:00Z",
+                "2026-12-14T12:05:00Z",
+                "finished",
+            ),
+        )
+    run_of = {suite: i for i, suite in enumerate(suites, start=1)}
+    seen_maps: set[str] = set()
+    rng = np.random.default_rng(0)
+    for t in trials:
+        m = t.map
+        if m.key not in seen_maps:
+            seen_maps.add(m.key)
+            h, w = m.blocked.shape
+            conn.execute(
+                "INSERT INTO maps VALUES (?,?,?,?,?,?,?,?,?)",
+                (
+                    m.key,
+                    m.name,
+                    m.family,
+                    h,
+                    w,
+                    8,
+                    0,
+                    np.packbits(m.blocked.ravel()).tobytes(),
+                    json.dumps({"preset": m.name}),
+                ),
+            )
+            conn.execute(
+                "INSERT INTO problems VALUES (?,?,?,?,?,?,?,?,?)",
+                (m.problem_key, m.key, m.name, *m.start, *m.goal, m.optimal_cost, "dijkstra"),
+            )
+        name = t.planner_name or t.label
+        length = (t.length if t.length is not None else m.optimal_cost * 1.1) if t.success else None
+        turns = (t.turns if t.turns is not None else 4) if t.success else None
+        histogram = dict(t.histogram or {"45": turns or 0, "90": 0, "135": 0, "180": 0})
+        total_deg = sum(float(k) * v for k, v in histogram.items()) if t.success else None
+        iterations = 40
+        trace = (
+            t.trace
+            if t.trace is not None
+            else (
+                _trace(length, iterations, rng)
+                if t.success
+                else {
+                    "iteration": list(range(iterations)),
+                    "seconds": [0.001 * i for i in range(iterations)],
+                    "best_cost": [None] * iterations,
+                }
+            )
+        )
+        path_points = (
+            (t.path if t.path is not None else detour_path(m, t.seed)) if t.success else []
+        )
+        key = _hash(t.suite_name, m.key, t.label, dict(t.params), t.seed)
+        conn.execute(
+            f"INSERT INTO trials VALUES ({','.join('?' * 36)})",
+            (
+                key,
+                run_of[t.suite_name],
+                t.suite_name,
+                m.problem_key,
+                m.key,
+                t.label,
+                name,
+                json.dumps({"ants": 20, **t.params}),
+                t.seed,
+                50,
+                None,
+                60.0,
+                "solved" if t.success else "exhausted",
+                int(t.success),
+                1 if t.success else None,
+                None,
+                None,
+                length,
+                turns,
+                json.dumps(histogram),
+                total_deg,
+                0.1 * turns if t.success else None,
+                (length / m.optimal_cost - 1) if t.success else None,
+                t.wall_s,
+                t.wall_s * 0.95,
+                80.0,
+                0.002 if t.success else None,
+                3 if t.success else None,
+                0.02 if t.success else None,
+                (t.iter_best if t.iter_best is not None else 20) if t.success else None,
+                json.dumps(path_points),
+                json.dumps(trace),
+                json.dumps({"ant_steps": 1000}),
+                json.dumps({"planner": name, "class": "fixture:Planner", "version": "0"}),
+                "fixture-host:1",
+                "2026-12-14T12:01:00Z",
+            ),
+        )
+    conn.commit()
+    conn.close()
+    return path
+
+
+def paired_trials(
+    maps: Sequence[FixtureMap],
+    seeds: Iterable[int],
+    *,
+    baseline: str = "aco-classic",
+    candidate: str = "aco-modified",
+    length_shift: float = 0.0,
+    turns_shift: int = 0,
+    candidate_fails: Iterable[int] = (),
+    extra_labels: Mapping[str, Mapping[str, Any]] | None = None,
+    suite_name: str = "fixture",
+) -> list[FixtureTrial]:
+    """Baseline and candidate trials on every map and seed. The candidate equals the baseline
+    plus the given shifts (so equal shifts of 0 give identical results) and fails on the listed
+    seeds. `extra_labels` adds aco-modified labels: label -> {"params": ..., "length": shift}."""
+    out: list[FixtureTrial] = []
+    fails = set(candidate_fails)
+    for m in maps:
+        for seed in seeds:
+            rng = np.random.default_rng(seed)
+            length = m.optimal_cost * (1.05 + 0.1 * rng.random())
+            turns = int(rng.integers(3, 9))
+            wall = 0.01 + 0.005 * rng.random()
+            common = dict(map=m, seed=seed, wall_s=wall, suite_name=suite_name)
+            out.append(FixtureTrial(label=baseline, length=length, turns=turns, **common))
+            out.append(
+                FixtureTrial(
+                    label=candidate,
+                    success=seed not in fails,
+                    length=length + length_shift,
+                    turns=turns + turns_shift,
+                    iter_best=25,
+                    **common,
+                )
+            )
+            for label, spec in (extra_labels or {}).items():
+                out.append(
+                    FixtureTrial(
+                        label=label,
+                        planner_name="aco-modified",
+                        params=spec.get("params", {}),
+                        length=length + spec.get("length", 0.0),
+                        turns=turns,
+                        **common,
+                    )
+                )
+    return out

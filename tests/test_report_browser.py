@@ -1,0 +1,96 @@
+"""The HTML report in headless Chromium: loads without console errors, every image loads, no
+network request leaves the page, and a screenshot is kept as a test artifact.
+
+Chromium is Debian's `chromium`; when it is missing and we are root, the test installs it with
+apt-get, otherwise it skips with the reason. The screenshot goes to $ANTBENCH_ARTIFACTS if set,
+else to pytest's temporary folder; its path is printed (shown with `pytest -s` or `-rA`).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+from chromium_pipe import open_page
+from report_fixtures import open_map, paired_trials, wall_map, write_store
+
+from report.build import build_report
+
+CANDIDATES = ("chromium", "chromium-browser", "/usr/bin/chromium")
+
+
+def _find() -> str | None:
+    return next((found for name in CANDIDATES if (found := shutil.which(name))), None)
+
+
+@pytest.fixture(scope="session")
+def chromium() -> str:
+    found = _find()
+    if found is not None:
+        return found
+    if not hasattr(os, "geteuid") or os.geteuid() != 0 or shutil.which("apt-get") is None:
+        pytest.skip("headless Chromium is not installed (apt-get install -y chromium, as root)")
+    env = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
+    install = ["apt-get", "install", "-y", "--no-install-recommends", "chromium"]
+    done = subprocess.run(install, env=env, capture_output=True, text=True, timeout=900)
+    if done.returncode != 0:  # the package lists may be stale or absent
+        subprocess.run(["apt-get", "update"], env=env, capture_output=True, timeout=600)
+        done = subprocess.run(install, env=env, capture_output=True, text=True, timeout=900)
+    found = _find()
+    if found is None:
+        tail = (done.stderr or done.stdout).strip().splitlines()[-1:] or ["no output"]
+        pytest.skip(f"could not install chromium with apt-get: {tail[0]}")
+    return found
+
+
+@pytest.fixture(scope="module")
+def report_dir(tmp_path_factory) -> Path:
+    folder = tmp_path_factory.mktemp("browser")
+    trials = paired_trials(
+        [wall_map(), open_map()], range(6), length_shift=0.5, candidate_fails=[2],
+        extra_labels={"aco-modified[staged=False]": {"params": {"staged": False}}},
+    )  # fmt: skip
+    db = write_store(folder / "results.db", trials)
+    build_report(db, folder / "report")
+    return folder / "report"
+
+
+def artifact_dir(tmp_path_factory) -> Path:
+    chosen = os.environ.get("ANTBENCH_ARTIFACTS")
+    folder = Path(chosen) if chosen else tmp_path_factory.mktemp("artifacts")
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def test_report_opens_cleanly_in_headless_chromium(chromium, report_dir, tmp_path_factory):
+    screenshot = artifact_dir(tmp_path_factory) / "report-index.png"
+    profile = tmp_path_factory.mktemp("chromium-profile")  # a new, empty user data dir
+    page = open_page(chromium, profile, (report_dir / "index.html").as_uri(), screenshot)
+    print(f"report screenshot: {screenshot}")
+    assert page["errors"] == []
+    figures = list((report_dir / "figures").glob("*.png"))
+    assert len(page["images"]) == len(figures) > 0
+    assert all(img["complete"] and img["width"] > 0 for img in page["images"]), page["images"]
+    outside = [u for u in page["requests"] if not u.startswith(("file:", "data:"))]
+    assert outside == []
+    assert screenshot.stat().st_size > 10_000
+    assert screenshot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_check_sees_a_broken_page(chromium, report_dir, tmp_path_factory):
+    """The same check on a page with a console error and a missing image must complain."""
+    broken = report_dir / "broken.html"
+    html = (report_dir / "index.html").read_text()
+    broken.write_text(
+        html.replace("</body>", '<script>console.error("boom")</script>'
+                     '<img src="missing.png" alt="x"></body>')
+    )  # fmt: skip
+    profile = tmp_path_factory.mktemp("chromium-profile")
+    shot = tmp_path_factory.mktemp("shots") / "broken.png"
+    page = open_page(chromium, profile, broken.as_uri(), shot)
+    assert "boom" in page["errors"]
+    assert any("ERR_FILE_NOT_FOUND" in e for e in page["errors"])
+    assert page["images"][-1]["width"] == 0

@@ -1,0 +1,189 @@
+"""`antbench report`: files exist, CSVs have their columns, Markdown and HTML hold together."""
+
+from __future__ import annotations
+
+import csv
+import re
+from pathlib import Path
+
+import pytest
+from report_fixtures import open_map, paired_trials, wall_map, write_store
+
+from benchmarks.cli import main
+from report.build import build_report
+from report.errors import ReportError
+from report.store_reader import load_results
+
+EXTRA = {"aco-modified[staged=False]": {"params": {"staged": False}, "length": 0.3}}
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("report")
+    trials = paired_trials(
+        [wall_map(), open_map()], range(8), length_shift=1.0, candidate_fails=[1],
+        extra_labels=EXTRA,
+    )  # fmt: skip
+    db = write_store(folder / "results.db", trials)
+    out = folder / "out"
+    assert main(["report", str(db), "-o", str(out)]) == 0
+    return db, out
+
+
+def read_csv(path: Path) -> list[dict[str, str]]:
+    with path.open(newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def test_report_files_exist(built):
+    _, out = built
+    assert (out / "index.html").is_file() and (out / "report.md").is_file()
+    pngs = sorted(p.stem for p in (out / "figures").glob("*.png"))
+    svgs = sorted(p.stem for p in (out / "figures").glob("*.svg"))
+    assert pngs == svgs  # every figure also as vector graphics
+    expected = {"map-open-10", "map-wall-12", "convergence-random", "convergence-trap",
+                "distributions-random", "distributions-trap", "success", "turn-angles",
+                "ablation"}  # fmt: skip
+    assert set(pngs) == expected
+    for name in ("by_family.csv", "by_map.csv", "comparisons.csv"):
+        assert (out / "tables" / name).is_file()
+
+
+def test_summary_csv_columns_and_values(built):
+    _, out = built
+    rows = read_csv(out / "tables" / "by_family.csv")
+    columns = list(rows[0])
+    for column in ("family", "planner_label", "planner_name", "trials", "successes",
+                   "success_rate", "success_ci_low", "success_ci_high", "length_median",
+                   "length_q1", "length_q3", "gap_median", "turns_median", "turn_cost_median",
+                   "runtime_s_median", "iter_best_median"):  # fmt: skip
+        assert column in columns
+    assert {(r["family"], r["planner_label"]) for r in rows} == {
+        (f, label) for f in ("random", "trap")
+        for label in ("aco-classic", "aco-modified", "aco-modified[staged=False]")
+    }  # fmt: skip
+    modified = next(r for r in rows if r["planner_label"] == "aco-modified")
+    assert (modified["trials"], modified["successes"]) == ("8", "7")
+    assert float(modified["success_rate"]) == pytest.approx(7 / 8)
+    assert float(modified["success_ci_low"]) < 7 / 8 < float(modified["success_ci_high"])
+    by_map = read_csv(out / "tables" / "by_map.csv")
+    assert {r["map"] for r in by_map} == {"open-10", "wall-12"}
+
+
+def test_comparison_csv_pairs_every_label_with_the_classic(built):
+    _, out = built
+    rows = read_csv(out / "tables" / "comparisons.csv")
+    assert {r["baseline_label"] for r in rows} == {"aco-classic"}
+    assert {r["candidate_label"] for r in rows} == {"aco-modified", "aco-modified[staged=False]"}
+    assert {r["metric"] for r in rows} == {"success", "length", "turns", "runtime"}
+    length = next(r for r in rows if r["candidate_label"] == "aco-modified"
+                  and r["metric"] == "length" and r["map"] == "(all maps)")  # fmt: skip
+    assert float(length["difference"]) == pytest.approx(1.0)
+    assert length["verdict"] == "WORSE"
+
+
+def test_markdown_references_pngs_that_exist(built):
+    _, out = built
+    text = (out / "report.md").read_text()
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
+    assert len(images) == len(list((out / "figures").glob("*.png")))
+    for ref in images:
+        assert ref.endswith(".png") and (out / ref).is_file()
+    assert "## Suite" in text and 'name = "fixture"' in text
+    assert "## Environment" in text and "fixture-host" in text
+    assert "| family | planner_label |" in text
+
+
+def test_html_is_self_contained(built):
+    _, out = built
+    text = (out / "index.html").read_text()
+    assert not re.search(r"https?://|//[a-z0-9.-]+\.[a-z]{2,}/", text, re.IGNORECASE)
+    sources = re.findall(r'<(?:img|script|link|iframe)[^>]*(?:src|href)="([^"]*)"', text)
+    assert sources and all(s.startswith("data:image/png;base64,") for s in sources)
+    assert len(sources) == len(list((out / "figures").glob("*.png")))
+    assert "<pre>" in text and "fixture-host" in text  # the suite text and the environment
+    assert "Paired comparisons" in text and 'class="worse"' in text
+
+
+def test_report_of_a_store_with_unfinished_run_says_so(tmp_path):
+    db = write_store(tmp_path / "r.db", paired_trials([open_map()], range(3)))
+    import sqlite3
+
+    with sqlite3.connect(db) as conn:
+        conn.execute("UPDATE suite_runs SET status = 'interrupted', ended_at = NULL")
+    written = build_report(db, tmp_path / "out")
+    assert "did not finish" in (tmp_path / "out" / "index.html").read_text()
+    assert all(p.exists() for p in written)
+    # the same store and seed give byte-identical files (seeded bootstrap, fixed SVG ids)
+    again = build_report(db, tmp_path / "again")
+    assert [p.relative_to(tmp_path / "again") for p in again] == [
+        p.relative_to(tmp_path / "out") for p in written
+    ]
+    for first, second in zip(written, again, strict=True):
+        assert first.read_bytes() == second.read_bytes(), first.name
+
+
+@pytest.mark.parametrize("kind", ["missing", "empty", "v2", "directory"])
+def test_bad_stores_are_one_line_errors(tmp_path, capsys, kind):
+    db = tmp_path / "x.db"
+    if kind == "empty":
+        write_store(db, [])
+    elif kind == "v2":
+        write_store(db, paired_trials([open_map()], range(2)), schema_version="2")
+    elif kind == "directory":
+        db.mkdir()
+    code = main(["report", str(db), "-o", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 2 and err.startswith("antbench: error:") and err.count("\n") == 1
+    with pytest.raises(ReportError):
+        build_report(db, tmp_path / "out2")
+
+
+SMALL_SUITE = """
+name = "report-smoke"
+seeds = 2
+
+[[maps]]
+preset = "paper-20a"
+
+[[planners]]
+planner = "astar"
+
+[[planners]]
+planner = "aco-classic"
+budget = { iterations = 15 }
+
+[[planners]]
+planner = "aco-modified"
+budget = { iterations = 15 }
+
+[[planners]]
+planner = "aco-modified"
+label = "aco-modified-unstaged"
+params = { staged = false }
+budget = { iterations = 15 }
+"""
+
+
+def test_report_and_compare_on_a_real_run(tmp_path, capsys):
+    """`antbench run` writes the store; the report and compare read what it really wrote."""
+    suite = tmp_path / "small.toml"
+    suite.write_text(SMALL_SUITE)
+    db = tmp_path / "real.db"
+    assert main(["run", str(suite), "-o", str(db), "--workers", "1"]) == 0
+    results = load_results(db)
+    assert len(results.trials) == 8 and set(results.labels) == {
+        "astar", "aco-classic", "aco-modified", "aco-modified-unstaged",
+    }  # fmt: skip
+    assert all(t.status for t in results.trials)
+    out = tmp_path / "out"
+    written = build_report(db, out)
+    stems = {p.stem for p in written if p.suffix == ".png"}
+    assert {"map-paper-20a", "convergence-paper", "success", "ablation"} <= stems
+    astar = [t for t in results.trials if t.planner_label == "astar"]
+    assert all(t.success and t.gap == pytest.approx(0.0, abs=1e-9) for t in astar)
+    capsys.readouterr()
+    code = main(["compare", str(db), "--baseline", "astar", "--candidate", "aco-classic",
+                 "--metric", "length"])  # fmt: skip
+    assert code in (0, 1)  # two seeds are too few to decide; the command must still run
+    assert "(all maps)" not in capsys.readouterr().out  # one map: no pooled row

@@ -1,0 +1,130 @@
+"""Statistics against values worked out by hand on small inputs (docs/statistics.md)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy import stats as scipy_stats
+
+from report.stats import (
+    holm,
+    mcnemar_exact,
+    median_difference_ci,
+    paired_numeric,
+    rank_biserial,
+    wilcoxon_signed_rank,
+    wilson_interval,
+)
+
+
+def test_holm_on_a_known_p_vector():
+    # sorted: 0.005*4 = 0.02, 0.01*3 = 0.03, 0.03*2 = 0.06, 0.04*1 = 0.04 -> max so far 0.06
+    adjusted = holm([0.01, 0.04, 0.03, 0.005])
+    np.testing.assert_allclose(adjusted, [0.03, 0.06, 0.06, 0.02])
+
+
+def test_holm_caps_at_one_and_skips_nan():
+    adjusted = holm([0.5, math.nan, 0.2])
+    # m = 2 (the nan is not a test): 0.2*2 = 0.4, 0.5*1 = 0.5
+    np.testing.assert_allclose(adjusted[[0, 2]], [0.5, 0.4])
+    assert math.isnan(adjusted[1])
+    np.testing.assert_allclose(holm([0.6, 0.7]), [1.0, 1.0])
+    assert holm([]).size == 0
+
+
+def test_holm_keeps_the_order_of_ties_and_a_single_p():
+    np.testing.assert_allclose(holm([0.01, 0.01]), [0.02, 0.02])
+    np.testing.assert_allclose(holm([0.03]), [0.03])
+
+
+def test_wilcoxon_on_a_tiny_sample_by_hand():
+    # |d| ranks 1..5; T- = 3 (the -3), T+ = 12. Exact null: of the 32 sign patterns, 5 have a
+    # rank sum <= 3 ({}, {1}, {2}, {3}, {1, 2}), so the two-sided p is 2 * 5 / 32.
+    result = wilcoxon_signed_rank([1, 2, -3, 4, 5])
+    assert result.statistic == 3
+    assert result.pvalue == pytest.approx(10 / 32)
+    assert result.n_nonzero == 5
+    assert result.pvalue == pytest.approx(scipy_stats.wilcoxon([1, 2, -3, 4, 5]).pvalue)
+
+
+def test_wilcoxon_drops_zero_differences_and_all_zero_is_no_evidence():
+    assert wilcoxon_signed_rank([1, 2, -3, 4, 5, 0, 0]).pvalue == pytest.approx(10 / 32)
+    nothing = wilcoxon_signed_rank([0, 0, 0])
+    assert (nothing.pvalue, nothing.n_nonzero) == (1.0, 0)
+
+
+def test_wilcoxon_all_positive_reaches_the_exact_minimum():
+    # 8 positive differences: only the all-positive pattern is as extreme: p = 2 / 2**8
+    assert wilcoxon_signed_rank(np.arange(1, 9)).pvalue == pytest.approx(2 / 256)
+
+
+def test_rank_biserial_by_hand():
+    assert rank_biserial([1, 2, -3, 4, 5]) == pytest.approx((12 - 3) / 15)
+    # ties: |d| = 1, 1, 2 -> ranks 1.5, 1.5, 3; T+ = 1.5 + 3, T- = 1.5 -> r = 3 / 6
+    assert rank_biserial([1, -1, 2, 0]) == pytest.approx(0.5)
+    assert rank_biserial([3, 1, 2]) == 1.0
+    assert rank_biserial([-3, -1]) == -1.0
+    assert rank_biserial([0, 0]) == 0.0
+
+
+def test_mcnemar_exact_on_known_discordant_counts():
+    # b = 3, c = 0: two-sided binomial p = 2 * 0.5**3
+    base = [1, 1, 1, 0, 1]
+    cand = [0, 0, 0, 0, 1]
+    outcome = mcnemar_exact(base, cand)
+    assert (outcome.n, outcome.baseline_only, outcome.candidate_only) == (5, 3, 0)
+    assert outcome.pvalue == pytest.approx(0.25)
+    assert outcome.rate_difference == pytest.approx(-3 / 5)
+    # b = 1, c = 9: p = 2 * (C(10,0) + C(10,1)) / 2**10
+    base = [True] * 1 + [False] * 9 + [True] * 5
+    cand = [False] * 1 + [True] * 9 + [True] * 5
+    outcome = mcnemar_exact(base, cand)
+    assert (outcome.baseline_only, outcome.candidate_only) == (1, 9)
+    assert outcome.pvalue == pytest.approx(22 / 1024)
+    # concordant pairs only: no evidence
+    assert mcnemar_exact([1, 0], [1, 0]).pvalue == 1.0
+
+
+def test_mcnemar_rejects_unpaired_lengths():
+    with pytest.raises(ValueError, match="differ in length"):
+        mcnemar_exact([1, 0], [1])
+
+
+def test_wilson_interval_matches_published_values():
+    low, high = wilson_interval(3, 10)
+    assert (low, high) == (pytest.approx(0.1078, abs=1e-4), pytest.approx(0.6032, abs=1e-4))
+    low, high = wilson_interval(10, 10)
+    assert high == pytest.approx(1.0) and low == pytest.approx(0.7225, abs=1e-4)
+    assert all(math.isnan(v) for v in wilson_interval(0, 0))
+
+
+def test_bootstrap_interval_contains_the_median_and_repeats_with_the_seed():
+    rng = np.random.default_rng(7)
+    diffs = rng.normal(1.0, 2.0, size=40)
+    median, low, high = median_difference_ci(diffs, seed=3)
+    assert median == pytest.approx(np.median(diffs))
+    assert low < median < high
+    assert median_difference_ci(diffs, seed=3) == (median, low, high)
+    other = median_difference_ci(diffs, seed=4)
+    assert other[0] == median and other[1:] != (low, high)
+    # a wider confidence level gives a wider interval
+    _, low99, high99 = median_difference_ci(diffs, seed=3, confidence=0.99)
+    assert low99 <= low and high99 >= high
+
+
+def test_bootstrap_of_constant_or_empty_differences():
+    assert median_difference_ci([2.0, 2.0, 2.0]) == (2.0, 2.0, 2.0)
+    assert all(math.isnan(v) for v in median_difference_ci([]))
+
+
+def test_paired_numeric_drops_pairs_with_a_missing_side():
+    base = [10.0, 11.0, math.nan, 12.0, 13.0, 14.0]
+    cand = [11.0, 12.0, 5.0, math.nan, 14.0, 16.0]
+    summary = paired_numeric(base, cand, seed=0)
+    assert summary.n_pairs == 4
+    assert summary.median_difference == pytest.approx(1.0)  # diffs 1, 1, 1, 2
+    assert summary.baseline_median == pytest.approx(12.0)
+    assert summary.effect == 1.0
+    assert summary.pvalue == pytest.approx(scipy_stats.wilcoxon([1, 1, 1, 2]).pvalue)
