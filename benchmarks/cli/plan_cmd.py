@@ -1,0 +1,345 @@
+"""`antbench plan`: one planner on one query, judged and measured by the harness's own metrics.
+
+The planner's answer is never taken on trust: the path is re-checked and measured with
+`maps.metrics.measure`, and `solve` is timed here. Exit status: 0 when the planner ran (solved with
+a valid path, exhausted or infeasible), 1 when it failed (raised, returned FAILED, or claimed a
+path that is invalid), 2 for bad input (one line on stderr).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from benchmarks.errors import HarnessError
+from maps.grid import Cell, MotionModel
+from planners.api import Budget, Problem, Result, Status
+
+if TYPE_CHECKING:
+    from maps.loading import LoadedMap
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "map", metavar="MAP", help="preset name or map file (.map, .txt, .png, ...)"
+    )
+    parser.add_argument("--planner", required=True, metavar="NAME", help="registry name")
+    parser.add_argument("--start", metavar="R,C", help="start cell (row,col); needs --goal")
+    parser.add_argument("--goal", metavar="R,C", help="goal cell (row,col); needs --start")
+    parser.add_argument(
+        "--scenario", metavar="N", help="scenario N of the map's .scen file, counted from 0"
+    )
+    parser.add_argument("--seed", default="0", metavar="S", help="random seed (default 0)")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="planner parameter; VALUE is read as JSON when it parses, else as a string",
+    )
+    parser.add_argument("--budget-iterations", metavar="N", help="iteration limit")
+    parser.add_argument("--budget-seconds", metavar="T", help="time limit in seconds")
+    parser.add_argument("--plot", metavar="OUT.png", help="draw the map and the path to this file")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument(
+        "--connectivity", metavar="4|8", help="override the map's connectivity (4 or 8)"
+    )
+    parser.add_argument(
+        "--corner-cutting",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="allow (or forbid) diagonal moves past a blocked corner; default: the map's own",
+    )
+
+
+# -- parsing the options ------------------------------------------------------------------------
+def parse_cell(text: str, option: str) -> Cell:
+    """'R,C' -> (R, C); the error names the option and the text."""
+    parts = text.split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        return int(parts[0]), int(parts[1])
+    except ValueError:
+        raise HarnessError(
+            f"{option} expects R,C (row then column, two integers), got {text!r}"
+        ) from None
+
+
+def parse_int(text: str | None, option: str, minimum: int | None = None) -> int | None:
+    if text is None:
+        return None
+    try:
+        value = int(text)
+    except ValueError:
+        raise HarnessError(f"{option} expects a whole number, got {text!r}") from None
+    if minimum is not None and value < minimum:
+        raise HarnessError(f"{option} must be >= {minimum}, got {value}")
+    return value
+
+
+def parse_seconds(text: str | None) -> float | None:
+    if text is None:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise HarnessError(f"--budget-seconds expects a number of seconds, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise HarnessError(f"--budget-seconds must be > 0 and finite, got {text!r}")
+    return value
+
+
+def parse_settings(items: list[str]) -> dict[str, Any]:
+    """['alpha=1', 'name=x'] -> {'alpha': 1, 'name': 'x'}: JSON literals when they parse."""
+    params: dict[str, Any] = {}
+    for item in items:
+        key, sep, raw = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise HarnessError(f"--set expects KEY=VALUE, got {item!r}")
+        if key in params:
+            raise HarnessError(f"--set {key} is given twice")
+        try:
+            params[key] = json.loads(raw)
+        except ValueError:
+            params[key] = raw
+    return params
+
+
+def parse_motion(connectivity: str | None, corner_cutting: bool | None, own: MotionModel):
+    """The motion model asked for, filling what is not given from the map's own."""
+    if connectivity is None and corner_cutting is None:
+        return None
+    conn = own.connectivity
+    if connectivity is not None:
+        if connectivity not in ("4", "8"):
+            raise HarnessError(f"--connectivity must be 4 or 8, got {connectivity!r}")
+        conn = int(connectivity)
+    cut = own.corner_cutting if corner_cutting is None else corner_cutting
+    return MotionModel(connectivity=conn, corner_cutting=cut)  # type: ignore[arg-type]
+
+
+# -- the query ------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Query:
+    problem: Problem
+    scenario: int | None
+    optimal_source: str | None  # "scen", "dijkstra", or None when the goal is unreachable
+
+
+def build_query(args: argparse.Namespace) -> tuple[LoadedMap, Query]:
+    """Load the map and make the Problem with its optimum (from the .scen or exact Dijkstra)."""
+    from maps.loading import load
+
+    loaded = load(args.map)
+    motion = parse_motion(args.connectivity, args.corner_cutting, loaded.map.motion)
+    loaded = loaded.with_motion(motion)
+    scenario_index = parse_int(args.scenario, "--scenario", minimum=0)
+    if (args.start is None) != (args.goal is None):
+        raise HarnessError("give both --start R,C and --goal R,C, or neither")
+    if scenario_index is not None and args.start is not None:
+        raise HarnessError("give either --scenario N or --start/--goal, not both")
+    optimal = None
+    source = None
+    if scenario_index is not None:
+        scen = loaded.scenario(scenario_index)
+        start, goal, optimal = scen.start, scen.goal, scen.optimal_cost
+        source = "scen" if optimal is not None else None
+        name = f"{loaded.name}#{scenario_index}"
+    elif args.start is not None:
+        start, goal = parse_cell(args.start, "--start"), parse_cell(args.goal, "--goal")
+        name = f"{loaded.name}:{start[0]},{start[1]}->{goal[0]},{goal[1]}"
+    elif loaded.default_start is not None:
+        start, goal = loaded.default_start, loaded.default_goal
+        name = loaded.name
+    else:
+        count = len(loaded.scenarios)
+        hint = f" or --scenario N (0..{count - 1})" if count else ""
+        raise HarnessError(
+            f"map {loaded.name!r} has no default query; give --start R,C --goal R,C{hint}"
+        )
+    problem = Problem(loaded.map, start, goal, name=name)  # checks both ends: free, inside
+    if optimal is None:
+        from maps.shortest import optimal_cost
+
+        optimal = optimal_cost(loaded.map, problem.start, problem.goal)
+        source = "dijkstra" if optimal is not None else None
+    problem = Problem(loaded.map, problem.start, problem.goal, optimal_cost=optimal, name=name)
+    return loaded, Query(problem, scenario_index, source)
+
+
+# -- running and reporting ------------------------------------------------------------------------
+def _jsonable(value: Any) -> Any:
+    """Plain JSON: non-finite floats become None, numpy scalars and tuples plain values."""
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, str | bytes):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if value is None or isinstance(value, bool | int | float | str):
+        return value
+    return str(value)
+
+
+def solve_timed(planner: Any, problem: Problem, budget: Budget, seed: int) -> tuple[Result, float]:
+    """The planner's Result and the wall seconds of `solve`; an exception becomes FAILED."""
+    started = time.perf_counter()
+    try:
+        result = planner.solve(problem, budget, seed)
+    except Exception as exc:  # the planner's own failure is a result, not a crash of the CLI
+        runtime = time.perf_counter() - started
+        return Result(
+            Status.FAILED, message=f"{type(exc).__name__}: {exc}".splitlines()[0]
+        ), runtime
+    runtime = time.perf_counter() - started
+    if not isinstance(result, Result):
+        message = f"solve returned {type(result).__name__}, not a Result"
+        return Result(Status.FAILED, message=message), runtime
+    return result, runtime
+
+
+def run(args: argparse.Namespace) -> int:
+    from maps.metrics import measure
+    from planners import registry
+
+    seed = parse_int(args.seed, "--seed")
+    params = parse_settings(args.set)
+    budget = Budget(
+        iterations=parse_int(args.budget_iterations, "--budget-iterations", minimum=1),
+        seconds=parse_seconds(args.budget_seconds),
+    )
+    planner = registry.make(args.planner, **params)
+    loaded, query = build_query(args)
+    problem = query.problem
+
+    result, runtime = solve_timed(planner, problem, budget, seed)
+    has_path = len(result.path) > 0
+    grid_moves = not type(planner).capabilities.continuous
+    metrics = measure(
+        problem.map,
+        result.path,
+        problem.start,
+        problem.goal,
+        grid_moves=grid_moves,
+        optimal_cost=problem.optimal_cost,
+    )
+    success = result.status is Status.SOLVED and metrics.valid
+    report: dict[str, Any] = {
+        "planner": args.planner,
+        "status": result.status.value,
+        "success": success,
+        "message": result.message,
+        "map": loaded.name,
+        "map_source": loaded.source,
+        "motion": {
+            "connectivity": problem.map.motion.connectivity,
+            "corner_cutting": problem.map.motion.corner_cutting,
+        },
+        "scenario": query.scenario,
+        "start": list(problem.start),
+        "goal": list(problem.goal),
+        "seed": seed,
+        "params": planner.params(),
+        "budget": {"iterations": budget.iterations, "seconds": budget.seconds},
+        "optimal_length": problem.optimal_cost,
+        "optimal_source": query.optimal_source,
+        "runtime_s": runtime,
+        **_path_metrics(metrics, has_path),
+        "path": result.path.tolist(),
+        "stats": dict(result.stats),
+    }
+    if args.plot:
+        report["plot"] = str(_plot(args.plot, loaded.map, problem, result, args.planner))
+    if args.json:
+        print(json.dumps(_jsonable(report), allow_nan=False))
+    else:
+        print(_summary(report))
+    failed = result.status is Status.FAILED or (result.status is Status.SOLVED and not success)
+    return 1 if failed else 0
+
+
+def _path_metrics(metrics: Any, has_path: bool) -> dict[str, Any]:
+    """The metric fields; without a path they are null (nothing was measured)."""
+    values = metrics.to_dict()
+    if not has_path:
+        return dict.fromkeys(values, None)
+    return values
+
+
+def _plot(out: str, grid: Any, problem: Problem, result: Result, label: str) -> Any:
+    from report.mapplot import save_map_figure
+
+    paths = {label: result.path} if len(result.path) else {}
+    title = f"{problem.name}: {label} ({result.status.value})"
+    try:
+        return save_map_figure(
+            out, grid, paths=paths, start=problem.start, goal=problem.goal, title=title
+        )
+    except OSError as exc:
+        raise HarnessError(f"cannot write the plot {out}: {exc.strerror or exc}") from None
+
+
+def _fmt(value: Any, digits: int = 4) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, float):
+        return f"{value:.{digits}f}" if math.isfinite(value) else str(value)
+    return str(value)
+
+
+def _stat(value: Any) -> str:
+    if isinstance(value, float) and math.isfinite(value):
+        return str(int(value)) if value.is_integer() else f"{value:.6g}"
+    return str(value)
+
+
+def _summary(r: dict[str, Any]) -> str:
+    motion = MotionModel(r["motion"]["connectivity"], r["motion"]["corner_cutting"]).describe()
+    scen = f" (scenario {r['scenario']})" if r["scenario"] is not None else ""
+    lines = [
+        f"map        {r['map']}{scen}: {motion}",
+        f"query      start {tuple(r['start'])} -> goal {tuple(r['goal'])}",
+        f"planner    {r['planner']} (seed {r['seed']}){_params_text(r['params'])}",
+        f"status     {r['status']}" + (f": {r['message']}" if r["message"] else ""),
+        f"success    {'yes' if r['success'] else 'no'}",
+    ]
+    if r["valid"] is not None:
+        valid = "yes" if r["valid"] else f"no: {r['invalid_reason']}"
+        hist = ", ".join(f"{k}°: {v}" for k, v in r["turn_histogram"].items())
+        gap = _percent(r["gap"])
+        lines += [
+            f"valid      {valid}",
+            f"length     {_fmt(r['length'])} (optimum {_fmt(r['optimal_length'])}, gap {gap})",
+            f"turns      {r['turns']} ({hist}); total {_fmt(r['total_turning_deg'], 1)}°,"
+            f" weighted turn cost {_fmt(r['weighted_turn_cost'])}",
+            f"points     {len(r['path'])}",
+        ]
+    else:
+        lines.append(f"path       none (optimum {_fmt(r['optimal_length'])})")
+    lines.append(f"runtime    {r['runtime_s']:.4f} s")
+    if r["stats"]:
+        stats = ", ".join(f"{k}={_stat(v)}" for k, v in r["stats"].items())
+        lines.append(f"stats      {stats}")
+    if "plot" in r:
+        lines.append(f"plot       {r['plot']}")
+    return "\n".join(lines)
+
+
+def _percent(gap: float | None) -> str:
+    if gap is None or not math.isfinite(gap):
+        return "-"
+    return f"{100 * gap:.2f} %" if abs(gap) >= 5e-5 else "0 %"
+
+
+def _params_text(params: dict[str, Any]) -> str:
+    if not params:
+        return ""
+    return " {" + ", ".join(f"{k}={v}" for k, v in params.items()) + "}"

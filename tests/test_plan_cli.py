@@ -1,0 +1,269 @@
+"""`antbench plan`: the JSON it prints, the metrics it re-measures, and one-line errors."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import ClassVar
+
+import numpy as np
+import pytest
+
+from benchmarks.cli import main
+from benchmarks.cli.plan_cmd import parse_settings
+from benchmarks.errors import HarnessError
+from maps.formats.movingai import write_map, write_scen
+from maps.grid import GridMap
+from maps.scenario import Scenario
+from maps.shortest import optimal_cost
+from planners.api import Budget, Capabilities, Planner, Problem, Result, Status
+
+REQUIRED = {
+    "planner", "status", "success", "valid", "length", "turns", "turn_histogram",
+    "optimal_length", "gap", "runtime_s", "path", "stats", "map", "start", "goal", "seed",
+    "params", "message",
+}  # fmt: skip
+
+
+# -- planners only these tests load, as 'test_plan_cli:Class' --------------------------------------
+@dataclass(frozen=True)
+class Raising(Planner):
+    """Fails from inside solve, as a buggy plugin would."""
+
+    name: ClassVar[str] = "test-raising"
+    capabilities: ClassVar[Capabilities] = Capabilities(stochastic=False)
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        raise RuntimeError("the planner broke\nsecond line of detail")
+
+
+@dataclass(frozen=True)
+class Liar(Planner):
+    """Claims SOLVED with a straight segment through whatever lies between start and goal."""
+
+    name: ClassVar[str] = "test-liar"
+    capabilities: ClassVar[Capabilities] = Capabilities(stochastic=False)
+    label: str = "x"
+    scale: float = 1.0
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        return Result(Status.SOLVED, path=[problem.start, problem.goal])
+
+
+# -- helpers ---------------------------------------------------------------------------------------
+def plan(capsys, *argv: str) -> tuple[int, str, str]:
+    code = main(["plan", *argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def plan_json(capsys, *argv: str) -> dict:
+    code, out, err = plan(capsys, *argv, "--json")
+    assert code == 0, err
+    lines = out.strip().splitlines()
+    assert len(lines) == 1  # exactly one JSON object
+    return json.loads(lines[0])
+
+
+def assert_one_line_error(code: int, out: str, err: str, *needles: str) -> None:
+    assert code != 0
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    for needle in needles:
+        assert needle in lines[0], lines[0]
+
+
+@pytest.fixture
+def wall_map(tmp_path: Path) -> Path:
+    """A 12x16 MovingAI map with a wall (gap at the bottom) and a .map.scen of three queries."""
+    blocked = np.zeros((12, 16), dtype=bool)
+    blocked[:10, 8] = True
+    blocked[3, 3] = True
+    grid = GridMap(blocked, name="wall")
+    path = write_map(tmp_path / "wall.map", grid)
+    queries = [((0, 0), (0, 15)), ((11, 0), (11, 15)), ((5, 2), (0, 9))]
+    scenarios = [Scenario(i, 0, s, g, optimal_cost(grid, s, g)) for i, (s, g) in enumerate(queries)]
+    write_scen(tmp_path / "wall.map.scen", scenarios, map_file="wall.map", width=16, height=12)
+    return path
+
+
+# -- successful runs -------------------------------------------------------------------------------
+def test_json_on_a_preset_has_every_field_and_the_harness_measures(capsys):
+    data = plan_json(capsys, "paper-20a", "--planner", "astar", "--seed", "3")
+    assert set(data) >= REQUIRED
+    assert data["planner"] == "astar" and data["status"] == "solved"
+    assert data["success"] is True and data["valid"] is True
+    assert data["map"] == "paper-20a" and data["seed"] == 3 and data["params"] == {}
+    assert data["optimal_source"] == "dijkstra"
+    assert data["length"] == pytest.approx(data["optimal_length"], abs=1e-9)
+    assert data["gap"] == pytest.approx(0.0, abs=1e-12)
+    path = np.array(data["path"])
+    assert path[0].tolist() == data["start"] and path[-1].tolist() == data["goal"]
+    steps = np.diff(path, axis=0)
+    assert data["length"] == pytest.approx(np.hypot(steps[:, 0], steps[:, 1]).sum())
+    assert set(data["turn_histogram"]) == {"45", "90", "135", "180"}
+    assert data["turns"] >= sum(data["turn_histogram"].values()) > 0
+    assert data["stats"]["expansions"] > 0
+    assert data["runtime_s"] > 0
+
+
+def test_scenario_takes_the_scen_optimum(capsys, wall_map):
+    data = plan_json(capsys, str(wall_map), "--planner", "astar", "--scenario", "2")
+    assert (data["start"], data["goal"], data["scenario"]) == ([5, 2], [0, 9], 2)
+    assert data["optimal_source"] == "scen"
+    assert data["success"] and data["length"] == pytest.approx(data["optimal_length"], abs=1e-6)
+
+
+def test_explicit_query_and_motion_override(capsys, wall_map):
+    data = plan_json(
+        capsys, str(wall_map), "--planner", "astar", "--start", "0,0", "--goal", "0,15",
+        "--connectivity", "4",
+    )  # fmt: skip
+    assert data["motion"] == {"connectivity": 4, "corner_cutting": False}
+    # down the left, through the gap at rows 10-11, and back up: 4-connected, so Manhattan moves
+    assert data["length"] == pytest.approx(10 + 15 + 10)
+    assert data["optimal_length"] == pytest.approx(35.0)
+    assert data["turn_histogram"]["45"] == 0 and data["turn_histogram"]["135"] == 0
+    cutting = plan_json(
+        capsys, str(wall_map), "--planner", "astar", "--scenario", "0", "--corner-cutting"
+    )
+    assert cutting["motion"]["corner_cutting"] is True
+    assert cutting["optimal_source"] == "dijkstra"  # the .scen optimum holds without cutting only
+
+
+def test_exhausted_budget_is_an_ordinary_outcome(capsys, wall_map):
+    data = plan_json(
+        capsys, str(wall_map), "--planner", "astar", "--scenario", "1", "--budget-iterations", "3"
+    )
+    assert data["status"] == "exhausted" and data["success"] is False
+    assert data["stats"]["expansions"] == 3
+    assert data["path"] == [] and data["valid"] is None and data["length"] is None
+    assert data["budget"] == {"iterations": 3, "seconds": None}
+
+
+def test_readable_summary(capsys):
+    code, out, err = plan(capsys, "paper-20a", "--planner", "astar")
+    assert code == 0 and err == ""
+    for label in ("map", "planner", "status", "valid", "length", "turns", "runtime"):
+        assert any(line.startswith(label) for line in out.splitlines()), label
+    assert "gap 0 %" in out
+
+
+def test_plot_writes_a_png(capsys, tmp_path):
+    out_file = tmp_path / "plan.png"
+    data = plan_json(capsys, "trap-20", "--planner", "astar", "--plot", str(out_file))
+    assert data["plot"] == str(out_file)
+    assert out_file.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert out_file.stat().st_size > 2000
+
+
+def test_set_values_are_json_literals_else_strings(capsys):
+    assert parse_settings(["a=1", "b=2.5", "c=[1, 2]", "d=true", "e=hello", "f=", "g=a=b"]) == {
+        "a": 1, "b": 2.5, "c": [1, 2], "d": True, "e": "hello", "f": "", "g": "a=b",
+    }  # fmt: skip
+    argv = ["--planner", "test_plan_cli:Liar", "--set", "label=7", "--set", "scale=0.5"]
+    code, out, _ = plan(capsys, "paper-20a", *argv, "--json")
+    assert code == 1  # the liar's path is invalid; what matters here is what it was given
+    assert json.loads(out)["params"] == {"label": 7, "scale": 0.5}
+
+
+@pytest.mark.parametrize("item", ["novalue", "=3"])
+def test_set_without_a_key_is_rejected(item):
+    with pytest.raises(HarnessError, match="KEY=VALUE"):
+        parse_settings([item])
+
+
+# -- failures of the planner -----------------------------------------------------------------------
+def test_a_planner_that_raises_is_reported_failed_with_exit_1(capsys):
+    code, out, err = plan(capsys, "paper-20a", "--planner", "test_plan_cli:Raising", "--json")
+    assert code == 1
+    assert "Traceback" not in out + err
+    data = json.loads(out)
+    assert data["status"] == "failed" and data["success"] is False
+    assert data["message"] == "RuntimeError: the planner broke"
+
+
+def test_a_claimed_path_through_walls_is_judged_invalid(capsys, wall_map):
+    code, out, _ = plan(
+        capsys, str(wall_map), "--planner", "test_plan_cli:Liar", "--scenario", "0", "--json"
+    )
+    data = json.loads(out)
+    assert code == 1
+    assert data["status"] == "solved" and data["valid"] is False and data["success"] is False
+    assert "blocked" in data["invalid_reason"]
+    assert data["length"] == pytest.approx(15.0) and data["gap"] is None
+
+
+# -- bad input: one line on stderr, exit 2 ---------------------------------------------------------
+P20 = ["paper-20a", "--planner", "astar"]
+
+
+@pytest.mark.parametrize(
+    ("argv", "needles"),
+    [
+        (["no-such-map", "--planner", "astar"], ["no-such-map", "Presets"]),
+        (["missing.map", "--planner", "astar"], ["missing.map"]),
+        (["paper-20a", "--planner", "astr"], ["astr", "astar"]),
+        ([*P20, "--start", "1;2", "--goal", "3,3"], ["--start", "R,C"]),
+        ([*P20, "--start", "0,0", "--goal", "x,3"], ["--goal"]),
+        ([*P20, "--start", "0,0"], ["--goal"]),
+        ([*P20, "--start", "1,1", "--goal", "0,0"], ["(1, 1)", "blocked"]),
+        ([*P20, "--start", "0,0", "--goal", "20,3"], ["outside"]),
+        ([*P20, "--scenario", "7"], ["scenarios 0..0", "7"]),
+        ([*P20, "--scenario", "x"], ["--scenario"]),
+        ([*P20, "--set", "depth=3"], ["depth", "astar"]),
+        ([*P20, "--set", "oops"], ["KEY=VALUE"]),
+        ([*P20, "--budget-iterations", "0"], ["--budget-iterations"]),
+        ([*P20, "--budget-seconds", "soon"], ["--budget-seconds"]),
+        ([*P20, "--connectivity", "6"], ["--connectivity"]),
+        ([*P20, "--seed", "1.5"], ["--seed"]),
+        ([*P20, "--plot", "out.jpg"], [".jpg"]),
+        (["paper-20a"], ["--planner"]),
+        ([*P20, "--frobnicate"], ["--frobnicate"]),
+    ],
+)  # fmt: skip
+def test_bad_input_is_one_line_and_exit_2(capsys, tmp_path, monkeypatch, argv, needles):
+    monkeypatch.chdir(tmp_path)
+    try:
+        code = main(["plan", *argv])
+    except SystemExit as exit_:  # argparse's own errors
+        code = exit_.code
+    out, err = capsys.readouterr()
+    assert code == 2
+    assert_one_line_error(code, out, err, *needles)
+
+
+def test_scenario_of_a_map_without_scen_file(capsys, tmp_path, wall_map):
+    (tmp_path / "wall.map.scen").unlink()
+    code, out, err = plan(capsys, str(wall_map), "--planner", "astar", "--scenario", "0")
+    assert_one_line_error(code, out, err, "no scenarios")
+    code, out, err = plan(capsys, str(wall_map), "--planner", "astar")
+    assert_one_line_error(code, out, err, "no default query", "--start")
+
+
+def test_both_scenario_and_explicit_query_is_rejected(capsys, wall_map):
+    code, out, err = plan(
+        capsys, str(wall_map), "--planner", "astar", "--scenario", "0", "--start", "0,0",
+        "--goal", "1,1",
+    )  # fmt: skip
+    assert_one_line_error(code, out, err, "either --scenario")
+
+
+def test_the_installed_command_end_to_end(tmp_path):
+    """The real entry point in a fresh process: JSON on success, one line and exit 2 on error."""
+    command = [sys.executable, "-m", "benchmarks.cli", "plan", "trap-20", "--planner", "astar"]
+    done = subprocess.run([*command, "--json"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    data = json.loads(done.stdout)
+    assert data["success"] and math.isclose(data["length"], data["optimal_length"], abs_tol=1e-9)
+    bad = subprocess.run(
+        [*command, "--start", "0,0", "--goal", "0,99"], capture_output=True, text=True, timeout=300
+    )
+    assert bad.returncode == 2 and bad.stdout == ""
+    assert len(bad.stderr.strip().splitlines()) == 1 and "outside" in bad.stderr
