@@ -1,0 +1,324 @@
+"""OMPL's geometric planners (RRT* and its family) behind the antbench contract, on the same grids.
+
+Each planner is a frozen dataclass of its OMPL parameters, applied through OMPL's typed setters, on
+one shared adapter (`OMPLPlanner`). `ompl` is imported inside `solve`, never at import time: without
+the wheel every other planner still works, and an OMPL planner returns `Status.FAILED` with a
+message that says `pip install ompl`. See docs/ompl.md for what an iteration is, the default caps,
+how faithful the trace is and what is reproducible.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from planners._ompl_runtime import OMPLUnavailableError, load_ompl, seed_ompl
+from planners.api import Budget, Capabilities, Planner, Problem, Result, Status, Trace
+from planners.errors import InvalidParameterError
+
+OMPL_CAPABILITIES = Capabilities(complete=False, optimal=False, continuous=True, stochastic=True)
+
+
+def _polyline_length(points: np.ndarray) -> float:
+    if len(points) < 2:
+        return 0.0
+    return float(np.sum(np.hypot(*np.diff(points, axis=0).T)))
+
+
+def _check(condition: bool, planner: str, name: str, value: Any, rule: str) -> None:
+    if not condition:
+        raise InvalidParameterError(f"{planner}: {name} must be {rule}, got {value!r}")
+
+
+@dataclass(frozen=True)
+class OMPLPlanner(Planner):
+    """The shared adapter: builds the OMPL problem, runs it in slices, turns it into a Result.
+
+    `simplify` runs OMPL's path simplifier on the returned path (off by default); `trace_points`
+    is the number of slices (trace rows) over the budget; `default_iterations` caps a run whose
+    Budget has neither an iteration nor a time limit.
+    """
+
+    simplify: bool = False
+    trace_points: int = 40
+    default_iterations: int = 10_000
+
+    capabilities: ClassVar[Capabilities] = OMPL_CAPABILITIES
+    ompl_class: ClassVar[str] = ""
+    counts_iterations: ClassVar[bool] = True  # the planner has numIterations()
+    optimizing: ClassVar[bool] = True  # keeps improving after the first solution (has bestCost())
+    roadmap: ClassVar[bool] = False  # PRM family: grown on this thread, queried per slice
+
+    def __post_init__(self) -> None:
+        label = self.name or type(self).__name__
+        _check(isinstance(self.simplify, bool), label, "simplify", self.simplify, "true or false")
+        for field_name in ("trace_points", "default_iterations"):
+            value = getattr(self, field_name)
+            _check(
+                isinstance(value, int) and not isinstance(value, bool) and value >= 1,
+                label,
+                field_name,
+                value,
+                "a whole number >= 1",
+            )
+        self._validate(label)
+
+    # -- what each planner writes -----------------------------------------------------------------
+    def _validate(self, label: str) -> None:
+        """Check the planner's own fields (raise InvalidParameterError naming the field)."""
+
+    def _configure(self, planner: Any) -> None:
+        """Apply the dataclass fields through OMPL's typed setters."""
+
+    def _planner_stats(self, planner: Any) -> dict[str, float]:
+        """Planner-specific counters read after the run."""
+        return {}
+
+    # -- the contract ------------------------------------------------------------------------------
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        try:
+            _, og, ou = load_ompl()
+        except OMPLUnavailableError as error:
+            return Result(Status.FAILED, message=str(error))
+        from planners import _ompl_run, _ompl_space
+
+        # The clock starts after the one-off loads of a process (OMPL, the compiled segment test:
+        # about 0.3 s), so that the first run in a worker is not starved of its budget.
+        _ompl_space.warm_up()
+        deadline = budget.start()
+        if problem.start == problem.goal:
+            return Result(
+                Status.SOLVED,
+                path=np.array([problem.start], dtype=np.float64),
+                trace=Trace(iteration=[0], seconds=[deadline.elapsed()], best_cost=[0.0]),
+                stats={"iterations": 0.0, "raw_length": 0.0},
+            )
+        seed_ompl(ou, seed)  # before anything that draws random numbers is built
+        setup = _ompl_space.build_setup(problem)
+        planner = getattr(og, self.ompl_class)(setup.info)
+        self._configure(planner)
+        setup.simple.setPlanner(planner)
+        setup.simple.setup()
+        iterations = budget.iterations
+        if iterations is None and budget.seconds is None:
+            iterations = self.default_iterations
+        schedule = _ompl_run.make_schedule(iterations, budget.seconds, self.trace_points)
+        try:
+            if self.roadmap:
+                outcome = _ompl_run.run_roadmap(setup, planner, deadline, schedule, problem.goal)
+            else:
+                outcome = _ompl_run.run_tree(
+                    setup,
+                    planner,
+                    deadline,
+                    schedule,
+                    counts_iterations=self.counts_iterations,
+                    optimizing=self.optimizing,
+                )
+        except RuntimeError as error:  # OMPL's C++ exceptions arrive as RuntimeError
+            return Result(Status.FAILED, message=f"{self.name}: OMPL raised: {error}")
+        stats: dict[str, float] = {
+            "iterations": float(outcome.iterations),
+            "slices": float(outcome.slices),
+            "motion_checks": float(setup.motion.checks),
+            **outcome.extra,
+            **self._planner_stats(planner),
+        }
+        trace = outcome.trace()
+        if not outcome.exact or outcome.points is None:
+            return Result(
+                Status.EXHAUSTED,
+                trace=trace,
+                stats=stats,
+                message=f"no exact solution after {outcome.iterations} iterations "
+                f"in {deadline.elapsed():.3g} s",
+            )
+        return self._solved(problem, setup, outcome.points, trace, stats)
+
+    def _solved(
+        self, problem: Problem, setup: Any, points: np.ndarray, trace: Trace, stats: dict
+    ) -> Result:
+        from maps.validation import path_problem
+        from planners import _ompl_run
+
+        stats["raw_length"] = _polyline_length(points)
+        if self.simplify:
+            points = _ompl_run.simplify(setup, points)
+            stats["simplified_length"] = _polyline_length(points)
+        # Valid by construction; re-checked so that a binding bug can never pass as a solution.
+        reason = path_problem(problem.map, points, problem.start, problem.goal, grid_moves=False)
+        if reason is not None:
+            return Result(
+                Status.FAILED,
+                trace=trace,
+                stats=stats,
+                message=f"{self.name}: OMPL returned a path that fails the exact check: {reason}",
+            )
+        return Result(Status.SOLVED, path=points, trace=trace, stats=stats)
+
+
+def _check_range(label: str, value: float) -> None:
+    _check(
+        isinstance(value, int | float) and math.isfinite(value) and value >= 0,
+        label,
+        "range",
+        value,
+        "a finite number >= 0 (0: OMPL's default, a fifth of the map's diagonal)",
+    )
+
+
+def _check_fraction(label: str, name: str, value: float) -> None:
+    _check(isinstance(value, int | float) and 0 <= value <= 1, label, name, value, "in [0, 1]")
+
+
+def _check_rewire(label: str, value: float) -> None:
+    _check(
+        isinstance(value, int | float) and math.isfinite(value) and value > 0,
+        label,
+        "rewire_factor",
+        value,
+        "a finite number > 0 (>= 1 keeps asymptotic optimality)",
+    )
+
+
+def _check_bool(label: str, name: str, value: Any) -> None:
+    _check(isinstance(value, bool), label, name, value, "true or false")
+
+
+@dataclass(frozen=True)
+class RRTStar(OMPLPlanner):
+    """OMPL RRT*. An iteration is one RRT* sample (`numIterations()`). Range 0: OMPL's default."""
+
+    range: float = 0.0
+    goal_bias: float = 0.05
+    rewire_factor: float = 1.1
+    k_nearest: bool = True
+    delay_collision_checking: bool = True
+
+    name: ClassVar[str] = "rrtstar"
+    ompl_class: ClassVar[str] = "RRTstar"
+
+    def _validate(self, label: str) -> None:
+        _check_range(label, self.range)
+        _check_fraction(label, "goal_bias", self.goal_bias)
+        _check_rewire(label, self.rewire_factor)
+        _check_bool(label, "k_nearest", self.k_nearest)
+        _check_bool(label, "delay_collision_checking", self.delay_collision_checking)
+
+    def _configure(self, planner: Any) -> None:
+        if self.range > 0:
+            planner.setRange(float(self.range))
+        planner.setGoalBias(float(self.goal_bias))
+        planner.setRewireFactor(float(self.rewire_factor))
+        planner.setKNearest(self.k_nearest)
+        planner.setDelayCC(self.delay_collision_checking)
+
+
+@dataclass(frozen=True)
+class InformedRRTStar(RRTStar):
+    """OMPL Informed RRT*: RRT* sampling only the ellipse that can still improve the best path."""
+
+    name: ClassVar[str] = "informed-rrtstar"
+    ompl_class: ClassVar[str] = "InformedRRTstar"
+
+
+@dataclass(frozen=True)
+class RRTConnect(OMPLPlanner):
+    """OMPL RRTConnect: two trees, stops at its first solution (not optimizing).
+
+    It keeps no iteration count, so an iteration here is one evaluation of the termination
+    condition, which RRTConnect makes once per sample (one extension of both trees).
+    """
+
+    range: float = 0.0
+
+    name: ClassVar[str] = "rrtconnect"
+    ompl_class: ClassVar[str] = "RRTConnect"
+    counts_iterations: ClassVar[bool] = False
+    optimizing: ClassVar[bool] = False
+
+    def _validate(self, label: str) -> None:
+        _check_range(label, self.range)
+
+    def _configure(self, planner: Any) -> None:
+        if self.range > 0:
+            planner.setRange(float(self.range))
+
+
+@dataclass(frozen=True)
+class PRMStar(OMPLPlanner):
+    """OMPL PRM*: a roadmap with k* = e(1 + 1/d) log n neighbours. An iteration is one milestone."""
+
+    default_iterations: int = 2_000
+
+    name: ClassVar[str] = "prmstar"
+    ompl_class: ClassVar[str] = "PRMstar"
+    roadmap: ClassVar[bool] = True
+
+    def _planner_stats(self, planner: Any) -> dict[str, float]:
+        return {"milestones": float(planner.milestoneCount()), "edges": float(planner.edgeCount())}
+
+
+@dataclass(frozen=True)
+class BITStar(OMPLPlanner):
+    """OMPL BIT*. An iteration is one BIT* iteration (one edge taken from its queue), far cheaper
+    than an RRT* sample, hence the larger default cap."""
+
+    samples_per_batch: int = 100
+    rewire_factor: float = 1.1
+    k_nearest: bool = True
+    pruning: bool = True
+    prune_threshold_fraction: float = 0.05
+    just_in_time_sampling: bool = False
+    drop_samples_on_prune: bool = False
+    strict_queue_ordering: bool = True
+    delay_rewiring_until_initial_solution: bool = False
+    default_iterations: int = 100_000
+
+    name: ClassVar[str] = "bitstar"
+    ompl_class: ClassVar[str] = "BITstar"
+
+    def _validate(self, label: str) -> None:
+        _check(
+            isinstance(self.samples_per_batch, int) and not isinstance(self.samples_per_batch, bool)
+            and self.samples_per_batch >= 1,
+            label, "samples_per_batch", self.samples_per_batch, "a whole number >= 1",
+        )  # fmt: skip
+        _check_rewire(label, self.rewire_factor)
+        _check_fraction(label, "prune_threshold_fraction", self.prune_threshold_fraction)
+        for flag in (
+            "k_nearest",
+            "pruning",
+            "just_in_time_sampling",
+            "drop_samples_on_prune",
+            "strict_queue_ordering",
+            "delay_rewiring_until_initial_solution",
+        ):
+            _check_bool(label, flag, getattr(self, flag))
+
+    def _configure(self, planner: Any) -> None:
+        planner.setSamplesPerBatch(self.samples_per_batch)
+        planner.setRewireFactor(float(self.rewire_factor))
+        planner.setUseKNearest(self.k_nearest)
+        planner.setPruning(self.pruning)
+        planner.setPruneThresholdFraction(float(self.prune_threshold_fraction))
+        planner.setJustInTimeSampling(self.just_in_time_sampling)
+        planner.setDropSamplesOnPrune(self.drop_samples_on_prune)
+        planner.setStrictQueueOrdering(self.strict_queue_ordering)
+        planner.setDelayRewiringUntilInitialSolution(self.delay_rewiring_until_initial_solution)
+
+    def _planner_stats(self, planner: Any) -> dict[str, float]:
+        return {"batches": float(planner.numBatches())}
+
+
+__all__ = [
+    "BITStar",
+    "InformedRRTStar",
+    "OMPLPlanner",
+    "PRMStar",
+    "RRTConnect",
+    "RRTStar",
+]
