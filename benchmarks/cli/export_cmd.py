@@ -1,0 +1,38 @@
+"""`antbench export results.db --format csv|ompl-log [-o OUT]`."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("database", help="results file written by `antbench run`")
+    parser.add_argument("--format", choices=("csv", "ompl-log"), default="csv")
+    parser.add_argument(
+        "-o",
+        "--output",
+        default=None,
+        help="CSV file (default: DATABASE with .csv), or for ompl-log a folder that gets one .log "
+        "per problem (default: DATABASE stem + '-ompl')",
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    from benchmarks.export import export_csv, export_ompl_logs
+
+    db = Path(args.database)
+    if args.format == "csv":
+        out = Path(args.output) if args.output else db.with_suffix(".csv")
+        count = export_csv(db, out)
+        print(f"antbench: {count} trials -> {out}", file=sys.stderr)
+        return 0
+    out_dir = Path(args.output) if args.output else db.with_name(db.stem + "-ompl")
+    files = export_ompl_logs(db, out_dir)
+    print(
+        f"antbench: {len(files)} OMPL benchmark logs -> {out_dir} (load them with "
+        f"`ompl_benchmark_statistics {out_dir}/*.log -d benchmark.db`)",
+        file=sys.stderr,
+    )
+    return 0

@@ -1,0 +1,161 @@
+"""`antbench run [SUITE]`: run a suite's trials in isolated workers into an SQLite results file."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import os
+import signal
+import sys
+import time
+from fnmatch import fnmatchcase
+from typing import Any
+
+from benchmarks.errors import HarnessError, StoreError
+from benchmarks.trials import Trial
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "suite",
+        nargs="?",
+        default=None,
+        help="suite TOML file, or the name of a shipped suite (default: the default suite)",
+    )
+    parser.add_argument("-o", "--output", default="results.db", help="results file (SQLite)")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="local worker processes (default: the CPU count); with --dask-local, dask workers",
+    )
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--dask", metavar="ADDRESS", help="run on the dask scheduler at ADDRESS")
+    where.add_argument("--dask-local", action="store_true", help="run on a local dask cluster")
+    parser.add_argument(
+        "--only",
+        metavar="PATTERN",
+        action="append",
+        default=[],
+        help="keep trials whose planner label, map or problem name matches this shell pattern "
+        "(repeat for several; a trial matching any is kept)",
+    )
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue into an existing results file: run only the trials it does not hold",
+    )
+    parser.add_argument("--list", action="store_true", help="print the trials and exit")
+
+
+def selected(trials: list[Trial], patterns: list[str]) -> list[Trial]:
+    if not patterns:
+        return trials
+    return [
+        t
+        for t in trials
+        if any(
+            fnmatchcase(name, pattern)
+            for pattern in patterns
+            for name in (
+                t.planner_label,
+                t.map_name,
+                t.problem_name,
+                f"{t.problem_name}/{t.planner_label}",
+            )
+        )
+    ]
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C."""
+
+
+def _on_sigterm(signum: int, frame: Any) -> None:
+    raise _Terminated()
+
+
+def run(args: argparse.Namespace) -> int:
+    from benchmarks import environment
+    from benchmarks.progress import Progress
+    from benchmarks.store import ResultStore
+    from benchmarks.suite import load_suite, resolve_suite_path
+
+    suite = load_suite(resolve_suite_path(args.suite))
+    trials = selected(suite.trials(), args.only)
+    if args.only and not trials:
+        raise HarnessError(
+            f"--only {' '.join(args.only)}: no trial of suite {suite.name!r} matches"
+        )
+    if args.list:
+        for trial in trials:
+            print(f"{trial.key[:12]}  {trial.display}")
+        return 0
+    workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
+    if workers < 1:
+        raise HarnessError(f"--workers must be >= 1, got {workers}")
+
+    store = ResultStore(args.output)
+    try:
+        if store.trial_count() and not args.resume:
+            raise StoreError(
+                f"{args.output} already holds {store.trial_count()} trials: pass --resume to run "
+                "only the missing ones into it, or -o another file"
+            )
+        done_keys = store.trial_keys()
+        todo = [t for t in trials if t.key not in done_keys]
+        backend = "dask" if args.dask else "dask-local" if args.dask_local else "local"
+        run_id = store.begin_run(
+            suite,
+            environment.describe(),
+            backend=backend,
+            workers=workers,
+            planned=len(trials),
+            skipped=len(trials) - len(todo),
+            argv=sys.argv[1:],
+        )
+        progress = Progress(len(todo))
+
+        def on_row(row: dict[str, Any]) -> None:
+            store.add_trial(run_id, row)
+            progress.update(row)
+
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+        started = time.perf_counter()
+        try:
+            if args.dask or args.dask_local:
+                from benchmarks.distributed import run_dask
+
+                run_dask(todo, on_row, address=args.dask, local_workers=workers)
+            else:
+                from benchmarks.pool import run_local
+
+                run_local(todo, on_row, workers=workers)
+        except KeyboardInterrupt as interrupt:
+            signal.signal(signal.SIGTERM, signal.SIG_IGN)
+            progress.close()
+            store.end_run(run_id, "interrupted")
+            print(
+                f"antbench: interrupted: {progress.done} trials finished and kept in "
+                f"{args.output} ({len(todo) - progress.done} not run); "
+                "run again with --resume to finish",
+                file=sys.stderr,
+            )
+            return 143 if isinstance(interrupt, _Terminated) else 130
+        finally:
+            with contextlib.suppress(ValueError):
+                signal.signal(signal.SIGTERM, previous)
+        progress.close()
+        store.end_run(run_id, "finished")
+        elapsed = time.perf_counter() - started
+        skipped = len(trials) - len(todo)
+        print(
+            f"antbench: suite {suite.name!r}: {progress.done} trials run in {elapsed:.1f} s "
+            f"({progress.failed} failed, {progress.invalid} invalid paths"
+            + (f", {skipped} already stored" if skipped else "")
+            + f") -> {args.output}",
+            file=sys.stderr,
+        )
+        return 0
+    finally:
+        store.close()

@@ -1,0 +1,274 @@
+"""Run one trial inside a worker process and return its results row (a plain dict).
+
+The harness times `solve` itself (wall and CPU), reads the worker's peak memory, and measures the
+returned path with `maps.metrics.measure`: the row's metrics are the harness's judgement; the
+planner's own counters are kept raw in `stats_json`.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import math
+import os
+import resource
+import socket
+import time
+import traceback
+from collections.abc import Callable
+from datetime import UTC, datetime
+from typing import Any
+
+import numpy as np
+
+from benchmarks.trials import Trial
+
+# Harness statuses besides the planner's own (solved, exhausted, infeasible, failed).
+ERROR, TIMEOUT, CRASHED, MEMORY = "error", "timeout", "crashed", "memory"
+
+_MB = 1024 * 1024
+
+
+def now_iso() -> str:
+    return datetime.now(UTC).isoformat(timespec="milliseconds")
+
+
+def worker_name() -> str:
+    return f"{socket.gethostname()}:{os.getpid()}"
+
+
+def set_memory_limit(memory_mb: float | None) -> None:
+    """Cap this process's address space (soft limit) so a runaway planner gets MemoryError."""
+    _, hard = resource.getrlimit(resource.RLIMIT_AS)
+    if memory_mb is None:
+        soft = hard
+    else:
+        soft = int(memory_mb * _MB)
+        if hard != resource.RLIM_INFINITY:
+            soft = min(soft, hard)
+    resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+
+
+def _reset_peak_rss() -> bool:
+    """Reset the kernel's peak resident memory mark (Linux >= 4.0); False if unavailable."""
+    try:
+        with open("/proc/self/clear_refs", "w") as handle:
+            handle.write("5")
+        return True
+    except OSError:
+        return False
+
+
+def peak_rss_mb() -> float:
+    """Peak resident memory of this process in MB (since the last reset, where supported)."""
+    try:
+        with open("/proc/self/status") as handle:
+            for line in handle:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def base_row(trial: Trial) -> dict[str, Any]:
+    """The columns every row has, whatever happened."""
+    return {
+        "trial_key": trial.key,
+        "suite_name": trial.suite_name,
+        "problem_key": trial.problem_key,
+        "map_key": trial.map_key,
+        "planner_label": trial.planner_label,
+        "planner_name": trial.planner_name,
+        "params_json": json.dumps(
+            _plain(trial.full_params if trial.full_params is not None else trial.params),
+            sort_keys=True,
+        ),
+        "provenance_json": json.dumps(_plain(trial.provenance), sort_keys=True)
+        if trial.provenance is not None
+        else None,
+        "seed": trial.seed,
+        "budget_iterations": trial.budget_iterations,
+        "budget_seconds": trial.budget_seconds,
+        "timeout_s": trial.timeout_s,
+        "memory_mb": trial.memory_mb,
+        "success": 0,
+        "valid": None,
+        "worker": worker_name(),
+        "finished_at": now_iso(),
+    }
+
+
+def failure_row(trial: Trial, status: str, error: str, wall_s: float | None = None) -> dict:
+    """A row for a trial that produced no result: error, timeout, crash or memory."""
+    row = base_row(trial)
+    row.update(status=status, error=error, wall_s=wall_s)
+    return row
+
+
+_PLANNERS: dict[str, tuple[type, dict[str, Any]]] = {}
+
+
+def _planner_class(trial: Trial) -> tuple[type, dict[str, Any]]:
+    """The planner class and its provenance, once per worker process.
+
+    The parent looked the planner up in the registry when it read the suite and sends the class
+    target with the trial; importing it directly spares each new worker the registry's scan of
+    the installed distributions (about a second for an unpackaged `module:Class`).
+    """
+    name = trial.planner_name
+    if name not in _PLANNERS:
+        target = (trial.provenance or {}).get("class")
+        if target and ":" in target:
+            module, _, qualname = target.partition(":")
+            obj: Any = importlib.import_module(module.strip())
+            for part in qualname.strip().split("."):
+                obj = getattr(obj, part)
+            _PLANNERS[name] = (obj, dict(trial.provenance or {}))
+        else:
+            from planners import registry
+
+            _PLANNERS[name] = (registry.load(name), registry.provenance(name))
+    return _PLANNERS[name]
+
+
+def run_trial(trial: Trial, on_solve: Callable[[], None] | None = None) -> dict[str, Any]:
+    """Build, run, time and measure one trial. Exceptions become an `error`/`memory` row.
+
+    `on_solve` is called just before `solve` (the isolated worker starts the trial's timeout
+    there, so importing the planner and loading its compiled code do not count against it).
+    """
+    from planners.api import Budget, Problem
+
+    try:
+        cls, provenance = _planner_class(trial)
+        planner = cls(**trial.params)  # the parameters were checked when the suite was read
+        problem = Problem(
+            trial.map,
+            trial.start,
+            trial.goal,
+            optimal_cost=trial.optimal_cost,
+            name=trial.problem_name,
+        )
+        budget = Budget(iterations=trial.budget_iterations, seconds=trial.budget_seconds)
+    except Exception:
+        return failure_row(trial, ERROR, traceback.format_exc())
+
+    if on_solve is not None:
+        on_solve()
+    peak_reset = _reset_peak_rss()
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    try:
+        result = planner.solve(problem, budget, trial.seed)
+    except MemoryError:
+        wall = time.perf_counter() - wall0
+        return failure_row(trial, MEMORY, traceback.format_exc(), wall)
+    except Exception:
+        wall = time.perf_counter() - wall0
+        return failure_row(trial, ERROR, traceback.format_exc(), wall)
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+    peak = peak_rss_mb()
+
+    row = base_row(trial)
+    try:
+        row.update(
+            status=result.status.value,
+            error=result.message or None,
+            wall_s=wall,
+            cpu_s=cpu,
+            peak_rss_mb=peak,
+            peak_rss_since="trial" if peak_reset else "process",
+            params_json=json.dumps(_plain(planner.params()), sort_keys=True),
+            provenance_json=json.dumps(_plain(provenance), sort_keys=True),
+            stats_json=json.dumps(_plain(dict(result.stats)), sort_keys=True),
+            trace_json=json.dumps(_plain(result.trace.to_dict())),
+            path_json=json.dumps(np.asarray(result.path).tolist()),
+        )
+        row.update(_trace_times(result.trace))
+        row.update(_measure(trial, planner, result))
+    except Exception:
+        return failure_row(
+            trial, ERROR, "measuring the result failed:\n" + traceback.format_exc(), wall
+        )
+    return row
+
+
+def _measure(trial: Trial, planner: Any, result: Any) -> dict[str, Any]:
+    from maps.metrics import measure
+
+    path = np.asarray(result.path, dtype=np.float64)
+    if len(path) == 0:
+        return {"valid": None, "success": 0}
+    metrics = measure(
+        trial.map,
+        path,
+        trial.start,
+        trial.goal,
+        grid_moves=not type(planner).capabilities.continuous,
+        optimal_cost=trial.optimal_cost,
+    )
+    valid = bool(metrics.valid)
+    out: dict[str, Any] = {
+        "valid": int(valid),
+        "invalid_reason": metrics.invalid_reason,
+        "success": int(valid and result.status.value == "solved"),
+        "turns": int(metrics.turns),
+        "turn_histogram_json": json.dumps(
+            {str(k): int(v) for k, v in metrics.turn_histogram.items()}
+        ),
+        "total_turning_deg": float(metrics.total_turning_deg),
+        "weighted_turn_cost": float(metrics.weighted_turn_cost),
+    }
+    # an invalid path has no length worth comparing (schema: NULL without a valid path)
+    out["length"] = float(metrics.length) if valid else None
+    out["measured_length"] = _finite(metrics.length)
+    out["gap"] = _finite(metrics.gap) if valid else None
+    return out
+
+
+def _trace_times(trace: Any) -> dict[str, Any]:
+    """First solution and first reaching of the final best cost, from the trace columns."""
+    best = np.asarray(trace.best_cost, dtype=np.float64)
+    out: dict[str, Any] = {
+        "time_first_s": None,
+        "iter_first": None,
+        "time_best_s": None,
+        "iter_best": None,
+    }
+    finite = np.flatnonzero(np.isfinite(best))
+    if len(finite) == 0:
+        return out
+    first = int(finite[0])
+    final = float(best[finite[-1]])
+    reached = int(np.flatnonzero(np.isfinite(best) & (best <= final + 1e-12))[0])
+    out.update(
+        time_first_s=float(trace.seconds[first]),
+        iter_first=int(trace.iteration[first]),
+        time_best_s=float(trace.seconds[reached]),
+        iter_best=int(trace.iteration[reached]),
+    )
+    return out
+
+
+def _finite(value: Any) -> float | None:
+    if value is None:
+        return None
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def _plain(value: Any) -> Any:
+    """JSON-ready copy: numpy scalars/arrays to Python, non-finite floats to None."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist())
+    if isinstance(value, np.generic):
+        return _plain(value.item())
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, (str, int, bool)) or value is None:
+        return value
+    return str(value)

@@ -1,0 +1,220 @@
+"""Exports of a results store: CSV (one row per trial) and OMPL's benchmark log format.
+
+OMPL's `ompl_benchmark_statistics` (in the `ompl` wheel) reads one experiment per log file into the
+SQLite database that Planner Arena shows; we write one log per (suite, problem), one "planner" per
+planner label, one run per seed. The format is the one `ompl::tools::Benchmark` writes.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import re
+import sqlite3
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+from benchmarks.errors import HarnessError
+
+# trial columns left out of the CSV: large JSON blobs (they stay in the store)
+CSV_SKIP = ("path_json", "trace_json")
+# status values in the order of the OMPL log's `status` enum
+STATUSES = ("solved", "exhausted", "infeasible", "failed", "error", "timeout", "crashed", "memory")
+
+# (OMPL run property, type, trial column)
+RUN_PROPERTIES = (
+    ("time", "REAL", "wall_s"),
+    ("solved", "BOOLEAN", "success"),
+    ("status", "ENUM", "status"),
+    ("valid", "BOOLEAN", "valid"),
+    ("solution length", "REAL", "length"),
+    ("gap", "REAL", "gap"),
+    ("turns", "INTEGER", "turns"),
+    ("weighted turn cost", "REAL", "weighted_turn_cost"),
+    ("total turning deg", "REAL", "total_turning_deg"),
+    ("cpu time", "REAL", "cpu_s"),
+    ("memory", "REAL", "peak_rss_mb"),
+    ("time first", "REAL", "time_first_s"),
+    ("iterations first", "INTEGER", "iter_first"),
+    ("time best", "REAL", "time_best_s"),
+    ("iterations best", "INTEGER", "iter_best"),
+    ("seed", "INTEGER", "seed"),
+)
+
+
+def _connect(db_path: str | Path) -> sqlite3.Connection:
+    path = Path(db_path)
+    if not path.is_file():
+        raise HarnessError(f"{path}: no such results file")
+    conn = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+    conn.row_factory = sqlite3.Row
+    try:
+        tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+    except sqlite3.DatabaseError as error:
+        raise HarnessError(f"{path}: not an SQLite results file ({error})") from None
+    if not {"trials", "problems", "maps", "suite_runs"} <= tables:
+        raise HarnessError(f"{path}: not an antbench results file (tables: {sorted(tables)})")
+    return conn
+
+
+def export_csv(db_path: str | Path, out: str | Path) -> int:
+    """Write one CSV row per trial, with map and problem names; returns the row count."""
+    conn = _connect(db_path)
+    columns = [r[1] for r in conn.execute("PRAGMA table_info(trials)") if r[1] not in CSV_SKIP]
+    query = (
+        "SELECT m.name AS map_name, m.family AS map_family, p.name AS problem_name, "
+        "p.optimal_cost AS optimal_cost, p.optimal_source AS optimal_source, "
+        + ", ".join(f"t.{c}" for c in columns)
+        + " FROM trials t LEFT JOIN problems p ON p.problem_key = t.problem_key "
+        "LEFT JOIN maps m ON m.map_key = t.map_key "
+        "ORDER BY t.suite_name, m.name, p.name, t.planner_label, t.seed"
+    )
+    count = 0
+    with open(out, "w", newline="", encoding="utf-8") as handle:
+        cursor = conn.execute(query)
+        writer = csv.writer(handle)
+        writer.writerow([d[0] for d in cursor.description])
+        for row in cursor:
+            writer.writerow(["" if v is None else v for v in row])
+            count += 1
+    conn.close()
+    return count
+
+
+def _value(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else ""
+    return str(value)
+
+
+def _one_line(value: Any) -> str:
+    return re.sub(r"\s+", " ", str(value)).strip()
+
+
+def _safe_name(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._#-]+", "_", text).strip("_") or "experiment"
+
+
+def export_ompl_logs(db_path: str | Path, out_dir: str | Path) -> list[Path]:
+    """Write one OMPL benchmark log per (suite, problem) into `out_dir`; returns the files."""
+    conn = _connect(db_path)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    experiments: dict[tuple[str, str], list[sqlite3.Row]] = defaultdict(list)
+    for row in conn.execute(
+        "SELECT t.*, p.name AS problem_name, p.optimal_cost AS optimal_cost, p.start_row, "
+        "p.start_col, p.goal_row, p.goal_col, m.name AS map_name, m.family AS map_family "
+        "FROM trials t JOIN problems p ON p.problem_key = t.problem_key "
+        "JOIN maps m ON m.map_key = t.map_key ORDER BY t.planner_label, t.seed"
+    ):
+        experiments[(row["suite_name"], row["problem_key"])].append(row)
+    runs_info = {
+        r["suite_name"]: r
+        for r in conn.execute("SELECT * FROM suite_runs ORDER BY run_id")  # the latest run wins
+    }
+    written: list[Path] = []
+    used: set[str] = set()
+    for (suite_name, _), rows in sorted(
+        experiments.items(), key=lambda kv: (kv[0][0], kv[1][0]["problem_name"])
+    ):
+        info = runs_info.get(suite_name)
+        name = _safe_name(f"{suite_name}-{rows[0]['problem_name']}")
+        while name in used:
+            name += "_"
+        used.add(name)
+        path = out / f"{name}.log"
+        path.write_text(_experiment_log(suite_name, rows, info), encoding="utf-8")
+        written.append(path)
+    conn.close()
+    return written
+
+
+def _experiment_log(suite_name: str, rows: list[sqlite3.Row], info: sqlite3.Row | None) -> str:
+    first = rows[0]
+    by_label: dict[str, list[sqlite3.Row]] = defaultdict(list)
+    for row in rows:
+        by_label[row["planner_label"]].append(row)
+    version = info["antbench_version"] if info is not None and info["antbench_version"] else "0"
+    props = [
+        f"suite TEXT = {_one_line(suite_name)}",
+        f"map TEXT = {_one_line(first['map_name'])}",
+        f"map_family TEXT = {_one_line(first['map_family'])}",
+        f"start TEXT = {first['start_row']},{first['start_col']}",
+        f"goal TEXT = {first['goal_row']},{first['goal_col']}",
+    ]
+    if first["optimal_cost"] is not None:  # the reader cannot take an empty property value
+        props.append(f"optimal_cost REAL = {_value(first['optimal_cost'])}")
+    lines = [
+        f"antbench version {version}",
+        f"Experiment {_one_line(suite_name)}/{_one_line(first['problem_name'])}",
+        f"{len(props)} experiment properties",
+        *props,
+        f"Running on {_one_line(info['host']) if info is not None else 'unknown'}",
+        f"Starting at {info['started_at'] if info is not None else first['finished_at']}",
+        "<<<|",
+        *[
+            line
+            for line in (info["suite_text"] if info is not None else "").splitlines()
+            if not line.startswith(("|>>>", "<<<|"))
+        ],
+        "|>>>",
+        "<<<|",
+        _one_line(info["cpu"]) if info is not None else "",
+        "|>>>",
+        f"{first['seed']} is the random seed",
+        f"{_value(max((r['timeout_s'] or 0.0) for r in rows))} seconds per run",
+        f"{_value(max((r['memory_mb'] or 0.0) for r in rows))} MB per run",
+        f"{max(len(v) for v in by_label.values())} runs per planner",
+        f"{_value(sum((r['wall_s'] or 0.0) for r in rows))} seconds spent to collect the data",
+        "1 enum type",
+        "status|" + "|".join(STATUSES),
+        f"{len(by_label)} planners",
+    ]
+    for label, runs in by_label.items():
+        params = json.loads(runs[0]["params_json"] or "{}")
+        lines.append(_one_line(label))
+        lines.append(f"{len(params) + 1} common properties")
+        lines.append(f"planner = {_one_line(runs[0]['planner_name'])}")
+        lines.extend(f"{_one_line(k)} = {_one_line(json.dumps(v))}" for k, v in params.items())
+        lines.append(f"{len(RUN_PROPERTIES)} properties for each run")
+        lines.extend(f"{name} {kind}" for name, kind, _ in RUN_PROPERTIES)
+        lines.append(f"{len(runs)} runs")
+        for run in runs:
+            values = []
+            for _, kind, column in RUN_PROPERTIES:
+                value = run[column]
+                if kind == "ENUM":
+                    value = STATUSES.index(value) if value in STATUSES else ""
+                values.append(_value(value))
+            lines.append("".join(f"{v}; " for v in values))
+        lines.append("3 progress properties for each run")
+        lines.extend(["time REAL", "best cost REAL", "iterations INTEGER"])
+        lines.append(f"{len(runs)} runs")
+        for run in runs:
+            lines.append(_progress_line(run["trace_json"]))
+        lines.append(".")
+    return "\n".join(lines) + "\n"
+
+
+def _progress_line(trace_json: str | None) -> str:
+    """`t,cost,iter,;` per sample, one sample per distinct time (OMPL's progress key is time)."""
+    if not trace_json:
+        return ""
+    trace = json.loads(trace_json)
+    seen: set[float] = set()
+    samples = []
+    for t, cost, it in zip(
+        trace.get("seconds", []),
+        trace.get("best_cost", []),
+        trace.get("iteration", []),
+        strict=False,
+    ):
+        if t is None or t in seen:
+            continue
+        seen.add(t)
+        samples.append(f"{_value(t)},{_value(cost)},{_value(it)},;")
+    return "".join(samples)

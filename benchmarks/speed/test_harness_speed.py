@@ -1,0 +1,129 @@
+"""Speed of the harness itself (pytest-benchmark; plain `pytest` does not collect this folder).
+
+    pytest benchmarks/speed/test_harness_speed.py                       # measure
+    pytest benchmarks/speed/test_harness_speed.py --benchmark-disable   # smoke test, small sizes
+
+What it measures: the harness's own cost per trial beside the planner's time (in process and
+through an isolated worker), the store's cost per committed row, trials per second on the default
+suite with 1 and 2 workers, and a synthetic suite of trivial trials (10,000 when measuring) with
+its run time and file size. Figures and conditions: docs/harness.md.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+PLUGINS = Path(__file__).resolve().parents[2] / "tests" / "plugins"
+sys.path.insert(0, str(PLUGINS))
+from harness_support import use_plugins  # noqa: E402
+
+from benchmarks.execute import run_trial  # noqa: E402
+from benchmarks.pool import IsolatedRunner, run_local  # noqa: E402
+from benchmarks.store import ResultStore  # noqa: E402
+from benchmarks.suite import load_suite, packaged_suites, parse_suite  # noqa: E402
+
+use_plugins()
+
+OPEN = """
+[[maps]]
+grid = ["........", "........", "........", "........"]
+name = "open"
+start = [0, 0]
+goal = [3, 7]
+[[planners]]
+planner = "misbehaving:Straight"
+"""
+ENV = {"antbench_version": "speed", "host": "h", "cpu": "c"}
+
+
+def synthetic(seeds: int):
+    return parse_suite(f'name = "synthetic"\nseeds = {seeds}\n' + OPEN)
+
+
+def test_in_process_cost_per_trial(benchmark):
+    """run_trial on a trivial planner: nearly all of it is the harness (build, time, measure)."""
+    (trial,) = synthetic(1).trials()
+    run_trial(trial)  # warm: imports, compiled code
+    row = benchmark(run_trial, trial)
+    benchmark.extra_info["planner_solve_s"] = row["wall_s"]
+    assert row["success"] == 1
+
+
+def test_isolated_round_trip_per_trial(benchmark):
+    """The same trial through a worker process: pickling, the pipe, the timeout watch."""
+    (trial,) = synthetic(1).trials()
+    runner = IsolatedRunner()
+    try:
+        runner.run(trial)  # start the worker
+        row = benchmark(runner.run, trial)
+    finally:
+        runner.close()
+    benchmark.extra_info["planner_solve_s"] = row["wall_s"]
+    assert row["success"] == 1
+
+
+def test_store_commit_per_row(benchmark, tmp_path):
+    suite = synthetic(1)
+    (trial,) = suite.trials()
+    row = run_trial(trial)
+    counter = iter(range(10**9))
+    with ResultStore(tmp_path / "r.db") as store:
+        run_id = store.begin_run(suite, ENV, backend="local", workers=1, planned=1, skipped=0)
+
+        def commit() -> None:
+            store.add_trial(run_id, {**row, "trial_key": f"k{next(counter)}"})
+
+        benchmark(commit)
+
+
+def _run_into_store(suite, trials, path: Path, workers: int) -> float:
+    """What `antbench run` does after reading the suite: workers -> one writer -> the file."""
+    started = time.perf_counter()
+    with ResultStore(path) as store:
+        run_id = store.begin_run(
+            suite, ENV, backend="local", workers=workers, planned=len(trials), skipped=0
+        )
+        run_local(trials, lambda row: store.add_trial(run_id, row), workers=workers)
+        store.end_run(run_id, "finished")
+    return time.perf_counter() - started
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_synthetic_suite(benchmark, tmp_path, workers):
+    """10,000 trivial trials (300 in smoke mode) through workers into a results file."""
+    count = 300 if benchmark.disabled else 10_000
+    suite = synthetic(count)
+    trials = suite.trials()
+    paths = iter(tmp_path / f"r{i}.db" for i in range(1000))
+    last: dict[str, Path] = {}
+
+    def once() -> float:
+        last["path"] = next(paths)
+        return _run_into_store(suite, trials, last["path"], workers)
+
+    seconds = benchmark.pedantic(once, rounds=1, iterations=1)
+    size = last["path"].stat().st_size
+    benchmark.extra_info.update(
+        trials=count, seconds=seconds, trials_per_s=count / seconds, file_mb=size / 1e6
+    )
+    assert size > 0
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_default_suite_throughput(benchmark, tmp_path, workers):
+    """The default suite's trials per second (its first 8 trials in smoke mode)."""
+    suite = load_suite(packaged_suites()["default"])
+    trials = suite.trials()
+    if benchmark.disabled:
+        trials = trials[:8]
+    paths = iter(tmp_path / f"d{i}.db" for i in range(1000))
+    seconds = benchmark.pedantic(
+        lambda: _run_into_store(suite, trials, next(paths), workers), rounds=1, iterations=1
+    )
+    benchmark.extra_info.update(
+        trials=len(trials), seconds=seconds, trials_per_s=len(trials) / seconds
+    )

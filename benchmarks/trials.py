@@ -1,0 +1,80 @@
+"""One trial = one planner label on one problem with one seed, and its stable key.
+
+A trial carries everything a worker needs (the map itself, not a reference to a file), so it runs
+the same in a local worker process and on a dask worker on another machine.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+from maps.grid import Cell, GridMap
+
+
+def canonical_json(value: Any) -> str:
+    """JSON with sorted keys and no spaces: the same value always gives the same text."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), allow_nan=False, default=str)
+
+
+def digest(value: Any) -> str:
+    """sha256 hex of the canonical JSON of `value`."""
+    return hashlib.sha256(canonical_json(value).encode()).hexdigest()
+
+
+def problem_key(map_key: str, start: Cell, goal: Cell) -> str:
+    """Identity of a query: the map's content hash (cells and motion model), start and goal."""
+    return digest({"map": map_key, "start": list(start), "goal": list(goal)})
+
+
+@dataclass(frozen=True)
+class Trial:
+    """Everything one run needs; `key` is derived, never given."""
+
+    suite_name: str
+    map: GridMap
+    map_name: str
+    problem_name: str
+    start: Cell
+    goal: Cell
+    optimal_cost: float | None
+    planner_label: str
+    planner_name: str
+    params: dict[str, Any]
+    seed: int
+    budget_iterations: int | None = None
+    budget_seconds: float | None = None
+    timeout_s: float = 60.0
+    memory_mb: float | None = None
+    # where the planner comes from (registry.provenance, looked up once by the parent); not part
+    # of the key
+    provenance: dict[str, Any] | None = field(default=None, compare=False)
+    full_params: dict[str, Any] | None = field(default=None, compare=False)
+    key: str = field(init=False)
+    problem_key: str = field(init=False)
+
+    def __post_init__(self) -> None:
+        pkey = problem_key(self.map.key, self.start, self.goal)
+        object.__setattr__(self, "problem_key", pkey)
+        identity = {
+            "suite": self.suite_name,
+            "map": self.map.key,
+            "problem": pkey,
+            "label": self.planner_label,
+            "planner": self.planner_name,
+            "params": self.params,
+            "seed": self.seed,
+            "budget": [self.budget_iterations, self.budget_seconds],
+        }
+        object.__setattr__(self, "key", digest(identity))
+
+    @property
+    def map_key(self) -> str:
+        return self.map.key
+
+    @property
+    def display(self) -> str:
+        """A short human name, for progress lines and error messages."""
+        return f"{self.problem_name}/{self.planner_label}/seed={self.seed}"

@@ -1,0 +1,58 @@
+"""Helpers for the harness tests: put the test planners on every worker's path, write suites."""
+
+from __future__ import annotations
+
+import os
+import sqlite3
+import sys
+from pathlib import Path
+
+PLUGINS = Path(__file__).resolve().parent
+REPO = PLUGINS.parents[1]
+
+
+def plugin_env() -> dict[str, str]:
+    """Environment for subprocesses (CLI runs, dask workers) that must import `misbehaving`."""
+    env = dict(os.environ)
+    parts = [str(PLUGINS), str(REPO), env.get("PYTHONPATH", "")]
+    env["PYTHONPATH"] = os.pathsep.join(p for p in parts if p)
+    return env
+
+
+def use_plugins() -> None:
+    """Make `misbehaving:...` importable here and in child processes started from here."""
+    if str(PLUGINS) not in sys.path:
+        sys.path.insert(0, str(PLUGINS))
+    os.environ["PYTHONPATH"] = plugin_env()["PYTHONPATH"]
+
+
+WALL_MAP = """
+[[maps]]
+grid = ["......", ".####.", "......"]
+name = "wall"
+start = [0, 0]
+goal = [2, 5]
+"""
+
+OPEN_MAP = """
+[[maps]]
+grid = ["........", "........", "........", "........"]
+name = "open"
+start = [0, 0]
+goal = [3, 7]
+"""
+
+
+def write_suite(folder: Path, body: str, name: str = "t") -> Path:
+    path = folder / f"{name}.toml"
+    path.write_text(f'name = "{name}"\n' + body)
+    return path
+
+
+def rows(db: Path, query: str = "SELECT * FROM trials ORDER BY trial_key") -> list[dict]:
+    conn = sqlite3.connect(db)
+    conn.row_factory = sqlite3.Row
+    try:
+        return [dict(r) for r in conn.execute(query)]
+    finally:
+        conn.close()

@@ -1,0 +1,116 @@
+"""Test planners for the harness: one well-behaved, and one for each way a plugin can misbehave.
+
+Loaded by the harness as `misbehaving:ClassName` with this folder on the worker's sys.path.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import time
+from collections import deque
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from planners.api import Budget, Capabilities, Planner, Problem, Result, Status, Trace
+
+
+def bfs_path(problem: Problem) -> np.ndarray | None:
+    """Fewest-moves grid path (deterministic: neighbours in motion-model order)."""
+    grid, start, goal = problem.map, problem.start, problem.goal
+    parent = {start: None}
+    frontier = deque([start])
+    while frontier:
+        cell = frontier.popleft()
+        if cell == goal:
+            cells = []
+            while cell is not None:
+                cells.append(cell)
+                cell = parent[cell]
+            return np.array(cells[::-1], dtype=float)
+        for nxt, _ in grid.neighbours(cell):
+            if nxt not in parent:
+                parent[nxt] = cell
+                frontier.append(nxt)
+    return None
+
+
+@dataclass(frozen=True)
+class Good(Planner):
+    """Deterministic BFS; `delay` seconds of sleep first (to make runs last for interrupt tests)."""
+
+    name: ClassVar[str] = "test-good"
+    capabilities: ClassVar[Capabilities] = Capabilities(complete=True, stochastic=False)
+    delay: float = 0.0
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        if self.delay:
+            time.sleep(self.delay)
+        path = bfs_path(problem)
+        if path is None:
+            return Result(Status.INFEASIBLE)
+        cost = problem.map.path_cost(path)
+        trace = Trace(iteration=[1], seconds=[0.0], best_cost=[cost])
+        return Result(Status.SOLVED, path, trace, stats={"expanded": len(path), "seed": seed})
+
+
+@dataclass(frozen=True)
+class Straight(Planner):
+    """A continuous planner that answers the straight segment start -> goal (valid on open maps)."""
+
+    name: ClassVar[str] = "test-straight"
+    capabilities: ClassVar[Capabilities] = Capabilities(continuous=True, stochastic=False)
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        return Result(Status.SOLVED, np.array([problem.start, problem.goal], dtype=float))
+
+
+@dataclass(frozen=True)
+class Raiser(Planner):
+    name: ClassVar[str] = "test-raiser"
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        raise RuntimeError("deliberate failure inside solve")
+
+
+@dataclass(frozen=True)
+class Hanger(Planner):
+    name: ClassVar[str] = "test-hanger"
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        while True:
+            time.sleep(1.0)
+
+
+@dataclass(frozen=True)
+class Suicide(Planner):
+    name: ClassVar[str] = "test-suicide"
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        os.kill(os.getpid(), signal.SIGKILL)
+        raise AssertionError("unreachable")
+
+
+@dataclass(frozen=True)
+class WallWalker(Planner):
+    """Claims SOLVED with the straight segment start -> goal, through whatever is in between."""
+
+    name: ClassVar[str] = "test-wallwalker"
+    capabilities: ClassVar[Capabilities] = Capabilities(continuous=True)
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        return Result(Status.SOLVED, np.array([problem.start, problem.goal], dtype=float))
+
+
+@dataclass(frozen=True)
+class MemoryHog(Planner):
+    """Allocates (and touches) memory without bound."""
+
+    name: ClassVar[str] = "test-memoryhog"
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        hoard = []
+        while True:
+            hoard.append(np.ones(16 * 1024 * 1024 // 8))  # 16 MB, touched

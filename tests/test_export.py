@@ -1,0 +1,130 @@
+"""Exports: CSV, and OMPL benchmark logs that OMPL's own ompl_benchmark_statistics loads."""
+
+from __future__ import annotations
+
+import csv
+import shutil
+import sqlite3
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent / "plugins"))
+from harness_support import OPEN_MAP, WALL_MAP, use_plugins
+
+from benchmarks.cli import main
+from benchmarks.errors import HarnessError
+from benchmarks.export import export_csv, export_ompl_logs
+from benchmarks.pool import run_local
+from benchmarks.store import ResultStore
+from benchmarks.suite import parse_suite
+
+use_plugins()
+SUITE = (
+    'name = "exp"\nseeds = 3\ntimeout = 5\n'
+    + WALL_MAP
+    + OPEN_MAP
+    + '[[planners]]\nplanner = "misbehaving:Good"\nlabel = "good"\n'
+    + '[[planners]]\nplanner = "misbehaving:WallWalker"\nlabel = "walker"\n'
+    + '[[planners]]\nplanner = "misbehaving:Raiser"\nlabel = "raiser"\n'
+)
+
+
+@pytest.fixture(scope="module")
+def db(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("export") / "r.db"
+    suite = parse_suite(SUITE)
+    env = {"antbench_version": "9.9", "host": "testhost", "cpu": "cpu x 2"}
+    with ResultStore(path) as store:
+        run_id = store.begin_run(suite, env, backend="local", workers=2, planned=18, skipped=0)
+        run_local(suite.trials(), lambda row: store.add_trial(run_id, row), workers=2)
+        store.end_run(run_id, "finished")
+    return path
+
+
+def test_csv_has_a_row_per_trial_with_names(db, tmp_path):
+    out = tmp_path / "r.csv"
+    assert export_csv(db, out) == 18
+    with open(out, newline="") as handle:
+        table = list(csv.DictReader(handle))
+    assert len(table) == 18
+    assert {
+        "map_name",
+        "problem_name",
+        "optimal_cost",
+        "planner_label",
+        "seed",
+        "status",
+        "success",
+        "length",
+        "gap",
+        "wall_s",
+    } <= set(table[0])
+    assert "path_json" not in table[0]
+    good = [r for r in table if r["planner_label"] == "good"]
+    assert {r["problem_name"] for r in good} == {"wall", "open"}
+    assert all(r["success"] == "1" and float(r["gap"]) == pytest.approx(0) for r in good)
+    assert {r["status"] for r in table if r["planner_label"] == "raiser"} == {"error"}
+
+
+def test_ompl_benchmark_statistics_loads_the_logs(db, tmp_path):
+    logs = export_ompl_logs(db, tmp_path / "logs")
+    assert len(logs) == 2  # one experiment per problem
+    script = shutil.which("ompl_benchmark_statistics", path=str(Path(sys.executable).parent))
+    command = [script] if script else [sys.executable, "-m", "ompl.ompl_benchmark_statistics"]
+    arena = tmp_path / "arena.db"
+    subprocess.run(
+        [*command, *map(str, logs), "-d", str(arena)],
+        check=True,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    conn = sqlite3.connect(arena)
+    assert conn.execute("SELECT COUNT(*) FROM runs").fetchone()[0] == 18
+    assert sorted(r[0] for r in conn.execute("SELECT name FROM experiments")) == [
+        "exp/open",
+        "exp/wall",
+    ]
+    assert {r[0] for r in conn.execute("SELECT version FROM experiments")} == {"antbench 9.9"}
+    names = {r[0] for r in conn.execute("SELECT DISTINCT name FROM plannerConfigs")}
+    assert names == {"good", "walker", "raiser"}
+    solved = dict(
+        conn.execute(
+            "SELECT c.name, SUM(r.solved) FROM runs r JOIN plannerConfigs c ON c.id = r.plannerid "
+            "GROUP BY c.name"
+        ).fetchall()
+    )
+    assert solved == {"good": 6, "walker": 3, "raiser": 0}  # the walker's wall runs are invalid
+    status = dict(
+        conn.execute(
+            "SELECT c.name, e.description FROM runs r JOIN plannerConfigs c ON c.id = r.plannerid "
+            "JOIN enums e ON e.name = 'status' AND e.value = r.status GROUP BY c.name"
+        ).fetchall()
+    )
+    assert status["raiser"] == "error" and status["good"] == "solved"
+    lengths = [
+        r[0]
+        for r in conn.execute(
+            "SELECT r.solution_length FROM runs r JOIN plannerConfigs c ON c.id = r.plannerid "
+            "JOIN experiments x ON x.id = r.experimentid "
+            "WHERE c.name = 'good' AND x.name = 'exp/wall'"
+        )
+    ]
+    assert lengths == [7.0, 7.0, 7.0]
+    assert conn.execute("SELECT COUNT(*) FROM progress").fetchone()[0] == 6  # good's traces
+    assert conn.execute("SELECT COUNT(*) FROM bestPlannerConfigs").fetchone()[0] >= 1
+
+
+def test_export_cli(db, tmp_path, capsys):
+    out = tmp_path / "x.csv"
+    assert main(["export", str(db), "--format", "csv", "-o", str(out)]) == 0
+    assert out.is_file()
+    assert main(["export", str(db), "--format", "ompl-log", "-o", str(tmp_path / "logs")]) == 0
+    assert len(list((tmp_path / "logs").glob("*.log"))) == 2
+    assert main(["export", str(tmp_path / "missing.db")]) == 2
+    assert "no such results file" in capsys.readouterr().err
+    with pytest.raises(HarnessError):
+        export_csv(tmp_path / "x.csv", tmp_path / "y.csv")

@@ -1,0 +1,150 @@
+"""Isolated workers: misbehaving planners become recorded failures; every other run is intact."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent / "plugins"))
+from harness_support import OPEN_MAP, WALL_MAP, use_plugins
+
+from benchmarks.execute import run_trial
+from benchmarks.pool import IsolatedRunner, run_local
+from benchmarks.suite import parse_suite
+
+use_plugins()
+
+MISBEHAVING = (
+    'name = "misbehaving"\nseeds = 2\ntimeout = 2\n'
+    + WALL_MAP
+    + OPEN_MAP
+    + "".join(
+        f'[[planners]]\nplanner = "misbehaving:{cls}"\nlabel = "{label}"\n'
+        for cls, label in [
+            ("Good", "good"),
+            ("Raiser", "raiser"),
+            ("Hanger", "hanger"),
+            ("Suicide", "suicide"),
+            ("WallWalker", "wallwalker"),
+        ]
+    )
+    + '[[planners]]\nplanner = "misbehaving:MemoryHog"\nlabel = "hog"\nmemory_mb = 700\n'
+)
+
+
+@pytest.fixture(scope="module")
+def misbehaving_rows():
+    suite = parse_suite(MISBEHAVING)
+    rows: list[dict] = []
+    started = run_local(suite.trials(), rows.append, workers=2)
+    return suite, rows, started
+
+
+def test_every_trial_gets_exactly_one_row(misbehaving_rows):
+    suite, rows, _ = misbehaving_rows
+    assert sorted(r["trial_key"] for r in rows) == sorted(t.key for t in suite.trials())
+
+
+def by_label(rows, label):
+    found = [r for r in rows if r["planner_label"] == label]
+    assert len(found) == 4  # 2 maps x 2 seeds
+    return found
+
+
+def test_failures_are_recorded_with_reasons(misbehaving_rows):
+    _, rows, _ = misbehaving_rows
+    for row in by_label(rows, "raiser"):
+        assert row["status"] == "error" and row["success"] == 0
+        assert "Traceback" in row["error"] and "deliberate failure inside solve" in row["error"]
+    for row in by_label(rows, "hanger"):
+        assert row["status"] == "timeout" and "2 s" in row["error"]
+        assert row["wall_s"] == pytest.approx(2.0, abs=1.5)
+    for row in by_label(rows, "suicide"):
+        assert row["status"] == "crashed" and "SIGKILL" in row["error"]
+    for row in by_label(rows, "hog"):
+        assert row["status"] == "memory" and "MemoryError" in row["error"]
+
+
+def test_a_path_through_a_wall_is_invalid_not_successful(misbehaving_rows):
+    _, rows, _ = misbehaving_rows
+    # the wall map's goal is (2, 5); the open map's (3, 7)
+    wall = [r for r in by_label(rows, "wallwalker") if json.loads(r["path_json"])[-1] == [2, 5]]
+    assert len(wall) == 2
+    for row in wall:
+        assert row["status"] == "solved"  # the planner's word ...
+        assert row["valid"] == 0 and row["success"] == 0  # ... and the harness's judgement
+        assert "blocked" in row["invalid_reason"]
+        assert row["length"] is None and row["gap"] is None
+    open_rows = [r for r in by_label(rows, "wallwalker") if r not in wall]
+    assert all(r["valid"] == 1 and r["success"] == 1 for r in open_rows)
+
+
+def test_good_runs_are_intact_and_measured_by_the_harness(misbehaving_rows):
+    suite, rows, _ = misbehaving_rows
+    optima = {p.key: p.optimal_cost for m in suite.maps for p in m.problems}
+    for row in by_label(rows, "good"):
+        assert row["status"] == "solved" and row["valid"] == 1 and row["success"] == 1
+        assert row["error"] is None
+        # BFS takes fewest moves; on these maps that is also the optimum
+        assert row["length"] == pytest.approx(optima[row["problem_key"]])
+        assert row["gap"] == pytest.approx(0.0, abs=1e-12)
+        assert row["wall_s"] >= 0 and row["cpu_s"] >= 0 and row["peak_rss_mb"] > 0
+        assert json.loads(row["stats_json"])["seed"] == row["seed"]
+        assert json.loads(row["provenance_json"])["class"] == "misbehaving:Good"
+        assert json.loads(row["trace_json"])["best_cost"] == [row["length"]]
+        assert row["time_best_s"] == 0.0 and row["iter_best"] == 1
+
+
+def test_dead_workers_are_replaced(misbehaving_rows):
+    _, rows, started = misbehaving_rows
+    # 4 hangs + 4 kills + 4 memory exits each cost a worker process (replaced when next needed)
+    assert started >= 12  # at least 10 replacements, the last deaths need none
+    assert len({r["worker"] for r in rows}) >= 8
+
+
+def test_runner_runs_again_after_a_crash():
+    suite = parse_suite(
+        'name = "x"\nseeds = 1\n'
+        + OPEN_MAP
+        + '[[planners]]\nplanner = "misbehaving:Suicide"\n'
+        + '[[planners]]\nplanner = "misbehaving:Good"\n'
+    )
+    crash, good = suite.trials()
+    runner = IsolatedRunner()
+    try:
+        assert runner.run(crash)["status"] == "crashed"
+        assert runner.run(good)["status"] == "solved"
+        first = runner.run(good)["worker"]
+        assert runner.run(good)["worker"] == first  # a healthy worker is reused
+        assert runner.started == 2
+    finally:
+        runner.close()
+
+
+def test_in_process_rows_match_isolated_rows():
+    suite = parse_suite(
+        'name = "x"\nseeds = [4]\n' + WALL_MAP + '[[planners]]\nplanner = "misbehaving:Good"\n'
+    )
+    (trial,) = suite.trials()
+    runner = IsolatedRunner()
+    try:
+        isolated = runner.run(trial)
+    finally:
+        runner.close()
+    local = run_trial(trial)
+    for key in (
+        "status",
+        "valid",
+        "success",
+        "length",
+        "turns",
+        "path_json",
+        "gap",
+        "weighted_turn_cost",
+        "turn_histogram_json",
+        "trial_key",
+    ):
+        assert isolated[key] == local[key], key

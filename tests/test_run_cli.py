@@ -1,0 +1,184 @@
+"""`antbench run` end to end in subprocesses: resume, refusal to mix, --only, and interrupts."""
+
+from __future__ import annotations
+
+import io
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent / "plugins"))
+from harness_support import OPEN_MAP, WALL_MAP, plugin_env, rows, write_suite
+
+ANTBENCH = [sys.executable, "-m", "benchmarks.cli"]
+RESULT_COLUMNS = (
+    "trial_key",
+    "planner_label",
+    "seed",
+    "params_json",
+    "status",
+    "success",
+    "valid",
+    "invalid_reason",
+    "length",
+    "turns",
+    "turn_histogram_json",
+    "total_turning_deg",
+    "weighted_turn_cost",
+    "gap",
+    "path_json",
+    "stats_json",
+    "problem_key",
+    "map_key",
+)
+
+
+def antbench(*args: str, check: bool = True) -> subprocess.CompletedProcess:
+    done = subprocess.run(
+        [*ANTBENCH, *args], env=plugin_env(), capture_output=True, text=True, timeout=300
+    )
+    if check and done.returncode != 0:
+        raise AssertionError(f"antbench {args} exited {done.returncode}:\n{done.stderr}")
+    return done
+
+
+def results(db: Path) -> list[tuple]:
+    query = f"SELECT {', '.join(RESULT_COLUMNS)} FROM trials ORDER BY trial_key"
+    return [tuple(r.values()) for r in rows(db, query)]
+
+
+def small_suite(folder: Path, *, delay: float = 0.0, seeds: int = 3) -> Path:
+    return write_suite(
+        folder,
+        f"seeds = {seeds}\n"
+        + WALL_MAP
+        + OPEN_MAP
+        + '[[planners]]\nplanner = "misbehaving:Good"\nlabel = "good"\n'
+        + f"params = {{ delay = {delay} }}\n"
+        + '[[planners]]\nplanner = "misbehaving:WallWalker"\nlabel = "walker"\n',
+    )
+
+
+def test_run_resume_and_refusal(tmp_path):
+    suite = small_suite(tmp_path)
+    db = tmp_path / "r.db"
+    done = antbench("run", str(suite), "-o", str(db), "--workers", "2")
+    assert "12 trials run" in done.stderr
+    first = results(db)
+    assert len(first) == 12
+    again = antbench("run", str(suite), "-o", str(db), check=False)
+    assert again.returncode == 2
+    assert "--resume" in again.stderr and "Traceback" not in again.stderr
+    assert len(again.stderr.strip().splitlines()) == 1
+    resumed = antbench("run", str(suite), "-o", str(db), "--resume")
+    assert "0 trials run" in resumed.stderr and "12 already stored" in resumed.stderr
+    assert results(db) == first  # nothing run twice, nothing duplicated
+    runs = rows(db, "SELECT status, trials_planned, trials_skipped FROM suite_runs ORDER BY run_id")
+    assert [(r["status"], r["trials_skipped"]) for r in runs] == [("finished", 0), ("finished", 12)]
+
+
+def test_only_keeps_matching_trials_and_resume_fills_in(tmp_path):
+    suite = small_suite(tmp_path)
+    db = tmp_path / "r.db"
+    antbench("run", str(suite), "-o", str(db), "--only", "walker", "--workers", "1")
+    assert {r["planner_label"] for r in rows(db)} == {"walker"}
+    assert len(rows(db)) == 6
+    antbench("run", str(suite), "-o", str(db), "--only", "wall", "--resume", "--workers", "1")
+    assert len(rows(db)) == 9  # the 3 good trials on map "wall" were missing
+    missing = antbench("run", str(suite), "-o", str(db), "--only", "nothing*", check=False)
+    assert missing.returncode == 2 and "no trial" in missing.stderr
+
+
+def test_bad_suite_is_one_line_exit_2(tmp_path):
+    bad = write_suite(tmp_path, "seeds = 2\n" + WALL_MAP + '[[planners]]\nplanner = "astr"\n')
+    done = antbench("run", str(bad), "-o", str(tmp_path / "x.db"), check=False)
+    assert done.returncode == 2
+    assert done.stderr.count("\n") == 1 and "astar" in done.stderr and str(bad) in done.stderr
+
+
+@pytest.fixture(scope="module")
+def slow_suite(tmp_path_factory):
+    """A suite whose good trials take 0.3 s each, and the table of its uninterrupted run."""
+    folder = tmp_path_factory.mktemp("slow")
+    suite = small_suite(folder, delay=0.3, seeds=8)
+    reference = folder / "reference.db"
+    antbench("run", str(suite), "-o", str(reference), "--workers", "2")
+    return suite, results(reference)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_interrupt_keeps_finished_trials_and_resume_completes(tmp_path, slow_suite, signum):
+    suite, reference = slow_suite
+    total = 2 * 8 * 2
+    assert len(reference) == total
+
+    db = tmp_path / "interrupted.db"
+    proc = subprocess.Popen(
+        [*ANTBENCH, "run", str(suite), "-o", str(db), "--workers", "2"],
+        env=plugin_env(),
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 120
+    count = 0
+    while time.monotonic() < deadline and proc.poll() is None:
+        if db.exists():
+            try:
+                conn = sqlite3.connect(db, timeout=5)
+                count = conn.execute("SELECT COUNT(*) FROM trials").fetchone()[0]
+                conn.close()
+            except sqlite3.OperationalError:
+                count = 0
+            if count >= 6:
+                break
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run finished before it could be interrupted"
+    proc.send_signal(signum)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == (130 if signum == signal.SIGINT else 143), stderr
+    assert "--resume" in stderr and "Traceback" not in stderr
+
+    conn = sqlite3.connect(db)
+    assert conn.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+    kept = conn.execute("SELECT COUNT(*) FROM trials").fetchone()[0]
+    assert 6 <= kept < total
+    assert conn.execute("SELECT status FROM suite_runs").fetchone()[0] == "interrupted"
+    bad = conn.execute("SELECT COUNT(*) FROM trials WHERE status NOT IN ('solved')").fetchone()[0]
+    assert bad == 0  # trials cut short by the interrupt leave no row, not a failure row
+    conn.close()
+
+    done = antbench("run", str(suite), "-o", str(db), "--resume", "--workers", "2")
+    assert f"{total - kept} trials run" in done.stderr
+    assert results(db) == reference
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_bar_counts_and_is_quiet_off_a_terminal():
+    from benchmarks.progress import Progress
+
+    piped = io.StringIO()
+    quiet = Progress(3, stream=piped)
+    for status in ("solved", "error", "solved"):
+        quiet.update({"status": status, "valid": 1})
+    quiet.close()
+    assert piped.getvalue() == ""
+    assert (quiet.done, quiet.failed) == (3, 1)
+
+    terminal = _Terminal()
+    bar = Progress(4, stream=terminal)
+    for status, valid in (("solved", 1), ("timeout", None), ("solved", 0)):
+        bar.update({"status": status, "valid": valid})
+    bar._bar.refresh()
+    text = terminal.getvalue()
+    bar.close()
+    assert "done=3 failed=1 invalid=1 left=1" in text
+    assert "3/4" in text

@@ -1,0 +1,125 @@
+"""The results store: the documented schema, one row per trial key, consistent after interrupts."""
+
+from __future__ import annotations
+
+import re
+import sqlite3
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent / "plugins"))
+from harness_support import OPEN_MAP, WALL_MAP, use_plugins
+
+from benchmarks.errors import StoreError
+from benchmarks.execute import run_trial
+from benchmarks.store import SCHEMA_VERSION, ResultStore
+from benchmarks.suite import parse_suite
+
+use_plugins()
+DOC = Path(__file__).resolve().parents[1] / "docs" / "results-schema.md"
+SUITE = (
+    'name = "s"\nseeds = 2\n' + WALL_MAP + OPEN_MAP + '[[planners]]\nplanner = "misbehaving:Good"\n'
+)
+ENV = {
+    "antbench_version": "0",
+    "versions": {"numpy": "x"},
+    "python": "3",
+    "host": "h",
+    "cpu": "c",
+    "git_commit": None,
+}
+
+
+def documented_columns() -> dict[str, set[str]]:
+    """Table -> column names, read from the `## `table`` sections of docs/results-schema.md."""
+    tables: dict[str, set[str]] = {}
+    current = None
+    for line in DOC.read_text().splitlines():
+        heading = re.match(r"## `(\w+)`", line)
+        if heading:
+            current = tables.setdefault(heading.group(1), set())
+        elif current is not None and line.startswith("| ") and not line.startswith("| ---"):
+            cell = line.split("|")[1].strip()
+            if cell != "column":
+                current.update(c.strip() for c in cell.split(","))
+    return tables
+
+
+def test_store_has_every_documented_column(tmp_path):
+    documented = documented_columns()
+    assert {"meta", "suite_runs", "maps", "problems", "trials"} <= set(documented)
+    with ResultStore(tmp_path / "r.db") as store:
+        for table, columns in documented.items():
+            have = {r[1] for r in store.conn.execute(f"PRAGMA table_info({table})")}
+            assert columns <= have, (table, columns - have)
+        assert store.conn.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
+        version = store.conn.execute("SELECT value FROM meta WHERE key='schema_version'")
+        assert version.fetchone()[0] == str(SCHEMA_VERSION)
+
+
+def test_rows_are_written_once_and_maps_round_trip(tmp_path):
+    suite = parse_suite(SUITE)
+    trials = suite.trials()
+    path = tmp_path / "r.db"
+    with ResultStore(path) as store:
+        run_id = store.begin_run(
+            suite, ENV, backend="local", workers=1, planned=len(trials), skipped=0
+        )
+        rows = [run_trial(t) for t in trials]
+        assert all(store.add_trial(run_id, row) for row in rows)
+        assert not store.add_trial(run_id, rows[0])  # the same key again: nothing written
+        assert store.trial_count() == len(trials)
+        assert store.trial_keys() == {t.key for t in trials}
+        store.end_run(run_id, "finished")
+    conn = sqlite3.connect(path)
+    for suite_map in suite.maps:
+        h, w, blob = conn.execute(
+            "SELECT height, width, blocked FROM maps WHERE map_key = ?", (suite_map.grid.key,)
+        ).fetchone()
+        cells = np.unpackbits(np.frombuffer(blob, dtype=np.uint8), count=h * w).reshape(h, w)
+        assert np.array_equal(cells.astype(bool), suite_map.grid.blocked)
+    problems = conn.execute("SELECT name, optimal_cost, optimal_source FROM problems").fetchall()
+    assert [(n, pytest.approx(c), s) for n, c, s in sorted(problems)] == [
+        ("open", 4 + 3 * 2**0.5, "dijkstra"),  # 3 diagonal and 4 straight moves
+        ("wall", 7.0, "dijkstra"),
+    ]
+    status, ended = conn.execute("SELECT status, ended_at FROM suite_runs").fetchone()
+    assert status == "finished" and ended
+    assert conn.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+    orphans = conn.execute(
+        "SELECT COUNT(*) FROM trials t LEFT JOIN problems p USING (problem_key) "
+        "WHERE p.problem_key IS NULL"
+    ).fetchone()[0]
+    assert orphans == 0
+
+
+def test_a_second_run_adds_a_run_row_but_no_map_twice(tmp_path):
+    suite = parse_suite(SUITE)
+    with ResultStore(tmp_path / "r.db") as store:
+        first = store.begin_run(suite, ENV, backend="local", workers=1, planned=4, skipped=0)
+        second = store.begin_run(suite, ENV, backend="local", workers=1, planned=4, skipped=4)
+        assert second == first + 1
+        assert store.conn.execute("SELECT COUNT(*) FROM maps").fetchone()[0] == 2
+        assert store.conn.execute("SELECT COUNT(*) FROM problems").fetchone()[0] == 2
+
+
+def test_foreign_files_are_refused(tmp_path):
+    other = tmp_path / "other.db"
+    sqlite3.connect(other).execute("CREATE TABLE x (a)").connection.commit()
+    with pytest.raises(StoreError, match="not an antbench results store"):
+        ResultStore(other)
+    junk = tmp_path / "junk.db"
+    junk.write_bytes(b"this is not sqlite" * 100)
+    with pytest.raises(StoreError, match="not an antbench results file"):
+        ResultStore(junk)
+    newer = tmp_path / "newer.db"
+    ResultStore(newer).close()
+    conn = sqlite3.connect(newer)
+    conn.execute("UPDATE meta SET value = '99' WHERE key = 'schema_version'")
+    conn.commit()
+    conn.close()
+    with pytest.raises(StoreError, match="version 99"):
+        ResultStore(newer)

@@ -1,0 +1,328 @@
+"""Suite files: expansion into trials, stable keys, optima, errors naming file, key, value."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent / "plugins"))
+from harness_support import OPEN_MAP, WALL_MAP, use_plugins, write_suite
+
+from benchmarks.errors import SuiteError
+from benchmarks.suite import load_suite, packaged_suites, parse_suite
+from maps.grid import GridMap, MotionModel
+from maps.shortest import optimal_cost
+
+use_plugins()
+
+GOOD = '\n[[planners]]\nplanner = "misbehaving:Good"\nlabel = "good"\n'
+
+
+def test_expansion_counts_labels_and_same_seeds(tmp_path):
+    text = (
+        "seeds = [3, 5, 8]\n"
+        + WALL_MAP
+        + OPEN_MAP
+        + GOOD
+        + '[[planners]]\nplanner = "misbehaving:Good"\nlabel = "slow"\n'
+        "grid = { delay = [0.0, 0.5] }\n"
+    )
+    suite = load_suite(write_suite(tmp_path, text))
+    labels = [p.label for p in suite.planners]
+    assert labels == ["good", "slow[delay=0]", "slow[delay=0.5]"]
+    assert [p.params for p in suite.planners] == [{}, {"delay": 0.0}, {"delay": 0.5}]
+    trials = suite.trials()
+    assert len(trials) == 2 * 3 * 3
+    for label in labels:
+        for problem in ("wall", "open"):
+            seeds = sorted(
+                t.seed for t in trials if t.planner_label == label and t.problem_name == problem
+            )
+            assert seeds == [3, 5, 8]
+    assert len({t.key for t in trials}) == len(trials)
+
+
+def test_seed_count_means_zero_to_n_minus_one(tmp_path):
+    suite = load_suite(write_suite(tmp_path, "seeds = 4\n" + WALL_MAP + GOOD))
+    assert suite.seeds == (0, 1, 2, 3)
+
+
+def test_trial_keys_are_stable_and_change_with_what_they_name(tmp_path):
+    text = "seeds = 2\n" + WALL_MAP + GOOD
+    a = [t.key for t in load_suite(write_suite(tmp_path, text)).trials()]
+    b = [t.key for t in load_suite(write_suite(tmp_path, text)).trials()]
+    assert a == b
+    other_seeds = [
+        t.key for t in parse_suite('name = "t"\nseeds = [1, 2]\n' + WALL_MAP + GOOD).trials()
+    ]
+    assert a[1] == other_seeds[0] and a[0] not in other_seeds
+    renamed = [t.key for t in parse_suite('name = "u"\nseeds = 2\n' + WALL_MAP + GOOD).trials()]
+    assert not set(a) & set(renamed)
+    params = parse_suite(
+        'name = "t"\nseeds = 2\n' + WALL_MAP + GOOD + "params = { delay = 0.1 }\n"
+    ).trials()
+    assert not set(a) & {t.key for t in params}
+
+
+def test_budgets_per_suite_and_per_planner(tmp_path):
+    text = (
+        "seeds = 1\ntimeout = 7\n[budget]\niterations = 50\nseconds = 2.5\n"
+        + WALL_MAP
+        + GOOD
+        + '[[planners]]\nplanner = "misbehaving:Good"\nlabel = "own"\ntimeout = 3\n'
+        "budget = { iterations = 9 }\n"
+        '[[planners]]\nplanner = "misbehaving:Good"\nlabel = "free"\n'
+        "budget = { iterations = false, seconds = false }\n"
+    )
+    by_label = {t.planner_label: t for t in load_suite(write_suite(tmp_path, text)).trials()}
+    assert (by_label["good"].budget_iterations, by_label["good"].budget_seconds) == (50, 2.5)
+    assert by_label["good"].timeout_s == 7
+    assert (by_label["own"].budget_iterations, by_label["own"].budget_seconds) == (9, 2.5)
+    assert by_label["own"].timeout_s == 3
+    assert (by_label["free"].budget_iterations, by_label["free"].budget_seconds) == (None, None)
+
+
+def test_none_sets_parameters_to_none(tmp_path):
+    text = (
+        "seeds = 1\n" + WALL_MAP + '[[planners]]\nplanner = "aco-modified"\n'
+        'none = ["turning_operator"]\nparams = { ants = 5 }\n'
+    )
+    entry = load_suite(write_suite(tmp_path, text)).planners[0]
+    assert entry.params == {"ants": 5, "turning_operator": None}
+
+
+def test_motion_model_applies_and_optimum_is_exact(tmp_path):
+    rows = ["....", ".#..", "..#.", "...."]
+    grid_toml = f'[[maps]]\ngrid = {rows!r}\nname = "diag"\nstart = [0, 0]\ngoal = [3, 3]\n'
+    blocked = np.array([[c == "#" for c in r] for r in rows])
+    for cutting in (False, True):
+        text = f"seeds = 1\n[motion]\ncorner_cutting = {str(cutting).lower()}\n" + grid_toml + GOOD
+        suite = load_suite(write_suite(tmp_path, text))
+        suite_map = suite.maps[0]
+        assert suite_map.grid.motion == MotionModel(8, cutting)
+        expected = optimal_cost(GridMap(blocked, motion=MotionModel(8, cutting)), (0, 0), (3, 3))
+        assert suite_map.problems[0].optimal_cost == pytest.approx(expected, abs=1e-12)
+        assert suite_map.problems[0].optimal_source == "dijkstra"
+        assert suite.trials()[0].optimal_cost == suite_map.problems[0].optimal_cost
+
+
+def test_presets_and_generators_expand(tmp_path):
+    text = (
+        'seeds = 1\n[[maps]]\npreset = "paper-20a"\n'
+        '[[maps]]\ngenerator = "random"\nheight = 12\nwidth = 15\nseeds = [1, 2]\n'
+        "params = { density = [0.1, 0.25] }\n" + GOOD
+    )
+    suite = load_suite(write_suite(tmp_path, text))
+    names = [m.name for m in suite.maps]
+    assert names[0] == "paper-20a"
+    assert names[1:] == [
+        "random-12x15[density=0.1]-s1",
+        "random-12x15[density=0.1]-s2",
+        "random-12x15[density=0.25]-s1",
+        "random-12x15[density=0.25]-s2",
+    ]
+    generated = suite.maps[1:]
+    assert all(m.grid.shape == (12, 15) for m in generated)
+    assert len({m.grid.key for m in generated}) == 4  # other seed or density, other map
+    dense = [m for m in generated if "0.25" in m.name]
+    assert all(abs(m.grid.blocked.mean() - 0.25) < 0.03 for m in dense)
+    assert generated[0].spec == {
+        "generator": "random",
+        "params": {"height": 12, "width": 15, "density": 0.1},
+        "seed": 1,
+    }
+
+
+def test_files_and_globs_are_relative_to_the_suite(tmp_path):
+    folder = tmp_path / "maps"
+    folder.mkdir()
+    for i in range(3):
+        rows = ["0 0 0", "0 0 0", "0 0 0"]
+        if i:
+            rows[i] = "0 1 0"  # three different maps
+        (folder / f"m{i}.txt").write_text("\n".join(rows) + "\n")
+    suite_dir = tmp_path / "suites"
+    suite_dir.mkdir()
+    text = 'seeds = 1\n[[maps]]\nfile = "../maps/m*.txt"\nstart = [0, 0]\ngoal = [2, 2]\n' + GOOD
+    suite = load_suite(write_suite(suite_dir, text))
+    assert [m.name for m in suite.maps] == ["m0.txt", "m1.txt", "m2.txt"]
+    assert suite.maps[1].grid.blocked[1, 1] and suite.maps[2].grid.blocked[2, 1]
+
+
+def _write_scen_map(folder: Path) -> Path:
+    from maps.formats.movingai import write_map, write_scen
+    from maps.scenario import Scenario
+
+    blocked = np.zeros((6, 6), dtype=bool)
+    blocked[2, 1:5] = True
+    grid = GridMap(blocked, name="small")
+    map_path = write_map(folder / "small.map", grid)
+    cells = [
+        ((0, 0), (5, 5)),
+        ((0, 5), (5, 0)),
+        ((1, 1), (4, 4)),
+        ((0, 2), (5, 3)),
+        ((3, 0), (5, 5)),
+        ((0, 0), (1, 5)),
+    ]
+    scenarios = [
+        Scenario(i, i // 2, s, g, optimal_cost(grid, s, g)) for i, (s, g) in enumerate(cells)
+    ]
+    write_scen(folder / "small.map.scen", scenarios, map_file="small.map", width=6, height=6)
+    return map_path
+
+
+def test_scenarios_with_bucket_index_and_sample_selection(tmp_path):
+    _write_scen_map(tmp_path)
+    base = 'seeds = 1\n[[maps]]\nscenario = "small.map.scen"\n'
+
+    def pick(extra: str) -> list[str]:
+        suite = load_suite(write_suite(tmp_path, base + extra + GOOD))
+        return [p.name for p in suite.maps[0].problems]
+
+    assert pick("") == [f"small.map#{i}" for i in range(6)]
+    assert pick("buckets = [1, 2]\n") == [
+        "small.map#2",
+        "small.map#3",
+        "small.map#4",
+        "small.map#5",
+    ]
+    assert pick("buckets = 0\n") == ["small.map#0", "small.map#1"]
+    assert pick("indices = [4, 1]\n") == ["small.map#4", "small.map#1"]
+    sampled = pick("sample = 3\nsample_seed = 7\n")
+    assert len(sampled) == 3 and sampled == pick("sample = 3\nsample_seed = 7\n")
+    assert any(pick(f"sample = 3\nsample_seed = {s}\n") != sampled for s in range(8, 20))
+    problems = load_suite(write_suite(tmp_path, base + GOOD)).maps[0].problems
+    assert {p.optimal_source for p in problems} == {"scen"}
+    # under another motion model the .scen optimum does not hold: recomputed exactly
+    cut_text = base.replace("seeds = 1\n", "seeds = 1\n[motion]\ncorner_cutting = true\n")
+    cut = load_suite(write_suite(tmp_path, cut_text + GOOD))
+    assert {p.optimal_source for p in cut.maps[0].problems} == {"dijkstra"}
+
+
+def test_movingai_scenarios_from_shared(shared, tmp_path):
+    scen = shared / "maps" / "movingai" / "arena2.map.scen"
+    text = f'seeds = 1\n[[maps]]\nscenario = "{scen}"\nsample = 4\nsample_seed = 1\n' + GOOD
+    suite_map = load_suite(write_suite(tmp_path, text)).maps[0]
+    assert suite_map.grid.shape == (209, 281)  # rows x cols (the README says 281x209, W x H)
+    assert suite_map.family == "movingai"
+    assert len(suite_map.problems) == 4
+    for problem in suite_map.problems:
+        exact = optimal_cost(suite_map.grid, problem.start, problem.goal)
+        assert problem.optimal_source == "scen"
+        assert problem.optimal_cost == pytest.approx(exact, abs=1e-3)
+
+
+def _error(tmp_path: Path, text: str) -> SuiteError:
+    path = write_suite(tmp_path, text, name="bad")
+    with pytest.raises(SuiteError) as info:
+        load_suite(path)
+    assert str(path) in str(info.value)
+    return info.value
+
+
+@pytest.mark.parametrize(
+    ("text", "key", "value", "words"),
+    [
+        ("seedz = 3\n" + WALL_MAP + GOOD, "seedz", "3", "did you mean 'seeds'"),
+        ('seeds = "ten"\n' + WALL_MAP + GOOD, "seeds", "'ten'", "whole number"),
+        ("timeout = -1\n" + WALL_MAP + GOOD, "timeout", "-1", "> 0"),
+        ("[motion]\nconnectivity = 6\n" + WALL_MAP + GOOD, "motion.connectivity", "6", "4 or 8"),
+        (WALL_MAP + '[[planners]]\nplanner = "astr"\n', "planners[0].planner", "'astr'", "astar"),
+        (WALL_MAP + GOOD + "params = { dleay = 1 }\n", "planners[0].params", "dleay", "delay"),
+        (WALL_MAP + GOOD + "colour = 1\n", "planners[0].colour", "1", "unknown key"),
+        ('[[maps]]\npreset = "paper-20z"\n' + GOOD, "maps[0].preset", "'paper-20z'", "paper-20a"),
+        (
+            '[[maps]]\ngenerator = "randum"\nheight = 9\nwidth = 9\n' + GOOD,
+            "maps[0].generator",
+            "randum",
+            "random",
+        ),
+        (
+            '[[maps]]\nfile = "nowhere.map"\n' + GOOD,
+            "maps[0].file",
+            "'nowhere.map'",
+            "no such file",
+        ),
+        ('[[maps]]\nfile = "none*.map"\n' + GOOD, "maps[0].file", "'none*.map'", "no file"),
+        (
+            '[[maps]]\npreset = "paper-20a"\nstart = [0, 1.5]\n' + GOOD,
+            "maps[0].start",
+            "[0, 1.5]",
+            "[row, col]",
+        ),
+        ('[[maps]]\npreset = "paper-20a"\nfile = "x.map"\n' + GOOD, "maps[0]", "", "exactly one"),
+        (WALL_MAP.replace("[0, 0]", "[1, 1]") + GOOD, "maps[0].start", "[1, 1]", "blocked"),
+        (WALL_MAP + GOOD + GOOD, "planners", "'good'", "twice"),
+        (WALL_MAP, "planners", "None", "[[planners]]"),
+    ],
+)
+def test_errors_name_file_key_and_value(tmp_path, text, key, value, words):
+    error = _error(tmp_path, text)
+    message = str(error)
+    assert error.key == key
+    assert value in message
+    assert words in message
+
+
+def test_not_toml_and_missing_suite(tmp_path):
+    assert "not valid TOML" in str(_error(tmp_path, "seeds = [1,\n"))
+    with pytest.raises(SuiteError, match="no such file"):
+        load_suite(tmp_path / "absent.toml")
+
+
+@pytest.mark.parametrize("name", sorted(packaged_suites()))
+def test_shipped_suites_parse(name):
+    suite = load_suite(packaged_suites()[name])
+    trials = suite.trials()
+    assert trials and len({t.key for t in trials}) == len(trials)
+    for suite_map in suite.maps:
+        for problem in suite_map.problems:
+            assert problem.optimal_cost is None or math.isfinite(problem.optimal_cost)
+
+
+def test_default_suite_has_the_card(tmp_path):
+    suite = load_suite(packaged_suites()["default"])
+    assert {p.planner for p in suite.planners} == {
+        "astar",
+        "aco-classic",
+        "aco-modified",
+        "rrtstar",
+    }
+    assert len(suite.seeds) >= 10
+    families = {m.family for m in suite.maps}
+    assert {"paper", "random", "trap"} <= families
+    densities = {m.spec["params"]["density"] for m in suite.maps if m.family == "random"}
+    assert len(densities) >= 3
+
+
+def test_each_optimum_is_computed_once(tmp_path, monkeypatch):
+    import maps.shortest
+
+    calls = []
+    real = maps.shortest.optimal_cost
+
+    def counting(grid, start, goal):
+        calls.append((grid.key, start, goal))
+        return real(grid, start, goal)
+
+    monkeypatch.setattr(maps.shortest, "optimal_cost", counting)
+    text = (
+        "seeds = 5\n"
+        + '[[maps]]\npreset = "paper-20a"\n'
+        + GOOD
+        + '[[planners]]\nplanner = "misbehaving:Good"\nlabel = "other"\n'
+    )
+    suite = load_suite(write_suite(tmp_path, text))
+    assert len(suite.trials()) == 5 * 2
+    assert len(calls) == 1
+
+
+def test_the_same_query_twice_is_refused(tmp_path):
+    text = '[[maps]]\npreset = "paper-20a"\n[[maps]]\npreset = "paper-20a"\nname = "again"\n'
+    error = _error(tmp_path, text + GOOD)
+    assert error.key == "maps" and "same map and query as 'paper-20a'" in str(error)
