@@ -13,10 +13,9 @@ from typing import Any
 import numpy as np
 
 from maps.grid import Cell, GridMap
+from maps.turning import TURN_OPERATORS
 from maps.validation import path_problem
 
-# The paper's turning operators h(theta) (Zhang, Chen, Liu): heading change in degrees -> factor.
-TURN_OPERATORS: dict[int, float] = {0: 1.0, 45: 0.9, 90: 0.7, 135: 0.5, 180: 0.1}
 _OPERATOR_ANGLES = np.array(sorted(TURN_OPERATORS), dtype=np.float64)
 _OPERATOR_VALUES = np.array([TURN_OPERATORS[a] for a in sorted(TURN_OPERATORS)], dtype=np.float64)
 

@@ -21,11 +21,12 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar, Literal
 
+from maps.turning import TURN_OPERATORS
 from planners.api import Budget, Capabilities, Planner, Problem, Result
 from planners.errors import InvalidParameterError
 
 # The paper's turning operators h(theta) at 0, 45, 90, 135, 180 degrees (section 4).
-PAPER_TURNING_OPERATOR = (1.0, 0.9, 0.7, 0.5, 0.1)
+PAPER_TURNING_OPERATOR = tuple(TURN_OPERATORS[angle] for angle in (0, 45, 90, 135, 180))
 
 
 def _bad(field: str, value: object, expected: str) -> InvalidParameterError:

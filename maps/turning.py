@@ -1,0 +1,6 @@
+"""The paper's turning operators h(theta), kept in one light module for the metrics and the ACO."""
+
+from __future__ import annotations
+
+# Zhang, Chen, Liu, section 4: heading change in degrees -> factor (bigger turn, smaller factor).
+TURN_OPERATORS: dict[int, float] = {0: 1.0, 45: 0.9, 90: 0.7, 135: 0.5, 180: 0.1}
