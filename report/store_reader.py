@@ -168,7 +168,11 @@ class TrialRecord:
 
 @dataclass(frozen=True)
 class Trace:
-    """A trial's progress record: best cost (inf before a first solution) by iteration and time."""
+    """A trial's progress: best path length (inf before a first solution) by iteration and time.
+
+    `best_cost` is the trace's `best_length` series when the planner records one, else its
+    `best_cost` (the planner's own objective, which is the length for most planners).
+    """
 
     iteration: np.ndarray
     seconds: np.ndarray
@@ -184,7 +188,10 @@ class Trace:
             values = data.get(name) or []
             return np.array([math.inf if v is None else float(v) for v in values], dtype=float)
 
-        iteration, seconds, best = column("iteration"), column("seconds"), column("best_cost")
+        # A planner whose own cost is not the path length (aco-modified counts turns) also
+        # records `best_length`; curves use it so that every planner is on the same scale.
+        best = column("best_length") if data.get("best_length") else column("best_cost")
+        iteration, seconds = column("iteration"), column("seconds")
         n = min(len(iteration), len(seconds), len(best))
         return cls(iteration[:n], seconds[:n], best[:n])
 

@@ -86,7 +86,7 @@ def test_convergence_has_aco_lines_by_iteration_and_all_lines_by_time(results, s
     assert by_iter.get_xlabel() == "iteration"
     assert by_time.get_xlabel().startswith("time")
     assert by_time.get_xscale() == "log"
-    assert by_iter.get_ylabel() == "best cost / optimum"
+    assert by_iter.get_ylabel() == "best path length / optimum"
     iter_labels = [t.split(" (")[0] for t in legend_texts(by_iter)]
     time_labels = [t.split(" (")[0] for t in legend_texts(by_time)]
     assert iter_labels == LABELS  # astar is no ACO: not on the iteration axis
@@ -174,3 +174,22 @@ def test_ablation_only_with_several_modified_labels(results, styles, tmp_path):
     single = load_results(write_store(tmp_path / "s.db", paired_trials([open_map()], range(3))))
     assert ablation_labels(single) is None
     assert ablation_figure(single, Styles(single.labels)) is None
+
+
+def test_convergence_traces_use_path_length_when_the_planner_records_it() -> None:
+    """aco-modified's own cost counts turns; curves must show path length for every planner."""
+    import json
+
+    from report.store_reader import Trace as StoredTrace
+
+    with_length = json.dumps(
+        {
+            "iteration": [1, 2],
+            "seconds": [0.1, 0.2],
+            "best_cost": [12.0, 11.0],
+            "best_length": [10.0, 10.5],
+        }
+    )
+    cost_only = json.dumps({"iteration": [1, 2], "seconds": [0.1, 0.2], "best_cost": [None, 9.0]})
+    assert StoredTrace.from_json(with_length).best_cost.tolist() == [10.0, 10.5]
+    assert StoredTrace.from_json(cost_only).best_cost.tolist() == [float("inf"), 9.0]

@@ -76,7 +76,7 @@ def convergence_figure(results: Results, family: str, styles: Styles) -> Figure 
 
     figure = new_figure(11.0, 4.2)
     by_iter, by_time = figure.subplots(1, 2)
-    ylabel = "best cost / optimum" if relative else "best cost"
+    ylabel = "best path length / optimum" if relative else "best path length"
     max_iter = max(
         (tr.iteration.max() for lb in aco_labels for tr in by_label.get(lb, [])), default=0.0
     )
