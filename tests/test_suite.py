@@ -296,7 +296,8 @@ def test_default_suite_has_the_card(tmp_path):
     assert len(suite.seeds) >= 10
     families = {m.family for m in suite.maps}
     assert {"paper", "random", "trap"} <= families
-    densities = {m.spec["params"]["density"] for m in suite.maps if m.family == "random"}
+    generated = [m for m in suite.maps if m.family == "random" and "params" in m.spec]
+    densities = {m.spec["params"]["density"] for m in generated}
     assert len(densities) >= 3
 
 
