@@ -68,9 +68,9 @@ def _figures(content: ReportContent, styles: Styles, seed: int) -> None:
                 "Convergence",
                 f"convergence-{slug(family)}",
                 f"Convergence on {family} maps",
-                "Median of the planner's own best cost (the modified ACO's includes its turn "
-                "penalty) over trials with the interquartile band, by iteration for the ACO "
-                "planners and by wall time for all.",
+                "Median length of the best path so far, relative to the optimum, over trials "
+                "with the interquartile band, by iteration for the ACO planners and by wall "
+                "time for all.",
                 lambda family=family: convergence_figure(results, family, styles),
             )
         )

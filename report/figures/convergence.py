@@ -1,9 +1,10 @@
-"""Convergence: best cost against iteration (ACO planners) and against time (every planner).
+"""Convergence: best path length against iteration (ACO planners) and time (every planner).
 
-The cost is the planner's own best cost from its trace: for the modified ACO with turn_weight > 0
-it is length + turn_weight * weighted turn cost, so its curve sits above its path length.
+The curve is the length of the best path so far (`report.store_reader.Trace`: the trace's
+`best_length` series where the planner records one, else its `best_cost`), so the modified ACO,
+whose own cost also counts turns, is on the same scale as the others.
 
-Costs are divided by the problem's exact optimum when every problem of the family has one, so that
+Lengths are divided by the problem's exact optimum when every problem of the family has one, so that
 several maps share one axis; the line is the median over trials and the band the interquartile
 range. Before a trial's first solution its best cost is infinite: the median line starts once more
 than half of the trials have a path, the band's upper edge once more than a quarter do.
