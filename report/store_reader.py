@@ -23,6 +23,24 @@ from report.errors import ReportError
 SCHEMA_VERSION = "1"
 
 
+# Numeric trial columns, read as floats (NULL becomes nan).
+_FLOAT_COLUMNS = (
+    "length",
+    "turns",
+    "total_turning_deg",
+    "weighted_turn_cost",
+    "gap",
+    "wall_s",
+    "cpu_s",
+    "peak_rss_mb",
+    "time_first_s",
+    "iter_first",
+    "time_best_s",
+    "iter_best",
+    "budget_iterations",
+    "budget_seconds",
+)
+
 _TRIAL_COLUMNS = (
     "trial_key",
     "run_id",
@@ -37,22 +55,9 @@ _TRIAL_COLUMNS = (
     "success",
     "valid",
     "invalid_reason",
-    "length",
-    "turns",
     "turn_histogram_json",
-    "total_turning_deg",
-    "weighted_turn_cost",
-    "gap",
-    "wall_s",
-    "cpu_s",
-    "peak_rss_mb",
-    "time_first_s",
-    "iter_first",
-    "time_best_s",
-    "iter_best",
-    "budget_iterations",
-    "budget_seconds",
     "finished_at",
+    *_FLOAT_COLUMNS,
 )
 
 
@@ -309,25 +314,7 @@ def _map_record(row: dict[str, Any], db: Path) -> MapRecord:
 
 
 def _trial_record(row: dict[str, Any]) -> TrialRecord:
-    floats = {
-        name: _float(row[name])
-        for name in (
-            "length",
-            "turns",
-            "total_turning_deg",
-            "weighted_turn_cost",
-            "gap",
-            "wall_s",
-            "cpu_s",
-            "peak_rss_mb",
-            "time_first_s",
-            "iter_first",
-            "time_best_s",
-            "iter_best",
-            "budget_iterations",
-            "budget_seconds",
-        )
-    }
+    floats = {name: _float(row[name]) for name in _FLOAT_COLUMNS}
     return TrialRecord(
         trial_key=row["trial_key"],
         run_id=int(row["run_id"] or 0),
