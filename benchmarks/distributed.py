@@ -49,7 +49,11 @@ def run_isolated(trial: Trial) -> dict[str, Any]:
 
 
 def _fields(trial: Trial) -> dict[str, Any]:
-    """A trial without its map (the map travels once per worker, scattered)."""
+    """A trial without its map (the map travels once per worker, scattered), its planner sealed:
+    the dask worker never imports a planner's module, only the isolated child that runs it."""
+    from antbench.benchmarks.pool import sealed
+
+    trial = sealed(trial)
     return {
         f.name: getattr(trial, f.name)
         for f in dataclasses.fields(trial)

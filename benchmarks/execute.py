@@ -71,6 +71,15 @@ def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
+def _params_json(trial: Trial) -> str:
+    """The planner's full parameters; the label's own when the planner's params() fails (a
+    plugin's override must not cost the row)."""
+    try:
+        return json.dumps(_plain(trial.planner.params()), sort_keys=True)
+    except Exception:
+        return json.dumps(_plain(trial.params), sort_keys=True)
+
+
 def base_row(trial: Trial) -> dict[str, Any]:
     """The columns every row has, whatever happened."""
     return {
@@ -80,7 +89,7 @@ def base_row(trial: Trial) -> dict[str, Any]:
         "map_key": trial.map_key,
         "planner_label": trial.planner_label,
         "planner_name": trial.planner_name,
-        "params_json": json.dumps(_plain(trial.planner.params()), sort_keys=True),
+        "params_json": _params_json(trial),
         "provenance_json": json.dumps(_plain(trial.provenance), sort_keys=True)
         if trial.provenance is not None
         else None,
@@ -98,30 +107,88 @@ def base_row(trial: Trial) -> dict[str, Any]:
     }
 
 
-def failure_row(trial: Trial, status: str, error: str, wall_s: float | None = None) -> dict:
+def failure_row(
+    trial: Trial, status: str, error: str, wall_s: float | None = None, setup_s: float | None = None
+) -> dict:
     """A row for a trial that produced no result: error, timeout, crash or memory.
 
-    Its only metric is the time until the failure (for a timeout, the timeout).
+    Its only metrics are the time until the failure (for a timeout, the timeout) and the
+    warm-up it paid.
     """
     from antbench.benchmarks.judge import unmeasured
 
     row = base_row(trial)
-    row.update(status=status, error=error, metrics=unmeasured(runtime_s=wall_s))
+    row.update(status=status, error=error, metrics=unmeasured(runtime_s=wall_s, setup_s=setup_s))
     return row
 
 
-def run_trial(trial: Trial, on_solve: Callable[[], None] | None = None) -> dict[str, Any]:
-    """Run, time and measure one trial's planner. Exceptions become an `error`/`memory` row.
+# The phases of a trial in the worker, as `on_phase` reports them (the isolated worker tells its
+# parent, which bounds each phase on its own: the warm-up and `solve` by the trial's timeout, the
+# measurement by MEASURE_S; antbench.benchmarks.pool).
+WARMING, SOLVING, MEASURING = "warming", "solving", "measuring"
+# Paths longer than this are not measured (nor stored): a planner that returns ten million points
+# gets an invalid trial that says so, not a harness that spends minutes on it.
+MAX_PATH_POINTS = 10_000_000
+
+
+def answered(result: Any, wall: float, cpu: float, peak: float) -> dict[str, Any]:
+    """What the worker tells its parent when `solve` returns, before the harness measures."""
+    status = getattr(getattr(result, "status", None), "value", None)
+    try:
+        points = int(np.shape(result.path)[0]) if status is not None else 0
+    except (AttributeError, IndexError, TypeError, ValueError):
+        points = 0
+    return {
+        "status": status,
+        "runtime_s": wall,
+        "cpu_s": cpu,
+        "peak_rss_mb": peak,
+        "points": points,
+    }
+
+
+def unmeasured_row(trial: Trial, answer: dict[str, Any], reason: str, setup_s: float) -> dict:
+    """The row of a trial whose answer the harness could not measure (too slow, or the worker
+    died measuring): the planner's status and times, judged invalid with the reason."""
+    from antbench.benchmarks.judge import unmeasured
+
+    row = base_row(trial)
+    row.update(
+        status=answer.get("status") or ERROR,
+        valid=0,
+        success=0,
+        invalid_reason=reason,
+        error=None,
+        metrics=unmeasured(
+            runtime_s=answer.get("runtime_s"),
+            cpu_s=answer.get("cpu_s"),
+            peak_rss_mb=answer.get("peak_rss_mb"),
+            setup_s=setup_s,
+        ),
+    )
+    return row
+
+
+def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) -> dict[str, Any]:
+    """Warm, run, time and measure one trial's planner; every failure becomes a row.
 
     The planner arrives built (and checked) with the trial; the worker imports nothing of its own.
-    `on_solve` is called just before `solve` (the isolated worker starts the trial's timeout
-    there, so building the problem does not count against it).
+    The planner is handed a copy of the problem (`antbench.benchmarks.handover`); the keys are
+    read and the path judged from the trial's own copy. `on_phase(phase, info)` is called as
+    each phase begins: WARMING (only for a class this process has not run), SOLVING (just before
+    `solve`; the isolated worker starts the trial's timeout there), MEASURING (when `solve`
+    returned; info is `answered(...)`, and the timeout stops).
     """
-    from antbench.planners.api import Budget, Problem
+    from antbench.benchmarks.handover import Handover, taken_back
+    from antbench.benchmarks.warmup import ensure_warm
+    from antbench.planners.api import Budget
 
+    notify = on_phase if on_phase is not None else (lambda phase, info=None: None)
     planner = trial.planner
+    setup_s = 0.0
     try:
-        problem = Problem(
+        identity = base_row(trial)  # every key before solve, from the trial's own copy
+        handover = Handover.of(
             trial.map,
             trial.start,
             trial.goal,
@@ -129,25 +196,42 @@ def run_trial(trial: Trial, on_solve: Callable[[], None] | None = None) -> dict[
             name=trial.problem_name,
         )
         budget = Budget(iterations=trial.budget_iterations, seconds=trial.budget_seconds)
+        setup_s = ensure_warm(
+            planner, trial.map.motion, on_start=lambda: notify(WARMING, type(planner).__name__)
+        )
+    except MemoryError:
+        return failure_row(trial, MEMORY, memory_text(trial, "building the problem"))
     except Exception:
         return failure_row(trial, ERROR, traceback.format_exc())
 
-    if on_solve is not None:
-        on_solve()
+    notify(SOLVING, None)
     peak_reset = _reset_peak_rss()
     wall0, cpu0 = time.perf_counter(), time.process_time()
     try:
-        result = planner.solve(problem, budget, trial.seed)
+        result = planner.solve(handover.problem, budget.started(), trial.seed)
     except MemoryError:
         wall = time.perf_counter() - wall0
-        return failure_row(trial, MEMORY, traceback.format_exc(), wall)
-    except Exception:
+        return failure_row(trial, MEMORY, memory_text(trial, "solve"), wall, setup_s)
+    except BaseException as error:  # SystemExit too: a planner's exit is the planner's error
         wall = time.perf_counter() - wall0
-        return failure_row(trial, ERROR, traceback.format_exc(), wall)
+        text = traceback.format_exc()
+        if isinstance(error, SystemExit):
+            text = f"the planner called sys.exit({error.code!r}) inside solve\n" + text
+        return failure_row(trial, ERROR, text, wall, setup_s)
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     peak = peak_rss_mb()
-
-    row = base_row(trial)
+    # the planner's clock and limits stop here; measuring is the harness's own work
+    try:
+        result = taken_back(result)  # read once: what is judged is what is stored
+    except MemoryError:
+        notify(MEASURING, answered(None, wall, cpu, peak))
+        return failure_row(trial, MEMORY, memory_text(trial, "reading the result"), wall)
+    except Exception as error:
+        notify(MEASURING, answered(None, wall, cpu, peak))
+        text = str(error) if isinstance(error, TypeError) else traceback.format_exc()
+        return failure_row(trial, ERROR, text, wall, setup_s)
+    notify(MEASURING, answered(result, wall, cpu, peak))
+    row = {**identity, "finished_at": now_iso()}
     try:
         row.update(
             status=result.status.value,
@@ -155,18 +239,64 @@ def run_trial(trial: Trial, on_solve: Callable[[], None] | None = None) -> dict[
             peak_rss_since="trial" if peak_reset else "process",
             stats_json=json.dumps(_plain(dict(result.stats)), sort_keys=True),
             trace_json=json.dumps(_plain(result.trace.to_dict())),
-            path_json=json.dumps(np.asarray(result.path).tolist()),
         )
-        row.update(_judge(trial, planner, result, wall, cpu, peak))
+        if len(result.path) > MAX_PATH_POINTS:
+            reason = (
+                f"the path has {len(result.path)} points, more than the harness measures "
+                f"({MAX_PATH_POINTS}); not stored"
+            )
+            row.update(_judge(trial, planner, result, wall, cpu, peak, setup_s, reason, True))
+            return row
+        row["path_json"] = _path_json(result.path)
+        row.update(_judge(trial, planner, result, wall, cpu, peak, setup_s, handover.changes()))
+    except MemoryError:
+        return failure_row(trial, MEMORY, memory_text(trial, "measuring the result"), wall)
     except Exception:
         return failure_row(
-            trial, ERROR, "measuring the result failed:\n" + traceback.format_exc(), wall
+            trial, ERROR, "measuring the result failed:\n" + traceback.format_exc(), wall, setup_s
         )
     return row
 
 
+def memory_text(trial: Trial, phase: str) -> str:
+    """A MemoryError's row text: the limit, and what the worker had mapped before the trial."""
+    limit = f"{trial.memory_mb:g} MB" if trial.memory_mb is not None else "no limit"
+    return (
+        f"MemoryError in {phase}: the trial's address-space limit is {limit} (memory_mb; the "
+        f"worker's libraries alone map about {_address_space_mb():.0f} MB)\n"
+        + traceback.format_exc()
+    )
+
+
+def _address_space_mb() -> float:
+    try:
+        with open("/proc/self/status") as handle:
+            for line in handle:
+                if line.startswith("VmSize:"):
+                    return int(line.split()[1]) / 1024.0
+    except (OSError, ValueError):
+        pass
+    return math.nan
+
+
+def _path_json(path: np.ndarray) -> str:
+    """The path as JSON; non-finite coordinates become null (JSON has no NaN)."""
+    points = np.asarray(path, dtype=np.float64)
+    if np.all(np.isfinite(points)):
+        return json.dumps(points.tolist())
+    return json.dumps(_plain(points.tolist()))
+
+
 def _judge(
-    trial: Trial, planner: Any, result: Any, wall: float, cpu: float, peak: float
+    trial: Trial,
+    planner: Any,
+    result: Any,
+    wall: float,
+    cpu: float,
+    peak: float,
+    setup_s: float,
+    tampering: str | None,
+    unmeasurable: bool = False,
 ) -> dict[str, Any]:
     """The harness's verdict columns and metrics (antbench.benchmarks.judge)."""
     from antbench.benchmarks.judge import judge
@@ -178,7 +308,7 @@ def _judge(
         optimal_cost=trial.optimal_cost,
         anyangle_cost=trial.anyangle_cost,
         postprocess=trial.postprocess,
-        path=result.path,
+        path=None if unmeasurable else result.path,
         solved=result.status.value == "solved",
         continuous=type(planner).capabilities.continuous,
         trace=result.trace,
@@ -186,6 +316,8 @@ def _judge(
         runtime_s=wall,
         cpu_s=cpu,
         peak_rss_mb=peak,
+        setup_s=setup_s,
+        invalid_because=tampering,
     )
     return {
         "valid": None if verdict.valid is None else int(verdict.valid),

@@ -16,8 +16,14 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
+from antbench.benchmarks.atomic import replacing, write_text
 from antbench.benchmarks.errors import HarnessError
-from antbench.benchmarks.schema import version_mismatch
+from antbench.benchmarks.schema import (
+    damaged,
+    integrity_problem,
+    missing_values,
+    version_mismatch,
+)
 from antbench.maps.catalogue import Metric
 
 # trial columns left out of the CSV: large JSON blobs (they stay in the store)
@@ -57,22 +63,39 @@ def run_properties(metrics: list[Metric]) -> list[tuple[str, str, str]]:
 
 
 def _connect(db_path: str | Path) -> sqlite3.Connection:
+    """Open read-only after `PRAGMA quick_check`: a damaged store is one line, never a traceback
+    from half-way through an export."""
     path = Path(db_path)
+    if path.is_dir():
+        raise HarnessError(f"{path}: is a directory, not a results file")
     if not path.is_file():
         raise HarnessError(f"{path}: no such results file")
-    conn = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
-    conn.row_factory = sqlite3.Row
     try:
-        tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+        conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode=ro", uri=True)
     except sqlite3.DatabaseError as error:
-        raise HarnessError(f"{path}: not an SQLite results file ({error})") from None
-    needed = {"meta", "trials", "problems", "maps", "suite_runs", "metrics", "trial_metrics"}
-    if "meta" in tables:
-        mismatch = version_mismatch(conn, path)
-        if mismatch:
-            raise HarnessError(mismatch)
-    if not needed <= tables:
-        raise HarnessError(f"{path}: not an antbench results file (tables: {sorted(tables)})")
+        raise HarnessError(damaged(path, str(error))) from None
+    try:
+        problem = integrity_problem(conn)
+        if problem is not None:
+            raise HarnessError(damaged(path, problem))
+        conn.row_factory = sqlite3.Row
+        tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+        needed = {"meta", "trials", "problems", "maps", "suite_runs", "metrics", "trial_metrics"}
+        if "meta" in tables:
+            mismatch = version_mismatch(conn, path)
+            if mismatch:
+                raise HarnessError(mismatch)
+        if not needed <= tables:
+            raise HarnessError(f"{path}: not an antbench results file (tables: {sorted(tables)})")
+        bad_row = missing_values(conn, path)
+        if bad_row is not None:
+            raise HarnessError(bad_row)
+    except sqlite3.DatabaseError as error:
+        conn.close()
+        raise HarnessError(damaged(path, str(error))) from None
+    except BaseException:
+        conn.close()
+        raise
     return conn
 
 
@@ -92,7 +115,7 @@ def export_csv(db_path: str | Path, out: str | Path) -> int:
         "ORDER BY t.suite_name, m.name, p.name, t.planner_label, t.seed"
     )
     count = 0
-    with open(out, "w", newline="", encoding="utf-8") as handle:
+    with replacing(out, "w", newline="", encoding="utf-8") as handle:
         cursor = conn.execute(query)
         writer = csv.writer(handle)
         writer.writerow([d[0] for d in cursor.description][1:] + metric_names)
@@ -118,14 +141,21 @@ def _one_line(value: Any) -> str:
 
 
 def _safe_name(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9._#-]+", "_", text).strip("_") or "experiment"
+    """A file name from free text: no path separators, and never hidden (no leading dot)."""
+    return re.sub(r"[^A-Za-z0-9._#-]+", "_", text).strip("._") or "experiment"
 
 
 def export_ompl_logs(db_path: str | Path, out_dir: str | Path) -> list[Path]:
     """Write one OMPL benchmark log per (suite, problem) into `out_dir`; returns the files."""
-    conn = _connect(db_path)
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        raise HarnessError(f"{out}: exists and is not a folder (ompl-log writes a folder of logs)")
+    conn = _connect(db_path)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        conn.close()
+        raise HarnessError(f"{out}: cannot make the folder ({error.strerror or error})") from None
     experiments: dict[tuple[str, str], list[sqlite3.Row]] = defaultdict(list)
     for row in conn.execute(
         "SELECT t.*, p.name AS problem_name, p.optimal_cost AS optimal_cost, p.start_row, "
@@ -152,7 +182,7 @@ def export_ompl_logs(db_path: str | Path, out_dir: str | Path) -> list[Path]:
         used.add(name)
         path = out / f"{name}.log"
         text = _experiment_log(suite_name, rows, info, properties, values)
-        path.write_text(text, encoding="utf-8")
+        write_text(path, text)
         written.append(path)
     conn.close()
     return written

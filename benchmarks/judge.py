@@ -44,6 +44,8 @@ def judge(
     runtime_s: float | None = None,
     cpu_s: float | None = None,
     peak_rss_mb: float | None = None,
+    setup_s: float | None = None,
+    invalid_because: str | None = None,
 ) -> Verdict:
     """Judge `path` as the answer to start -> goal on `grid` and measure it.
 
@@ -51,7 +53,9 @@ def judge(
     planner (`continuous=False`) must also move cell to cell by legal moves. `optimal_cost` is the
     grid optimum, `anyangle_cost` the any-angle one (None: unknown); `postprocess` names the
     suite's post-processing step (`antbench.maps.smoothing`), applied to a valid path and checked
-    by the same rule.
+    by the same rule. `invalid_because` is a reason found before the path is looked at (the
+    planner changed what it was handed, the path was too long to measure): the trial is invalid
+    with that reason whatever the path.
     """
     from antbench.maps.validation import invalid_reason
 
@@ -63,8 +67,10 @@ def judge(
     else:
         reason = invalid_reason(grid, points, start, goal, grid_moves=not continuous)
         valid = reason is None
-        if valid and postprocess is not None:
-            smoothed = _postprocessed(grid, start, goal, points, postprocess)
+    if invalid_because is not None:
+        valid, reason = False, invalid_because
+    if valid and postprocess is not None:
+        smoothed = _postprocessed(grid, start, goal, points, postprocess)
     success = bool(solved and valid)
     observation = Observation(
         grid=grid,
@@ -83,6 +89,7 @@ def judge(
         runtime_s=runtime_s,
         cpu_s=cpu_s,
         peak_rss_mb=peak_rss_mb,
+        setup_s=setup_s,
     )
     return Verdict(valid, reason, success, evaluate(observation))
 
@@ -100,7 +107,11 @@ def _postprocessed(grid: GridMap, start: Cell, goal: Cell, path: np.ndarray, ste
 
 
 def unmeasured(
-    *, runtime_s: float | None = None, cpu_s: float | None = None, peak_rss_mb: float | None = None
+    *,
+    runtime_s: float | None = None,
+    cpu_s: float | None = None,
+    peak_rss_mb: float | None = None,
+    setup_s: float | None = None,
 ) -> dict[str, float]:
     """The metrics of a trial that produced no answer (error, timeout, crash): its costs only."""
     observation = Observation(
@@ -113,5 +124,6 @@ def unmeasured(
         runtime_s=runtime_s,
         cpu_s=cpu_s,
         peak_rss_mb=peak_rss_mb,
+        setup_s=setup_s,
     )
     return evaluate(observation, strict=False)

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import glob
 import itertools
+import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -63,13 +65,57 @@ class SuiteMap:
 
 
 class MapSources:
-    """Reads the `[[maps]]` entries of one suite; remembers each problem's optimum."""
+    """Reads the `[[maps]]` entries of one suite; remembers each problem's optimum.
 
-    def __init__(self, check: SuiteChecker, base: Path) -> None:
+    Files are read only from inside `roots` (the suite's folder and the folders the command line
+    adds), after symlinks are resolved, so a suite cannot make antbench read any other file.
+    `limit` bounds the number of problems before any map is made.
+    """
+
+    def __init__(self, check: SuiteChecker, base: Path, roots: list[Path] | None = None) -> None:
         self.check = check
         self.base = base  # relative paths and globs are relative to the suite file's folder
+        self.roots = [r.resolve() for r in (roots if roots is not None else [base])]
         self.optima: dict[str, tuple[float | None, str]] = {}
         self.anyangle: dict[str, tuple[float | None, str | None]] = {}
+        self.problem_count = 0
+        self._max_problems: int | None = None
+        self._per_problem = 1
+        self._limit_hint = ""
+        self.warned: set[str] = set()
+
+    def limit(self, max_trials: int, trials_per_problem: int, hint: str) -> None:
+        """Refuse (before making them) problems beyond `max_trials` trials in all."""
+        self._per_problem = max(1, trials_per_problem)
+        self._max_problems = max_trials // self._per_problem
+        self._max_trials = max_trials
+        self._limit_hint = hint
+
+    def _room_for(self, key: str, value: Any, count: int) -> None:
+        """Fail unless `count` more problems stay within the trial limit."""
+        if self._max_problems is None or self.problem_count + count <= self._max_problems:
+            return
+        trials = (self.problem_count + count) * self._per_problem
+        raise self.check.fail(
+            key,
+            value,
+            f"brings the suite to at least {trials} trials ({self.problem_count + count} problems "
+            f"x {self._per_problem} trials each), above the limit of {self._max_trials}; "
+            f"{self._limit_hint}",
+        )
+
+    def inside(self, key: str, value: Any, path: Path) -> Path:
+        """`path` if it lies (symlinks resolved) inside one of the roots; refused otherwise."""
+        resolved = path.resolve()
+        if any(resolved.is_relative_to(root) for root in self.roots):
+            return path
+        shown = f"{path} (-> {resolved})" if resolved != path.absolute() else str(path)
+        raise self.check.fail(
+            key,
+            value,
+            f"{shown} is outside the suite's folder {self.roots[0]}: a suite reads map files "
+            "from its own folder only (pass --map-root DIR to allow another folder)",
+        )
 
     def read(self, entry: dict[str, Any], where: str, motion: MotionModel) -> list[SuiteMap]:
         """The maps of one entry `where` (e.g. "maps[2]"), read by the method named as its kind."""
@@ -105,6 +151,8 @@ class MapSources:
         seeds = self.check.seeds(f"{where}.seeds", entry.get("seeds", [0]))
         varying = {k: v for k, v in params.items() if isinstance(v, list)}
         fixed = {k: v for k, v in params.items() if not isinstance(v, list)}
+        count = len(seeds) * math.prod(len(v) for v in varying.values())
+        self._room_for(f"{where}.seeds", entry.get("seeds", [0]), count)
         out: list[SuiteMap] = []
         for combo in itertools.product(*varying.values()) if varying else [()]:
             chosen = dict(zip(varying.keys(), combo, strict=True))
@@ -141,7 +189,8 @@ class MapSources:
         return self.check.fail(place, error.value, error.problem)
 
     def paths(self, key: str, value: Any) -> list[Path]:
-        """The files a path or glob names, relative to the suite's folder; at least one."""
+        """The files a path or glob names, relative to the suite's folder; at least one, each
+        inside the allowed roots (checked before anything is read)."""
         pattern = self.check.text(key, value)
         full = Path(pattern).expanduser()
         if not full.is_absolute():
@@ -150,7 +199,8 @@ class MapSources:
             found = sorted(Path(p) for p in glob.glob(str(full)))
             if not found:
                 raise self.check.fail(key, value, f"no file matches {full}")
-            return found
+            return [self.inside(key, value, p) for p in found]
+        self.inside(key, value, full)
         if not full.is_file():
             raise self.check.fail(key, value, f"no such file: {full}")
         return [full]
@@ -165,6 +215,9 @@ class MapSources:
                 f"{where}.name", entry["name"], "cannot name a glob of several files"
             )
         for file in files:
+            scen = loading.scen_beside(file) if file.suffix.lower() == ".map" else None
+            if scen is not None:
+                self.inside(f"{where}.file", str(file), scen)
             try:
                 loaded = loading.load(file)
             except MapError as error:
@@ -207,6 +260,7 @@ class MapSources:
                     if scen.name.endswith(".map.scen")
                     else (scen.with_suffix(".map"))
                 )
+                self.inside(f"{where}.scenario", str(scen), map_file)
                 if not map_file.is_file():
                     raise self.check.fail(
                         f"{where}.scenario", str(scen), f"its map {map_file} is missing; set `map`"
@@ -246,7 +300,7 @@ class MapSources:
         goal = self.check.cell(f"{where}.goal", entry["goal"])
         family = self.check.text(f"{where}.family", entry.get("family", "inline"))
         spec = {"grid": rows}
-        problem = self.problem(grid, name, start, goal, None, where)
+        problem = self.problem(grid, name, start, goal, where)
         return [SuiteMap(grid, name, family, spec, (problem,))]
 
     # -- problems --------------------------------------------------------------------------------
@@ -278,7 +332,7 @@ class MapSources:
                 where, spec, "this map has no default start/goal; set start and goal"
             )
         family = self.check.text(f"{where}.family", entry.get("family", loaded.family))
-        problem = self.problem(grid, name, tuple(start), tuple(goal), None, where)
+        problem = self.problem(grid, name, tuple(start), tuple(goal), where)
         return SuiteMap(grid, name, family, spec, (problem,))
 
     def scenario_map(
@@ -292,23 +346,54 @@ class MapSources:
         where: str,
     ) -> SuiteMap:
         chosen = self.select(scenarios, entry, where)
+        self._room_for(where, spec, len(chosen))
         spec = {**spec, **{k: entry[k] for k in SELECTION_KEYS if k in entry}}
         family = self.check.text(f"{where}.family", entry.get("family", family))
-        # a .scen optimum holds for 8-connected moves without corner cutting only
+        for s in chosen:  # before the (costly) optima: a blocked end is named at once
+            self.free_ends(grid, tuple(s.start), tuple(s.goal), where)
+        from antbench.maps.shortest import disagrees, optimal_costs
+
+        exact = optimal_costs(grid, [(tuple(s.start), tuple(s.goal)) for s in chosen])
+        # a .scen optimum holds for 8-connected moves without corner cutting only, and only when
+        # it is the exact optimum of this map: it is checked, and a wrong one is said once
         scen_ok = grid.motion == MotionModel(8, False)
+        wrong = [
+            (s, cost)
+            for s, cost in zip(chosen, exact, strict=True)
+            if scen_ok and s.optimal_cost is not None and disagrees(s.optimal_cost, cost)
+        ]
+        if wrong:
+            source = spec.get("scenario") or f"the .scen beside {spec.get('file', name)}"
+            self.warn_optima(source, wrong, len(chosen))
         problems = tuple(
             self.problem(
                 grid,
                 f"{name}#{s.index}",
                 tuple(s.start),
                 tuple(s.goal),
-                s.optimal_cost if scen_ok else None,
                 where,
+                optimum=(cost, "scen")
+                if scen_ok and s.optimal_cost is not None and not disagrees(s.optimal_cost, cost)
+                else (cost, "dijkstra"),
             )
-            for s in chosen
+            for s, cost in zip(chosen, exact, strict=True)
         )
         grid = GridMap(grid.blocked, name=name, motion=grid.motion)
         return SuiteMap(grid, name, family, spec, problems)
+
+    def warn_optima(self, source: str, wrong: list[tuple[Any, float | None]], total: int) -> None:
+        """One line per scenario file whose stored optima are not the exact ones."""
+        if source in self.warned:
+            return
+        self.warned.add(source)
+        first, exact = wrong[0]
+        shown = "unreachable" if exact is None else f"{exact:.6g}"
+        print(
+            f"antbench: warning: {source}: {len(wrong)} of {total} selected scenarios state an "
+            f"optimum that is not the exact one on this map (e.g. #{first.index}: "
+            f"{first.optimal_cost:.6g} stated, {shown} exact); the exact optima are used",
+            file=sys.stderr,
+        )
 
     def select(self, scenarios: list[Any], entry: dict[str, Any], where: str) -> list[Any]:
         chosen = scenarios
@@ -356,15 +441,7 @@ class MapSources:
             )
         return chosen
 
-    def problem(
-        self,
-        grid: GridMap,
-        name: str,
-        start: Cell,
-        goal: Cell,
-        scen_cost: float | None,
-        where: str,
-    ) -> SuiteProblem:
+    def free_ends(self, grid: GridMap, start: Cell, goal: Cell, where: str) -> None:
         for which, cell in (("start", start), ("goal", goal)):
             if not grid.is_free(cell):
                 raise self.check.fail(
@@ -372,10 +449,25 @@ class MapSources:
                     list(cell),
                     f"is blocked or outside map {grid.name!r} ({grid.height}x{grid.width})",
                 )
+
+    def problem(
+        self,
+        grid: GridMap,
+        name: str,
+        start: Cell,
+        goal: Cell,
+        where: str,
+        *,
+        optimum: tuple[float | None, str] | None = None,
+    ) -> SuiteProblem:
+        """One problem; its optimum is `optimum` when given (cost, source), else Dijkstra's."""
+        self.free_ends(grid, start, goal, where)
+        self._room_for(where, name, 1)
+        self.problem_count += 1
         key = problem_key(grid.key, start, goal)
         if key not in self.optima:
-            if scen_cost is not None:
-                self.optima[key] = (float(scen_cost), "scen")
+            if optimum is not None:
+                self.optima[key] = (None if optimum[0] is None else float(optimum[0]), optimum[1])
             else:
                 from antbench.maps.shortest import optimal_cost
 

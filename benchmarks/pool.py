@@ -10,6 +10,7 @@ thread; the dask backend runs one runner per dask worker thread (`antbench.bench
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import faulthandler
 import multiprocessing
 import os
@@ -27,14 +28,107 @@ from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Any
 
-from antbench.benchmarks.execute import CRASHED, ERROR, MEMORY, TIMEOUT, failure_row
+from antbench.benchmarks.execute import (
+    CRASHED,
+    ERROR,
+    MEASURING,
+    MEMORY,
+    SOLVING,
+    TIMEOUT,
+    WARMING,
+    failure_row,
+    unmeasured_row,
+)
 from antbench.benchmarks.trials import Trial
 
 _STDERR_TAIL = 4000  # characters of a dead worker's stderr kept in the row's error text
 STARTUP_S = 120.0  # a new worker process must be ready (imports done) within this
-SETUP_S = 120.0  # a trial must reach `solve` (planner import, compiled-code load) within this
-_READY, _SOLVING, _UNREADABLE = "ready", "solving", "unreadable"
+SETUP_S = 120.0  # a trial must reach its warm-up or `solve` (unpickling imports the planner)
+MEASURE_S = 300.0  # the harness's own bound on judging and measuring one returned path
+POLL_S = 1.0  # while solve runs, the parent looks at the measuring mark this often
+MAX_MESSAGE_BYTES = 2**29  # 512 MB: a larger length header is garbage (a row of 10M points: 0.2 GB)
+_GARBLED = object()
+_READY, _PHASE, _NOTE, _UNREADABLE = "ready", "phase", "note", "unreadable"
 PRELOAD = ["antbench.benchmarks.warm"]
+_SETUP = "setup"
+
+
+class SealedPlanner:
+    """A trial's planner as pickled bytes: whoever forwards the trial (a dask worker) never
+    imports the planner's module; only the isolated worker process that runs it does.
+
+    `params()` answers from the values taken when it was sealed, so a forwarder can still write
+    a failure row (an unpicklable planner is the trial's error, not the forwarder's crash).
+    """
+
+    def __init__(self, planner: Any) -> None:
+        from antbench.benchmarks.execute import _plain
+
+        self.data = pickle.dumps(planner)
+        self._params = _plain(planner.params())  # plain values: unpickling imports nothing
+
+    def params(self) -> dict[str, Any]:
+        return self._params
+
+    def unseal(self) -> Any:
+        return pickle.loads(self.data)
+
+
+def sealed(trial: Trial) -> Trial:
+    """The trial with its planner sealed (see SealedPlanner); the key is unchanged."""
+    if isinstance(trial.planner, SealedPlanner):
+        return trial
+    return dataclasses.replace(trial, planner=SealedPlanner(trial.planner))
+
+
+def unsealed(trial: Trial) -> Trial:
+    if not isinstance(trial.planner, SealedPlanner):
+        return trial
+    return dataclasses.replace(trial, planner=trial.planner.unseal())
+
+
+_STATUSES = ("solved", "exhausted", "infeasible", "failed")
+
+
+class MeasuringMark:
+    """Shared memory in which the worker marks that `solve` returned and the harness measures.
+
+    The parent reads it only when the trial's timeout fires or the worker dies, so the switch from
+    the planner's timeout to the harness's own bound costs no message (and no wake-up of the
+    parent) per trial. Layout: measuring flag, since (time.monotonic), status index, runtime_s,
+    cpu_s, peak_rss_mb, points.
+    """
+
+    def __init__(self, context: Any) -> None:
+        self.values = context.RawArray("d", 7)
+
+    def clear(self) -> None:
+        self.values[0] = 0.0
+
+    def mark(self, answer: dict[str, Any]) -> None:
+        status = answer.get("status")
+        self.values[1] = time.monotonic()
+        self.values[2] = _STATUSES.index(status) if status in _STATUSES else -1
+        for i, key in enumerate(("runtime_s", "cpu_s", "peak_rss_mb", "points"), start=3):
+            self.values[i] = float(answer.get(key) or 0.0)
+        self.values[0] = 1.0  # last: the parent reads the rest only once this is set
+
+    @property
+    def measuring(self) -> bool:
+        return self.values[0] == 1.0
+
+    def since(self) -> float:
+        return self.values[1]
+
+    def answer(self) -> dict[str, Any]:
+        index = int(self.values[2])
+        return {
+            "status": _STATUSES[index] if index >= 0 else None,
+            "runtime_s": self.values[3],
+            "cpu_s": self.values[4],
+            "peak_rss_mb": self.values[5],
+            "points": int(self.values[6]),
+        }
 
 
 class WorkerStartError(RuntimeError):
@@ -69,7 +163,27 @@ def _watch_parent(parent_pid: int) -> None:
             pass
 
 
-def _worker_main(conn: Any, sys_path: list[str], log_path: str, parent_pid: int) -> None:
+def _close_shared_channels() -> None:
+    """Close what the worker inherits but never uses and a planner could garble: the fork
+    server's liveness pipe and the resource tracker's pipe (one write of garbage into either
+    ended the fork server, and with it every later worker start). A planner that needs a
+    resource tracker gets a new one."""
+    from multiprocessing import forkserver, resource_tracker
+
+    for holder, attribute in (
+        (forkserver._forkserver, "_forkserver_alive_fd"),
+        (resource_tracker._resource_tracker, "_fd"),
+    ):
+        fd = getattr(holder, attribute, None)
+        if isinstance(fd, int):
+            with contextlib.suppress(OSError):
+                os.close(fd)
+            setattr(holder, attribute, None)
+
+
+def _worker_main(
+    conn: Any, sys_path: list[str], log_path: str, parent_pid: int, mark: MeasuringMark
+) -> None:
     """Child process: run trials sent on `conn` until the pipe closes or None arrives."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     threading.Thread(target=_watch_parent, args=(parent_pid,), daemon=True).start()
@@ -86,28 +200,59 @@ def _worker_main(conn: Any, sys_path: list[str], log_path: str, parent_pid: int)
 
     for module in PRELOAD:  # already imported when forked from a preloaded server
         importlib.import_module(module)
-    from antbench.benchmarks.execute import run_trial, set_memory_limit
+    _close_shared_channels()
+    from antbench.benchmarks import warmup
 
-    conn.send(_READY)
+    guard = threading.Lock()  # a compile notice comes from a timer thread
+
+    def send(message: Any) -> None:
+        with guard:
+            conn.send(message)
+
+    send(_READY)
+    with warmup.announcing_compiles(lambda text: send((_NOTE, text))):
+        _serve(conn, send, mark)
+
+
+def _serve(conn: Any, send: Callable[[Any], None], mark: MeasuringMark) -> None:
+    """The worker's loop: one trial at a time until the pipe closes or None arrives."""
+    from antbench.benchmarks.execute import memory_text, run_trial, set_memory_limit
+
     while True:
         try:
             data = conn.recv_bytes()
         except (EOFError, OSError):
             return
+        mark.clear()
         try:
             # unpickling imports the planner's module: its failure is the trial's, not the worker's
             trial = pickle.loads(data)
-        except Exception:
-            conn.send((_UNREADABLE, traceback.format_exc()))
+            if trial is not None:
+                trial = unsealed(trial)
+        except BaseException:  # SystemExit at import too
+            send((_UNREADABLE, traceback.format_exc()))
             continue
         if trial is None:
             return
         os.ftruncate(2, 0)
         os.lseek(2, 0, os.SEEK_SET)
+
+        def on_phase(phase: str, info: Any) -> None:
+            if phase == MEASURING:
+                set_memory_limit(None)  # the harness's measuring is not the planner's to pay
+                mark.mark(info)
+            else:
+                send((_PHASE, phase, info))
+
         set_memory_limit(trial.memory_mb)
-        row = run_trial(trial, on_solve=lambda: conn.send(_SOLVING))
+        try:
+            row = run_trial(trial, on_phase=on_phase)
+        except MemoryError:  # even the harness's own work hit the limit (memory_mb = 1, say)
+            set_memory_limit(None)
+            row = failure_row(trial, MEMORY, memory_text(trial, "the trial"))
         set_memory_limit(None)
-        conn.send(row)
+        send(row)
+        mark.clear()
         if row["status"] == MEMORY:
             return  # a process that hit its memory limit may be in a bad state: replace it
 
@@ -129,9 +274,10 @@ class IsolatedRunner:
         parent_conn, child_conn = self._ctx.Pipe(duplex=True)
         log_path = self._log_dir / f"worker-{os.getpid()}-{id(self)}-{self.started}.stderr"
         self._log_path = log_path
+        self._mark = MeasuringMark(self._ctx)
         proc = self._ctx.Process(
             target=_worker_main,
-            args=(child_conn, list(sys.path), str(log_path), os.getpid()),
+            args=(child_conn, list(sys.path), str(log_path), os.getpid(), self._mark),
             daemon=True,
         )
         proc.start()
@@ -173,23 +319,35 @@ class IsolatedRunner:
         return text[-_STDERR_TAIL:].strip()
 
     def run(self, trial: Trial) -> dict[str, Any]:
-        """Run one trial in the worker and return its row; never raises for the trial's faults."""
+        """Run one trial in the worker and return its row; never raises for the trial's faults.
+
+        Each phase has its own bound: reaching the warm-up or `solve` (SETUP_S: unpickling
+        imports the planner), the warm-up and `solve` (each the trial's timeout), measuring the
+        answer (MEASURE_S, the harness's own; a slow measurement is never the planner's timeout).
+        """
         with self._lock:
             if self.closing:
                 raise Cancelled(trial.key)
             if self._proc is None or not self._proc.is_alive():
                 self._discard()
                 self._start()
-            proc, conn = self._proc, self._conn
+            proc, conn, mark = self._proc, self._conn, self._mark
         worker = f"{socket.gethostname()}:{proc.pid}"
+        mark.clear()
         started = time.perf_counter()
         # if the worker died before reading, its exit code says so below
         with contextlib.suppress(OSError, ValueError):
             conn.send(trial)
-        phase, limit = _SOLVING, SETUP_S
+        phase, deadline = _SETUP, started + SETUP_S
+        answer: dict[str, Any] = {}
+        warm_started: float | None = None
+        setup_s = 0.0
         while True:
+            wait_for = max(0.0, deadline - time.perf_counter())
+            if phase == SOLVING:  # look at the measuring mark now and then (see MeasuringMark)
+                wait_for = min(wait_for, POLL_S)
             try:
-                ready = wait([conn, proc.sentinel], timeout=limit)
+                ready = wait([conn, proc.sentinel], timeout=wait_for)
             except (OSError, ValueError):
                 if self.closing:
                     raise Cancelled(trial.key) from None
@@ -197,20 +355,53 @@ class IsolatedRunner:
             message = None
             if conn in ready:
                 try:
-                    message = conn.recv()
-                except (EOFError, OSError):
+                    message = pickle.loads(conn.recv_bytes(maxlength=MAX_MESSAGE_BYTES))
+                except EOFError:  # the worker is gone
                     message = None
-            if message == _SOLVING and phase == _SOLVING:
-                phase, limit = "row", trial.timeout_s
-                started = time.perf_counter()
+                except Exception as error:
+                    if self.closing:  # the pipe was closed under us: an interrupt
+                        raise Cancelled(trial.key) from None
+                    if isinstance(error, OSError) and not proc.is_alive():
+                        message = None  # the worker died while it wrote
+                    else:  # not a message of the worker's: the planner wrote into the pipe
+                        message = _GARBLED
+                        break
+            if isinstance(message, tuple) and message and message[0] == _NOTE:
+                _note(message[1])
                 continue
+            if isinstance(message, tuple) and message and message[0] == _PHASE:
+                phase = message[1]
+                now = time.perf_counter()
+                if phase == WARMING:
+                    warm_started = now
+                elif warm_started is not None and phase == SOLVING:
+                    setup_s = now - warm_started
+                started, deadline = now, now + trial.timeout_s
+                continue
+            if not ready:
+                if phase == SOLVING and mark.measuring:
+                    # solve returned in time; the rest is the harness's measuring, on its bound
+                    phase, answer = MEASURING, mark.answer()
+                    left = MEASURE_S - (time.monotonic() - mark.since())
+                    deadline = time.perf_counter() + max(0.0, left)
+                    continue
+                if time.perf_counter() < deadline:
+                    continue  # only a look at the mark
             break
         elapsed = time.perf_counter() - started
+        if message is _GARBLED:
+            with self._lock:
+                self._discard()
+            text = (
+                "the worker's reply could not be read: something in the worker process (the "
+                "planner?) wrote into the harness's pipe"
+            )
+            return _with_worker(failure_row(trial, CRASHED, text, None, setup_s), worker)
         if isinstance(message, dict):
             if message.get("status") == MEMORY:
                 proc.join(timeout=5)
             return message
-        if isinstance(message, tuple) and message[0] == _UNREADABLE:
+        if isinstance(message, tuple) and message and message[0] == _UNREADABLE:
             text = "the worker could not unpickle the trial (its planner):\n" + message[1]
             return _with_worker(failure_row(trial, ERROR, text), worker)
         if self.closing:
@@ -218,18 +409,37 @@ class IsolatedRunner:
         if not ready:
             with self._lock:
                 self._discard()
-            if phase == _SOLVING:
-                text = f"timeout: the trial did not reach solve() within {SETUP_S:g} s"
-            else:
-                text = f"timeout: killed after {trial.timeout_s:g} s (the trial's timeout)"
-            return _with_worker(failure_row(trial, TIMEOUT, text, elapsed), worker)
+            if phase == MEASURING:
+                reason = (
+                    f"the harness could not measure the returned path ({answer.get('points', 0)} "
+                    f"points) within {MEASURE_S:g} s (its own bound, not the planner's timeout)"
+                )
+                return _with_worker(unmeasured_row(trial, answer, reason, setup_s), worker)
+            text = {
+                _SETUP: f"timeout: the trial did not reach solve() within {SETUP_S:g} s",
+                WARMING: f"timeout: the planner's warm-up (one solve on a 4x4 open map, before "
+                f"the timed trial) did not finish within {trial.timeout_s:g} s (the trial's "
+                "timeout)",
+                SOLVING: f"timeout: killed after {trial.timeout_s:g} s (the trial's timeout)",
+            }[phase]
+            wall = elapsed if phase == SOLVING else None
+            if phase == WARMING:
+                setup_s = elapsed
+            return _with_worker(failure_row(trial, TIMEOUT, text, wall, setup_s), worker)
         proc.join(timeout=5)
         reason = _death_reason(proc.exitcode)
         tail = self._stderr_tail()
+        if phase == SOLVING and mark.measuring:
+            phase, answer = MEASURING, mark.answer()
         with self._lock:
             self._discard()
-        text = reason + (f"\n--- worker stderr ---\n{tail}" if tail else "")
-        return _with_worker(failure_row(trial, CRASHED, text, elapsed), worker)
+        if phase == MEASURING:
+            text = f"the worker died while the harness measured the returned path: {reason}"
+            return _with_worker(unmeasured_row(trial, answer, text, setup_s), worker)
+        during = {WARMING: " during the planner's warm-up", _SETUP: " before solve"}.get(phase, "")
+        text = reason + during + (f"\n--- worker stderr ---\n{tail}" if tail else "")
+        wall = elapsed if phase == SOLVING else None
+        return _with_worker(failure_row(trial, CRASHED, text, wall, setup_s), worker)
 
     def close(self) -> None:
         """Stop the worker (a running trial is cancelled) and remove the runner's files."""
@@ -245,6 +455,17 @@ class IsolatedRunner:
                     file.unlink()
             with contextlib.suppress(OSError):
                 os.rmdir(self._own_dir)
+
+
+_noted: set[str] = set()
+
+
+def _note(text: Any) -> None:
+    """A worker's notice for the user (a numba compile): once per text, on this stderr."""
+    text = str(text)
+    if text not in _noted:
+        _noted.add(text)
+        print(text, file=sys.stderr, flush=True)
 
 
 def _with_worker(row: dict[str, Any], worker: str) -> dict[str, Any]:

@@ -91,3 +91,83 @@ def schema_mismatch(path: str | Path, found: Any) -> str:
         f"reads and writes version {SCHEMA_VERSION}. Re-run the suite into a new file "
         "(antbench run SUITE -o NEW.db); the old file is left as it is"
     )
+
+
+# -- a store's health, for its writer and every reader --------------------------------------------
+SQLITE_HEADER = b"SQLite format 3\x00"
+
+
+def damaged(path: str | Path, detail: str) -> str:
+    """The one-line error for a results file SQLite cannot read as it should (or, when the file
+    does not even start as an SQLite file, for a file that is not one)."""
+    detail = " ".join(str(detail).split()) or "unreadable"
+    try:
+        with open(path, "rb") as handle:
+            header = handle.read(len(SQLITE_HEADER))
+    except OSError:
+        header = SQLITE_HEADER
+    if header != SQLITE_HEADER:
+        return f"{path}: not an SQLite results file ({detail})"
+    return (
+        f"{path} is damaged: {detail}. Nothing was written; restore it from a copy, or re-run "
+        "the suite into a new file"
+    )
+
+
+def integrity_problem(conn: sqlite3.Connection) -> str | None:
+    """None when `PRAGMA quick_check` finds the file sound, else what it (or SQLite) found.
+
+    quick_check reads every page and checks the b-trees and records (not the indexes' content):
+    O(file size), a fraction of a second for a store of 10,000 trials.
+    """
+    try:
+        findings = [str(row[0]) for row in conn.execute("PRAGMA quick_check(3)")]
+    except sqlite3.DatabaseError as error:
+        return str(error)
+    if findings == ["ok"]:
+        return None
+    return "; ".join(findings) or "quick_check gave no answer"
+
+
+# (table, key column, columns a row cannot do without): NULL there means a hand-edited or foreign
+# row, which every reader refuses with the row named rather than guessing
+REQUIRED = (
+    ("trials", "trial_key", ("trial_key", "planner_label", "seed", "problem_key", "map_key")),
+    ("problems", "problem_key", ("map_key", "start_row", "start_col", "goal_row", "goal_col")),
+    ("maps", "map_key", ("height", "width", "blocked")),
+)
+INTEGER_COLUMNS = ("seed", "start_row", "start_col", "goal_row", "goal_col", "height", "width")
+
+
+def _bad_value_test(column: str) -> str:
+    tests = [f"{column} IS NULL"]
+    if column in INTEGER_COLUMNS:
+        tests.append(f"typeof({column}) != 'integer'")
+    if column == "planner_label":
+        tests.append(f"{column} = ''")
+    return " OR ".join(tests)
+
+
+def missing_values(conn: sqlite3.Connection, path: str | Path) -> str | None:
+    """None when every row has its required values, else a line naming the first bad row."""
+    for table, key, columns in REQUIRED:
+        tests = " OR ".join(_bad_value_test(c) for c in columns)
+        row = conn.execute(
+            f"SELECT {key}, {', '.join(columns)} FROM {table} WHERE {tests} LIMIT 1"
+        ).fetchone()
+        if row is None:
+            continue
+        name = row[0] if row[0] is not None else "(no key)"
+        for column, value in zip(columns, row[1:], strict=True):
+            if value is None or value == "":
+                problem = f"has no {column} (NULL)"
+            elif column in INTEGER_COLUMNS and not isinstance(value, int):
+                problem = f"has {column} = {value!r}, not a whole number"
+            else:
+                continue
+            return (
+                f"{path}: {table} row {str(name)[:16]} {problem}; the row was edited by hand or "
+                "written by another tool. Fix or delete it (SQL), or re-run the suite into a new "
+                "file"
+            )
+    return None

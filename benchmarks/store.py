@@ -1,8 +1,11 @@
 """The SQLite results store (schema in docs/results-schema.md): one writer, in the parent process.
 
 WAL journal, one transaction per finished trial: an interrupt or a killed machine keeps every
-trial committed so far and the file stays consistent. Trial keys are primary keys, so nothing is
-ever stored twice; `--resume` skips the keys already present.
+trial committed so far and the file stays consistent. One writer per file: opening a store takes
+its lock (`antbench.benchmarks.store_lock`) for as long as it is open. Trial keys are primary
+keys: a second row for a stored key is an error naming the trial, never dropped in silence;
+`--resume` skips the keys already present. An existing file is checked (`PRAGMA quick_check`)
+before anything is written into it.
 """
 
 from __future__ import annotations
@@ -23,9 +26,21 @@ from antbench.benchmarks.schema import (
     SCHEMA,
     STORED_VERSION,
     WIDE_VIEW,
+    damaged,
+    integrity_problem,
     version_mismatch,
 )
+from antbench.benchmarks.store_lock import StoreLock
 from antbench.benchmarks.trials import canonical_json
+
+MAP_COLUMNS = (
+    "map_key", "name", "family", "height", "width", "connectivity", "corner_cutting", "blocked",
+    "spec_json",
+)  # fmt: skip
+PROBLEM_COLUMNS = (
+    "problem_key", "map_key", "name", "start_row", "start_col", "goal_row", "goal_col",
+    "optimal_cost", "optimal_source", "anyangle_cost", "anyangle_note",
+)  # fmt: skip
 
 
 def _sql_text(text: str) -> str:
@@ -49,17 +64,34 @@ class ResultStore:
             raise StoreError(f"{self.path} is a directory; give a results file (e.g. results.db)")
         if self.path.parent and not self.path.parent.exists():
             raise StoreError(f"{self.path}: folder {self.path.parent} does not exist")
+        self.lock = StoreLock(self.path).acquire()
         try:
-            self.conn = sqlite3.connect(self.path, timeout=30, isolation_level=None)
+            self._open()
+        except BaseException:
+            self.lock.release()
+            raise
+
+    def _open(self) -> None:
+        existed = self.path.is_file() and self.path.stat().st_size > 0
+        self.conn = sqlite3.connect(self.path, timeout=30, isolation_level=None)
+        try:
+            if existed:
+                problem = integrity_problem(self.conn)
+                if problem is not None:
+                    raise StoreError(damaged(self.path, problem))
             self.conn.execute("PRAGMA journal_mode=WAL")
             self.conn.execute("PRAGMA synchronous=NORMAL")
             self.conn.execute("PRAGMA foreign_keys=ON")
             self._check_or_create()
+            self.trial_columns = _columns(self.conn, "trials")
+            self.declared = {r[0] for r in self.conn.execute("SELECT name FROM metrics")}
+            self.run_columns = _columns(self.conn, "suite_runs")
         except sqlite3.DatabaseError as error:
-            raise StoreError(f"{self.path}: not an antbench results file ({error})") from None
-        self.trial_columns = _columns(self.conn, "trials")
-        self.declared = {r[0] for r in self.conn.execute("SELECT name FROM metrics")}
-        self.run_columns = _columns(self.conn, "suite_runs")
+            self.conn.close()
+            raise StoreError(damaged(self.path, str(error))) from None
+        except BaseException:
+            self.conn.close()
+            raise
 
     def _check_or_create(self) -> None:
         tables = {
@@ -154,10 +186,14 @@ class ResultStore:
                 f"INSERT INTO suite_runs ({', '.join(row)}) VALUES ({', '.join('?' * len(row))})",
                 list(row.values()),
             )
+            # keys are content hashes (cells and motion model; map, start and goal): a key that
+            # is stored already is the same map or query and is kept as it is
             for suite_map in suite.maps:
                 grid = suite_map.grid
-                self.conn.execute(
-                    "INSERT OR IGNORE INTO maps VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                self._insert_new(
+                    "maps",
+                    "map_key",
+                    MAP_COLUMNS,
                     (
                         grid.key,
                         suite_map.name,
@@ -171,10 +207,11 @@ class ResultStore:
                     ),
                 )
                 for problem in suite_map.problems:
-                    self.conn.execute(
-                        "INSERT OR IGNORE INTO problems (problem_key, map_key, name, start_row, "
-                        "start_col, goal_row, goal_col, optimal_cost, optimal_source, "
-                        "anyangle_cost, anyangle_note) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                    self._check_optimum(problem)
+                    self._insert_new(
+                        "problems",
+                        "problem_key",
+                        PROBLEM_COLUMNS,
                         (
                             problem.key,
                             grid.key,
@@ -189,22 +226,60 @@ class ResultStore:
                     )
         return int(cursor.lastrowid)
 
+    def _insert_new(
+        self, table: str, key_column: str, columns: tuple[str, ...], values: tuple[Any, ...]
+    ) -> bool:
+        """Insert a row unless its key is stored (then the stored row is the same fact). The
+        columns are named: a file resumed from an older writer has its added ones at the end."""
+        if self.conn.execute(
+            f"SELECT 1 FROM {table} WHERE {key_column} = ?", (values[0],)
+        ).fetchone():
+            return False
+        marks = ", ".join("?" * len(values))
+        self.conn.execute(f"INSERT INTO {table} ({', '.join(columns)}) VALUES ({marks})", values)
+        return True
+
+    def _check_optimum(self, problem: Any) -> None:
+        """A stored query with another optimum than this suite's is a conflict, not a skip."""
+        from antbench.maps.shortest import disagrees
+
+        found = self.conn.execute(
+            "SELECT optimal_cost, optimal_source FROM problems WHERE problem_key = ?",
+            (problem.key,),
+        ).fetchone()
+        if found is not None and disagrees(found[0], problem.optimal_cost):
+            raise StoreError(
+                f"{self.path}: problem {problem.name!r} is stored with optimum {found[0]} "
+                f"({found[1]}), but this suite computes {problem.optimal_cost} "
+                f"({problem.optimal_source}); write this suite into another file with -o"
+            )
+
     def add_trial(self, run_id: int, row: Mapping[str, Any]) -> bool:
-        """Commit one finished trial with its metrics; False (and nothing written) if its key is
-        already stored."""
+        """Commit one finished trial with its metrics. A trial whose key is stored already is an
+        error naming it (the single writer never sends one twice: it would be a harness bug)."""
         values = {k: row[k] for k in self.trial_columns if k in row}
         values["run_id"] = run_id
         names = list(values)
         metrics = dict(row.get("metrics") or {})
         with self.conn:
             self.conn.execute("BEGIN")
-            cursor = self.conn.execute(
-                f"INSERT OR IGNORE INTO trials ({', '.join(names)}) "
-                f"VALUES ({', '.join('?' * len(names))})",
-                [values[n] for n in names],
-            )
-            if cursor.rowcount != 1:
-                return False
+            try:
+                self.conn.execute(
+                    f"INSERT INTO trials ({', '.join(names)}) "
+                    f"VALUES ({', '.join('?' * len(names))})",
+                    [values[n] for n in names],
+                )
+            except sqlite3.IntegrityError as error:
+                if not self.conn.execute(
+                    "SELECT 1 FROM trials WHERE trial_key = ?", (values.get("trial_key"),)
+                ).fetchone():
+                    raise
+                shown = row.get("planner_label"), row.get("problem_key", "")[:12], row.get("seed")
+                raise StoreError(
+                    f"{self.path}: trial {str(values.get('trial_key'))[:12]} (label {shown[0]!r}, "
+                    f"problem {shown[1]}, seed {shown[2]}) is stored already; it was not written "
+                    f"a second time ({error})"
+                ) from None
             for name in metrics.keys() - self.declared:  # a worker with other metric plugins
                 self.conn.execute(
                     "INSERT OR IGNORE INTO metrics VALUES (?, ?)",
@@ -239,9 +314,12 @@ class ResultStore:
             )
 
     def close(self) -> None:
-        with contextlib.suppress(sqlite3.Error):
-            self.conn.execute("PRAGMA wal_checkpoint(TRUNCATE)")
-        self.conn.close()
+        try:
+            with contextlib.suppress(sqlite3.Error):
+                self.conn.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+            self.conn.close()
+        finally:
+            self.lock.release()
 
     def __enter__(self) -> ResultStore:
         return self

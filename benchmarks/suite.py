@@ -9,8 +9,10 @@ bad name or value stops the suite before any trial, and each trial carries its p
 from __future__ import annotations
 
 import itertools
+import math
 import pickle
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
@@ -26,6 +28,11 @@ from antbench.planners.api import Planner
 
 DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_MEMORY_MB = 4096.0
+# A suite of more trials is refused before it is expanded (`antbench run --max-trials` raises it):
+# a trial costs about 1.5 KB in memory before it runs, and a typo such as `seeds = 100000000`
+# must not fill the machine.
+DEFAULT_MAX_TRIALS = 100_000
+MODULE_TARGETS_FLAG = "--allow-module-targets"
 
 TOP_KEYS = (
     "name",
@@ -94,10 +101,32 @@ class Suite:
     path: Path | None
     text: str
     description: str
-    seeds: tuple[int, ...]
+    seeds: Sequence[int]
     motion: MotionModel
     maps: tuple[SuiteMap, ...]
     planners: tuple[PlannerEntry, ...]
+
+    @property
+    def problem_count(self) -> int:
+        return sum(len(m.problems) for m in self.maps)
+
+    @property
+    def trial_count(self) -> int:
+        """Problems x runs per problem, known without expanding a single trial."""
+        return self.problem_count * trials_per_problem(self.planners, len(self.seeds))
+
+    def describe_count(self) -> str:
+        """'12 trials (2 problems x 3 seeds x 2 labels)', or with deterministic labels or budget
+        sweeps '403 trials (13 problems x 31 runs each: ...)'."""
+        per_problem = trials_per_problem(self.planners, len(self.seeds))
+        seeds, labels = len(self.seeds), len(self.planners)
+        if per_problem == seeds * labels:
+            shape = f"{self.problem_count} problems x {seeds} seeds x {labels} labels"
+            return f"{self.trial_count} trials ({shape})"
+        return (
+            f"{self.trial_count} trials ({self.problem_count} problems x {per_problem} runs each: "
+            f"{labels} labels, {seeds} seeds, a deterministic label once per budget)"
+        )
 
     def trials(self) -> list[Trial]:
         """Every trial in a fixed order: map, problem, budget, seed, then planner (so a partial
@@ -169,6 +198,12 @@ class Suite:
         return replace(self, planners=tuple(entries))
 
 
+def trials_per_problem(planners: Sequence[PlannerEntry], seeds: int) -> int:
+    """Trials one problem costs: each label once per budget of its sweep, and once per seed
+    unless it is deterministic."""
+    return sum(len(e.budgets()) * (1 if e.deterministic else seeds) for e in planners)
+
+
 def _budget_order(budget: tuple[int | None, float | None]) -> tuple[float, float]:
     """Budgets from the smallest: seconds, then iterations; no limit last."""
     iterations, seconds = budget
@@ -179,20 +214,43 @@ def _budget_order(budget: tuple[int | None, float | None]) -> tuple[float, float
 
 
 # -- reading ---------------------------------------------------------------------------------------
-def load_suite(path: str | Path) -> Suite:
+@dataclass(frozen=True)
+class ReadOptions:
+    """What a suite may do, given on the command line (never by the suite itself).
+
+    `allow_module_targets`: a `module:Class` planner imports (runs) that module while the suite is
+    read. `map_roots`: folders besides the suite's own that its map files may lie in.
+    `max_trials`: the largest suite that is expanded.
+    """
+
+    allow_module_targets: bool = False
+    map_roots: tuple[Path, ...] = ()
+    max_trials: int = DEFAULT_MAX_TRIALS
+
+
+def load_suite(path: str | Path, options: ReadOptions | None = None) -> Suite:
     """Read and check a suite file; maps are loaded and optima computed."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except FileNotFoundError:
         raise SuiteError.of(str(path), "suite", str(path), "no such file") from None
     except OSError as error:
         problem = f"cannot read: {error.strerror}"
         raise SuiteError.of(str(path), "suite", str(path), problem) from None
-    return parse_suite(text, path=path)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = data[: error.start].count(b"\n") + 1
+        byte = data[error.start]
+        problem = f"not UTF-8 text (byte {byte:#04x} at offset {error.start}, line {line})"
+        raise SuiteError.of(str(path), "suite", str(path), problem) from None
+    return parse_suite(text, path=path, options=options)
 
 
-def parse_suite(text: str, *, path: str | Path | None = None) -> Suite:
+def parse_suite(
+    text: str, *, path: str | Path | None = None, options: ReadOptions | None = None
+) -> Suite:
     """Parse suite text; relative map paths are resolved against the suite file's folder."""
     where = Path(path) if path is not None else None
     try:
@@ -200,15 +258,26 @@ def parse_suite(text: str, *, path: str | Path | None = None) -> Suite:
     except tomllib.TOMLDecodeError as error:
         origin = str(where) if where is not None else "<suite>"
         raise SuiteError.of(origin, "toml", "", f"not valid TOML ({error})") from None
-    return _Parser(where, data).suite(text)
+    return _Parser(where, data, options or ReadOptions()).suite(text)
+
+
+def _package_root() -> Path:
+    """The folder that holds antbench's own `benchmarks/` and `maps/` (shipped suites read the
+    shipped maps from there)."""
+    return Path(__file__).resolve().parents[1]
 
 
 class _Parser:
-    def __init__(self, path: Path | None, data: dict[str, Any]) -> None:
+    def __init__(self, path: Path | None, data: dict[str, Any], options: ReadOptions) -> None:
         self.path = path
         self.data = data
+        self.options = options
         self.check = SuiteChecker(path)
-        self.sources = MapSources(self.check, path.parent if path is not None else Path.cwd())
+        base = path.parent if path is not None else Path.cwd()
+        roots = [base, *options.map_roots]
+        if path is not None and path.resolve().parent == _shipped_folder():
+            roots.append(_package_root())
+        self.sources = MapSources(self.check, base, roots=roots)
 
     # -- sections --------------------------------------------------------------------------------
     def suite(self, text: str) -> Suite:
@@ -235,7 +304,10 @@ class _Parser:
             raise self.check.fail(
                 "planners", planners_value, "must be a non-empty array of tables ([[planners]])"
             )
-        planners = self.planners(planners_value, budget, timeout, memory, postprocess)
+        planners = self.planners(planners_value, budget, timeout, memory, postprocess, len(seeds))
+        # every problem costs this many trials: the map sources stop before the limit is passed
+        per_problem = trials_per_problem(planners, len(seeds))
+        self.sources.limit(self.options.max_trials, per_problem, _LIMIT_HINT)
         maps: list[SuiteMap] = []
         for i, entry in enumerate(maps_value):
             where = f"maps[{i}]"
@@ -327,10 +399,12 @@ class _Parser:
         timeout: float,
         memory: float | None,
         postprocess: str | None,
+        seeds: int,
     ) -> list[PlannerEntry]:
         from antbench.planners import registry
 
         out: list[PlannerEntry] = []
+        labels = 0
         for i, raw in enumerate(entries):
             where = f"planners[{i}]"
             entry = self.check.table(where, raw)
@@ -338,6 +412,28 @@ class _Parser:
             if "planner" not in entry:
                 raise self.check.fail(f"{where}.planner", None, "is required (a registry name)")
             name = self.check.text(f"{where}.planner", entry["planner"])
+            if ":" in name and not self.options.allow_module_targets:
+                raise self.check.fail(
+                    f"{where}.planner",
+                    name,
+                    "is a module:Class target: reading the suite would import that module and "
+                    "run its code. Suites name installed planners (`antbench planners` lists "
+                    f"them); pass {MODULE_TARGETS_FLAG} to run this suite anyway",
+                )
+            grid_sizes = entry.get("grid", {})
+            if isinstance(grid_sizes, dict):
+                sizes = [len(v) if isinstance(v, list) else 1 for v in grid_sizes.values()]
+                labels += math.prod(sizes)
+            else:
+                labels += 1
+            if labels * seeds > self.options.max_trials:  # every label has a problem at least
+                key, value = (f"{where}.grid", grid_sizes) if grid_sizes else ("seeds", seeds)
+                raise self.check.fail(
+                    key,
+                    value,
+                    f"makes at least {labels * seeds} trials ({labels} labels x {seeds} seeds x "
+                    f">= 1 problem), above the limit of {self.options.max_trials}; {_LIMIT_HINT}",
+                )
             try:
                 cls = registry.load(name)
                 provenance = registry.provenance(name)
@@ -435,10 +531,16 @@ class _Parser:
         return self.check.fail(f"{where}.{section}.{error.key}", error.value, error.problem)
 
 
+_LIMIT_HINT = "raise the limit with --max-trials N"
+
+
+def _shipped_folder() -> Path:
+    return Path(__file__).resolve().parent / "suites"
+
+
 def packaged_suites() -> dict[str, Path]:
     """The suites shipped in benchmarks/suites, by name (file stem)."""
-    folder = Path(__file__).resolve().parent / "suites"
-    return {p.stem: p for p in sorted(folder.glob("*.toml"))}
+    return {p.stem: p for p in sorted(_shipped_folder().glob("*.toml"))}
 
 
 def resolve_suite_path(spec: str | None) -> Path:

@@ -6,11 +6,12 @@ Shared by the suite reader (`antbench.benchmarks.suite`) and the map sources
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from antbench.benchmarks.errors import SuiteError
-from antbench.maps.checks import Checker, is_whole
+from antbench.maps.checks import SEED_MAX, Checker, is_whole
 from antbench.maps.grid import Cell
 
 
@@ -30,14 +31,17 @@ class SuiteChecker(Checker):
             raise self.fail(key, value, "must be [row, col], two whole numbers")
         return (value[0], value[1])
 
-    def seeds(self, key: str, value: Any) -> tuple[int, ...]:
-        """A list of distinct seeds >= 0, or a count N meaning 0..N-1."""
+    def seeds(self, key: str, value: Any) -> Sequence[int]:
+        """A list of distinct seeds (`Checker.seed`'s rule), or a count N meaning 0..N-1.
+
+        A count stays a `range`: its length is known without listing a hundred million seeds.
+        """
         if isinstance(value, list):
-            seeds = tuple(self.integer(f"{key}[{i}]", v, minimum=0) for i, v in enumerate(value))
+            seeds = tuple(self.seed(f"{key}[{i}]", v) for i, v in enumerate(value))
             if not seeds:
                 raise self.fail(key, value, "must list at least one seed")
             if len(set(seeds)) != len(seeds):
                 raise self.fail(key, value, "lists a seed twice")
             return seeds
-        count = self.integer(key, value, minimum=1)
-        return tuple(range(count))
+        count = self.integer(key, value, minimum=1, maximum=SEED_MAX + 1)
+        return range(count)

@@ -137,6 +137,7 @@ class Observation:
         runtime_s: float | None = None,
         cpu_s: float | None = None,
         peak_rss_mb: float | None = None,
+        setup_s: float | None = None,
     ) -> None:
         self.grid = grid
         self.start = start
@@ -154,6 +155,7 @@ class Observation:
         self.runtime_s = runtime_s
         self.cpu_s = cpu_s
         self.peak_rss_mb = peak_rss_mb
+        self.setup_s = setup_s
 
     @property
     def has_path(self) -> bool:
@@ -378,6 +380,13 @@ BUILTIN: tuple[Metric, ...] = (
     Metric(
         "peak_rss_mb", "Peak memory", "MB", "the worker's peak resident memory during the trial",
         over="all", ompl_property="memory", compute=_timing("peak_rss_mb"),
+    ),
+    Metric(
+        "setup_s", "Warm-up", "s",
+        "seconds the worker spent warming this planner class (one solve on a 4x4 open map: "
+        "imports, compiled-code loads, a first compile) before this trial; 0 once it is warm. "
+        "Never part of runtime_s",
+        over="all", compute=_timing("setup_s"),
     ),
     Metric(
         "time_first_s", "Time to first solution", "s", "trace time of the first solution",

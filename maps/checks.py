@@ -23,6 +23,11 @@ from typing import Any, Self
 
 _SHOWN_CHARS = 120
 
+# The one seed rule (suites, `antbench plan`, the OMPL adapter): a whole number 0 <= seed <=
+# SEED_MAX. OMPL takes a nonzero 32-bit seed; seed + 1 maps this range onto it one to one, so
+# distinct antbench seeds stay distinct in every planner.
+SEED_MAX = 2**32 - 2
+
 
 def shown(value: Any) -> str:
     """The value as an error shows it: its repr, cut to a line."""
@@ -178,6 +183,10 @@ class Checker:
             rule = _range_rule(minimum, maximum, None, None)
             raise self.fail(key, value, f"must be a whole number{rule}")
         return int(value)
+
+    def seed(self, key: str, value: Any) -> int:
+        """A random seed: a whole number in [0, SEED_MAX] (the one rule, see SEED_MAX)."""
+        return self.integer(key, value, minimum=0, maximum=SEED_MAX)
 
     def number(
         self,

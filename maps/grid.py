@@ -54,6 +54,16 @@ class MotionModel:
         return f"{self.connectivity}-connected, {cut}" if self.connectivity == 8 else "4-connected"
 
 
+def sealed(array: np.ndarray) -> np.ndarray:
+    """A read-only copy that cannot be made writable again (`setflags(write=True)` raises).
+
+    The copy is a view of an immutable `bytes` buffer that no caller owns, so a planner handed a
+    map cannot switch its cells back to writable and edit them in place.
+    """
+    contiguous = np.ascontiguousarray(array)
+    return np.frombuffer(contiguous.tobytes(), dtype=contiguous.dtype).reshape(contiguous.shape)
+
+
 def step_cost(dr: int, dc: int) -> float:
     """Cost of one grid move: 1 for orthogonal, sqrt(2) for diagonal."""
     return SQRT2 if dr != 0 and dc != 0 else 1.0
@@ -61,6 +71,9 @@ def step_cost(dr: int, dc: int) -> float:
 
 class GridMap:
     """A read-only blocked-cell array, a name and a motion model.
+
+    The array is `sealed`: it cannot be made writable, so no holder of a GridMap can change its
+    cells in place.
 
     Neighbour enumeration, edge lists and path cost live here once; planners and the harness use
     them rather than re-deriving the motion rules.
@@ -71,20 +84,19 @@ class GridMap:
     def __init__(
         self, blocked: np.ndarray, name: str = "map", motion: MotionModel | None = None
     ) -> None:
-        array = np.array(blocked, dtype=bool, copy=True)
+        array = np.asarray(blocked, dtype=bool)
         if array.ndim != 2 or array.shape[0] == 0 or array.shape[1] == 0:
             raise MapError(
                 f"map {name!r}: blocked array must be 2-D and non-empty, got {array.shape}"
             )
-        array.setflags(write=False)
-        self._blocked = array
+        self._blocked = sealed(array)
         self.name = name
         self.motion = motion if motion is not None else MotionModel()
 
     # -- basic facts -------------------------------------------------------------------------
     @property
     def blocked(self) -> np.ndarray:
-        """Boolean array (rows, cols), True where blocked. Read-only."""
+        """Boolean array (rows, cols), True where blocked. Read-only for good (`sealed`)."""
         return self._blocked
 
     @property
@@ -164,9 +176,7 @@ class GridMap:
             if dr != 0 and dc != 0 and not self.motion.corner_cutting:
                 ok &= shifted(dr, 0) & shifted(0, dc)
             masks.append(ok)
-        mask = np.stack(masks)
-        mask.setflags(write=False)
-        return mask
+        return sealed(np.stack(masks))
 
     def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """All directed legal moves as (source index, target index, cost) arrays.

@@ -38,17 +38,30 @@ def invalid_reason(
 
 
 def _illegal_move_reason(grid: GridMap, pts: np.ndarray) -> str | None:
+    """The first step that is not one legal move, in whole-array operations (a path may have
+    millions of points)."""
     if not np.array_equal(pts, np.round(pts)):
         return "a grid planner's path must visit cell centres (integer points)"
     cells = pts.astype(np.int64)
     steps = np.diff(cells, axis=0)
-    offsets = {offset: k for k, offset in enumerate(grid.motion.offsets)}
-    for i, (dr, dc) in enumerate(steps):
-        k = offsets.get((int(dr), int(dc)))
-        r, c = cells[i]
-        if k is None or not grid.move_mask[k, r, c]:
-            return (
-                f"step {i} ({r}, {c}) -> ({r + dr}, {c + dc}) is not a legal move "
-                f"({grid.motion.describe()})"
-            )
-    return None
+    if len(steps) == 0:
+        return None
+    # move index k of each step (dr, dc in -1..1), -1 for a step that is no move at all
+    code = np.full(9, -1, dtype=np.int64)
+    for k, (dr, dc) in enumerate(grid.motion.offsets):
+        code[(dr + 1) * 3 + (dc + 1)] = k
+    small = np.all(np.abs(steps) <= 1, axis=1)
+    moves = np.where(small, code[np.where(small, (steps[:, 0] + 1) * 3 + (steps[:, 1] + 1), 4)], -1)
+    rows, cols = cells[:-1, 0], cells[:-1, 1]
+    inside = (rows >= 0) & (rows < grid.height) & (cols >= 0) & (cols < grid.width)
+    ok = (moves >= 0) & inside
+    ok[ok] = grid.move_mask[moves[ok], rows[ok], cols[ok]]
+    bad = np.flatnonzero(~ok)
+    if len(bad) == 0:
+        return None
+    i = int(bad[0])
+    (r, c), (dr, dc) = cells[i].tolist(), steps[i].tolist()
+    return (
+        f"step {i} ({r}, {c}) -> ({r + dr}, {c + dc}) is not a legal move "
+        f"({grid.motion.describe()})"
+    )

@@ -55,7 +55,8 @@ def configure_log(util: ModuleType) -> None:
 
 
 def ompl_seed(seed: int) -> int:
-    """Our integer seed mapped onto OMPL's nonzero 32-bit seed (same seed, same OMPL seed)."""
+    """Our integer seed mapped onto OMPL's nonzero 32-bit seed: seed + 1, one to one over the
+    seed rule's range 0..SEED_MAX (antbench.maps.checks), which the adapter checks first."""
     return int(seed) % _SEED_MODULUS + 1
 
 

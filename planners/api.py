@@ -7,6 +7,7 @@ apart from "no path exists". Only numpy is imported here.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 import math
 import time
@@ -94,7 +95,7 @@ class Deadline:
 
     def __init__(self, budget: Budget) -> None:
         self.budget = budget
-        self._started = time.perf_counter()
+        self._started = budget.origin if budget.origin is not None else time.perf_counter()
 
     def elapsed(self) -> float:
         return time.perf_counter() - self._started
@@ -123,10 +124,15 @@ class Budget:
 
     What an iteration is belongs to the planner (a colony iteration for ACO, a tree extension for
     RRT*, a node expansion for A*) and is written in its docs.
+
+    `origin` is the `time.perf_counter()` moment the clock started, set by the harness with
+    `started()` just before it calls `solve`: every deadline of that budget counts from there,
+    so a planner's own setup before its first `budget.start()` is inside its time budget.
     """
 
     iterations: int | None = None
     seconds: float | None = None
+    origin: float | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         check = Checker("budget", InvalidProblemError)
@@ -136,8 +142,13 @@ class Budget:
             check.number("seconds", self.seconds, above=0)
 
     def start(self) -> Deadline:
-        """Start the clock: a planner calls the returned deadline each iteration."""
+        """The clock (from `origin` when the harness started it): a planner calls the returned
+        deadline each iteration."""
         return Deadline(self)
+
+    def started(self) -> Budget:
+        """This budget with its clock started now (the harness calls it as `solve` begins)."""
+        return dataclasses.replace(self, origin=time.perf_counter())
 
 
 def _readonly(array: Any, dtype: Any) -> np.ndarray:

@@ -14,7 +14,7 @@ from typing import Any, ClassVar, Literal
 
 import numpy as np
 
-from antbench.maps.checks import Checker
+from antbench.maps.checks import SEED_MAX, Checker, is_whole
 from antbench.planners._ompl_runtime import OMPLUnavailableError, load_ompl, seed_ompl
 from antbench.planners.api import Budget, Capabilities, Planner, Problem, Result, Status, Trace
 from antbench.planners.errors import InvalidParameterError
@@ -71,10 +71,17 @@ class OMPLPlanner(Planner):
             return Result(Status.FAILED, message=str(error))
         from antbench.planners import _ompl_run, _ompl_space
 
-        # The clock starts after the one-off loads of a process (OMPL, the compiled segment test:
-        # about 0.3 s), so that the first run in a worker is not starved of its budget.
+        # The harness warms every planner before timing it and starts the budget's clock as
+        # `solve` begins (Budget.origin); for a caller that does neither, the one-off loads of a
+        # process (OMPL, the compiled segment test: about 0.3 s) come before this planner's clock.
         _ompl_space.warm_up()
         deadline = budget.start()
+        if not (is_whole(seed) and 0 <= seed <= SEED_MAX):
+            # OMPL's seed is 32 bits: seeds beyond the rule would wrap onto other seeds
+            return Result(
+                Status.FAILED,
+                message=f"seed must be a whole number in [0, {SEED_MAX}], got {seed!r}",
+            )
         if problem.start == problem.goal:
             return Result(
                 Status.SOLVED,

@@ -202,9 +202,12 @@ def _import_target(planner: PlannerInfo) -> Any:
         obj: Any = importlib.import_module(module_name)
         for part in attr.split("."):
             obj = getattr(obj, part)
-    except Exception as error:
+    except KeyboardInterrupt:
+        raise
+    except BaseException as error:  # SystemExit too: a plugin's exit must not end antbench
+        detail = f"exit({error.code!r})" if isinstance(error, SystemExit) else str(error)
         raise PluginImportError(
-            f"{_who(planner)} failed to import {planner.target!r}: {type(error).__name__}: {error}"
+            f"{_who(planner)} failed to import {planner.target!r}: {type(error).__name__}: {detail}"
         ) from error
     return obj
 

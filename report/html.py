@@ -11,6 +11,7 @@ import base64
 import html
 from pathlib import Path
 
+from antbench.benchmarks.atomic import write_text
 from antbench.report.content import Cell, FigureItem, ReportContent, TableItem
 from antbench.report.views import COMPARISONS_ANCHOR, COMPARISONS_TITLE
 
@@ -259,5 +260,5 @@ def write_html(content: ReportContent, path: Path) -> Path:
     parts.append('<h2 id="environment">Environment</h2>')
     parts += _environment(content)
     parts.append(f"<script>{SCRIPT}</script></body></html>")
-    path.write_text("\n".join(parts), encoding="utf-8")
+    write_text(path, "\n".join(parts))
     return path

@@ -2,14 +2,44 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
+from antbench.benchmarks.atomic import write_text
 from antbench.report.content import FigureItem, ReportContent, TableItem
 from antbench.report.views import COMPARISONS_TITLE
 
+# The characters that make Markdown of text anywhere in a line: emphasis, code, links and images,
+# raw HTML and entities, table cells, strikethrough, and the backslash itself. Labels, names and
+# paths come from users and plugins and are shown as text, as html.escape does in the HTML report
+# (CommonMark lets a backslash escape any ASCII punctuation). `.`, `-`, `+` and `:` act only at
+# the start of a line, where no user text is put; `_` inside a word (planner_label) is no emphasis.
+_ACTIVE = re.compile(r"([\\`*\[\]<>#!|~&]|(?<![A-Za-z0-9])_|_(?![A-Za-z0-9]))")
+
 
 def _escape(text: str) -> str:
-    return text.replace("|", "\\|").replace("\n", " ")
+    """Plain text for Markdown: every active character backslash-escaped, one line."""
+    return _ACTIVE.sub(lambda m: "\\" + m.group(0), " ".join(str(text).splitlines()))
+
+
+def _code(text: str) -> str:
+    """An inline code span that no backtick in `text` can close early."""
+    text = " ".join(str(text).splitlines())
+    ticks = "`" * (max((len(r) for r in re.findall(r"`+", text)), default=0) + 1)
+    pad = " " if text.startswith("`") or text.endswith("`") else ""
+    return f"{ticks}{pad}{text}{pad}{ticks}"
+
+
+def _fence(text: str) -> str:
+    """A code fence longer than any run of backticks in `text`."""
+    return "`" * max(3, max((len(r) for r in re.findall(r"`+", text)), default=0) + 1)
+
+
+def _link_target(path: str) -> str:
+    """A relative link target that spaces, parentheses or `<` in a name cannot break."""
+    if not re.search(r"[\s()<>]", path):
+        return path
+    return "<" + path.replace("<", "%3C").replace(">", "%3E") + ">"
 
 
 def _cells(item: TableItem, indices: list[int] | range) -> list[str]:
@@ -24,8 +54,8 @@ def _cells(item: TableItem, indices: list[int] | range) -> list[str]:
 
 
 def _table(content: ReportContent, item: TableItem, level: str = "###") -> list[str]:
-    csv = f" (CSV: `{content.relative(item.csv)}`)" if item.csv is not None else ""
-    lines = [f"{level} {item.title}", "", f"{item.caption}{csv}", ""]
+    csv = f" (CSV: {_code(content.relative(item.csv))})" if item.csv is not None else ""
+    lines = [f"{level} {_escape(item.title)}", "", f"{_escape(item.caption)}{csv}", ""]
     if item.shown is None or len(item.shown) == len(item.rows):
         return [*lines, *_cells(item, range(len(item.rows))), ""]
     if not item.shown:
@@ -38,12 +68,12 @@ def _table(content: ReportContent, item: TableItem, level: str = "###") -> list[
 
 
 def _figure(content: ReportContent, fig: FigureItem) -> list[str]:
-    others = ", ".join(f"`{content.relative(p)}`" for p in fig.others)
+    others = ", ".join(_code(content.relative(p)) for p in fig.others)
     also = f" (also {others})" if others else ""
     return [
-        f"![{_escape(fig.title)}]({content.relative(fig.png)})",
+        f"![{_escape(fig.title)}]({_link_target(content.relative(fig.png))})",
         "",
-        f"*{fig.title}.* {fig.caption}{also}",
+        f"*{_escape(fig.title)}.* {_escape(fig.caption)}{also}",
         "",
     ]
 
@@ -52,16 +82,20 @@ def write_markdown(content: ReportContent, path: Path) -> Path:
     results = content.results
     suites = ", ".join(sorted({r.suite_name for r in results.runs})) or "results"
     lines = [
-        f"# antbench report: {suites}",
+        f"# antbench report: {_escape(suites)}",
         "",
         f"{len(results.trials)} trials of {len(results.labels)} planner labels on "
-        f"{len(results.maps)} maps ({len(results.problems)} problems), from `{results.path}`.",
+        f"{len(results.maps)} maps ({len(results.problems)} problems), from "
+        f"{_code(results.path)}.",
         "",
         "## Summary",
         "",
     ]
-    lines += [f"**Note:** {note}\n" for note in content.notes]
-    lines += [f"- **{f.question}:** {f.text} ([evidence](#{f.evidence}))" for f in content.findings]
+    lines += [f"**Note:** {_escape(note)}\n" for note in content.notes]
+    lines += [
+        f"- **{_escape(f.question)}:** {_escape(f.text)} ([evidence](#{f.evidence}))"
+        for f in content.findings
+    ]
     if content.findings:
         lines.append("")
     if content.overview is not None:
@@ -75,7 +109,8 @@ def write_markdown(content: ReportContent, path: Path) -> Path:
             lines += [
                 f"### {COMPARISONS_TITLE}",
                 "",
-                f"Every other planner label against the baseline **{content.baseline}**, paired on "
+                f"Every other planner label against the baseline **{_escape(content.baseline)}**, "
+                "paired on "
                 "the same problem and seed: medians of each side, the median difference (planner "
                 "minus baseline) with its 95% bootstrap interval (success: b = pairs only the "
                 "baseline solved, c = pairs only the planner solved), Holm-adjusted p, "
@@ -89,18 +124,19 @@ def write_markdown(content: ReportContent, path: Path) -> Path:
     for fig in content.figures:
         if fig.section != section:
             section = fig.section
-            lines += [f"### {section}", ""]
+            lines += [f"### {_escape(section)}", ""]
         lines += _figure(content, fig)
     lines += ["## Suite", ""]
     for name, suite_path, text in content.suites():
+        fence = _fence(text)
         lines += [
-            f"### {name}",
+            f"### {_escape(name)}",
             "",
-            f"read from `{suite_path}`",
+            f"read from {_code(suite_path)}",
             "",
-            "```toml",
+            f"{fence}toml",
             text.rstrip(),
-            "```",
+            fence,
             "",
         ]
     lines += ["## Environment", ""]
@@ -110,5 +146,5 @@ def write_markdown(content: ReportContent, path: Path) -> Path:
         lines.append("| " + " | ".join(columns) + " |")
         lines.append("| " + " | ".join("---" for _ in columns) + " |")
         lines += ["| " + " | ".join(_escape(r[c]) for c in columns) + " |" for r in env]
-    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    write_text(path, "\n".join(lines) + "\n")
     return path

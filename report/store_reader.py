@@ -18,7 +18,13 @@ from typing import Any
 
 import numpy as np
 
-from antbench.benchmarks.schema import SCHEMA_VERSION, version_mismatch
+from antbench.benchmarks.schema import (
+    SCHEMA_VERSION,
+    damaged,
+    integrity_problem,
+    missing_values,
+    version_mismatch,
+)
 from antbench.maps.catalogue import Catalogue, Metric
 from antbench.report.errors import ReportError
 
@@ -247,18 +253,22 @@ def _as_path(text: str | None) -> np.ndarray:
 def _read_json_column(db: Path, column: str, keys: Iterable[str], parse: Any) -> dict[str, Any]:
     wanted = list(dict.fromkeys(keys))
     out: dict[str, Any] = {}
-    with closing(_connect(db)) as conn:
-        for start in range(0, len(wanted), 500):
-            chunk = wanted[start : start + 500]
-            marks = ",".join("?" * len(chunk))
-            query = f"SELECT trial_key, {column} FROM trials WHERE trial_key IN ({marks})"
-            for key, text in conn.execute(query, chunk):
-                out[key] = parse(text)
+    with closing(_connect(db, check=False)) as conn:
+        try:
+            for start in range(0, len(wanted), 500):
+                chunk = wanted[start : start + 500]
+                marks = ",".join("?" * len(chunk))
+                query = f"SELECT trial_key, {column} FROM trials WHERE trial_key IN ({marks})"
+                for key, text in conn.execute(query, chunk):
+                    out[key] = parse(text)
+        except sqlite3.DatabaseError as error:
+            raise ReportError(damaged(db, str(error))) from None
     return out
 
 
-def _connect(db: Path) -> sqlite3.Connection:
-    """Open read-only, so that reading never creates a file or takes a write lock."""
+def _connect(db: Path, *, check: bool = True) -> sqlite3.Connection:
+    """Open read-only, so that reading never creates a file or takes a write lock; `check`
+    runs `PRAGMA quick_check` first (a damaged store is one line, not a traceback)."""
     db = Path(db)
     if not db.exists():
         raise ReportError(f"{db}: no such results file")
@@ -268,7 +278,11 @@ def _connect(db: Path) -> sqlite3.Connection:
         conn = sqlite3.connect(f"{db.resolve().as_uri()}?mode=ro", uri=True)
         conn.execute("SELECT 1 FROM sqlite_master LIMIT 1")
     except sqlite3.DatabaseError as error:
-        raise ReportError(f"{db}: not an SQLite results file ({error})") from None
+        raise ReportError(damaged(db, str(error))) from None
+    problem = integrity_problem(conn) if check else None
+    if problem is not None:
+        conn.close()
+        raise ReportError(damaged(db, problem))
     return conn
 
 
@@ -283,6 +297,9 @@ def _check_schema(conn: sqlite3.Connection, db: Path) -> None:
         raise ReportError(mismatch)
     if missing:
         raise ReportError(f"{db}: not an antbench results file (missing tables {sorted(missing)})")
+    bad_row = missing_values(conn, db)
+    if bad_row is not None:
+        raise ReportError(bad_row)
 
 
 def _real(value: Any) -> float | None:
@@ -373,8 +390,8 @@ def load_results(db: str | Path) -> Results:
     db = Path(db)
     conn = _connect(db)
     try:
-        _check_schema(conn, db)
         try:
+            _check_schema(conn, db)
             run_columns = [f.name for f in SuiteRun.__dataclass_fields__.values()]
             run_columns[run_columns.index("versions")] = "versions_json"
             runs = [
@@ -431,6 +448,8 @@ def load_results(db: str | Path) -> Results:
             raise ReportError(
                 f"{db}: does not match results schema {SCHEMA_VERSION} ({error})"
             ) from None
+        except sqlite3.DatabaseError as error:
+            raise ReportError(damaged(db, str(error))) from None
     finally:
         conn.close()
     return Results(path=db, runs=runs, maps=maps, problems=problems, trials=trials, metrics=metrics)

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from antbench.benchmarks.atomic import replacing
 from antbench.maps.catalogue import Metric
 from antbench.report.stats import wilson_interval
 from antbench.report.store_reader import Results, TrialRecord
@@ -102,7 +103,7 @@ def write_csv(
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fields = list(columns if columns is not None else (rows[0].keys() if rows else []))
-    with path.open("w", newline="", encoding="utf-8") as handle:
+    with replacing(path, "w", newline="", encoding="utf-8") as handle:
         writer = csv.DictWriter(handle, fieldnames=fields, extrasaction="ignore")
         writer.writeheader()
         for row in rows:

@@ -60,6 +60,16 @@ def test_budget_limits() -> None:
     assert not Budget().start()(10**9)
 
 
+def test_a_started_budget_counts_from_the_start_of_solve() -> None:
+    """The harness starts the clock as solve begins: a planner's later `start()` is on it."""
+    budget = Budget(seconds=0.1)
+    started = budget.started()
+    assert started == budget and started.origin is not None and budget.origin is None
+    time.sleep(0.15)  # the planner's own setup
+    assert started.start()(0) and started.start().elapsed() >= 0.15
+    assert not budget.start()(0)  # an unstarted budget starts when asked
+
+
 def test_result_and_trace_are_read_only() -> None:
     trace = Trace(
         iteration=[1, 2], seconds=[0.1, 0.2], best_cost=[np.inf, 3.0], extra={"x": [1, 2]}

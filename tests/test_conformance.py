@@ -208,12 +208,12 @@ class ListStats(BreadthFirst):
 
 @dataclass(frozen=True)
 class MutatesMap(BreadthFirst):
-    """Unlocks the map's array and blocks a free cell."""
+    """Blocks a free cell: the map's array cannot be made writable, so it swaps in its own."""
 
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
-        blocked = problem.map.blocked
-        blocked.setflags(write=True)
+        blocked = problem.map.blocked.copy()  # writable
         blocked[problem.map.height - 1, 0] = True
+        problem.map._blocked = blocked
         return super().solve(problem, budget, seed)
 
 

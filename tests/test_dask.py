@@ -9,11 +9,19 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "plugins"))
-from harness_support import OPEN_MAP, WALL_MAP, flat, plugin_env, rows, use_plugins, write_suite
+from harness_support import (
+    OPEN_MAP,
+    WALL_MAP,
+    flat,
+    parse_trusted,
+    plugin_env,
+    rows,
+    use_plugins,
+    write_suite,
+)
 
 from antbench.benchmarks.distributed import local_cluster, run_dask
 from antbench.benchmarks.pool import run_local
-from antbench.benchmarks.suite import parse_suite
 
 use_plugins()  # before the cluster starts: its worker processes inherit PYTHONPATH
 BODY = (
@@ -42,7 +50,7 @@ def cluster():
 
 
 def test_dask_rows_match_local_rows_and_failures_are_isolated(cluster):
-    suite = parse_suite('name = "d"\n' + BODY)
+    suite = parse_trusted('name = "d"\n' + BODY)
     on_dask: list[dict] = []
     run_dask(suite.trials(), on_dask.append, address=cluster.scheduler_address)
     local: list[dict] = []
@@ -73,6 +81,7 @@ def test_run_cli_with_dask_address(cluster, tmp_path):
             "-m",
             "antbench.benchmarks.cli",
             "run",
+            "--allow-module-targets",
             str(suite),
             "-o",
             str(db),
@@ -105,6 +114,7 @@ def test_run_cli_dask_local(tmp_path):
             "-m",
             "antbench.benchmarks.cli",
             "run",
+            "--allow-module-targets",
             str(suite),
             "-o",
             str(db),

@@ -12,14 +12,13 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "plugins"))
-from harness_support import OPEN_MAP, WALL_MAP, use_plugins
+from harness_support import OPEN_MAP, WALL_MAP, parse_trusted, use_plugins
 
 from antbench.benchmarks.cli import main
 from antbench.benchmarks.errors import HarnessError
 from antbench.benchmarks.export import export_csv, export_ompl_logs
 from antbench.benchmarks.pool import run_local
 from antbench.benchmarks.store import ResultStore
-from antbench.benchmarks.suite import parse_suite
 
 use_plugins()
 SUITE = (
@@ -35,7 +34,7 @@ SUITE = (
 @pytest.fixture(scope="module")
 def db(tmp_path_factory) -> Path:
     path = tmp_path_factory.mktemp("export") / "r.db"
-    suite = parse_suite(SUITE)
+    suite = parse_trusted(SUITE)
     env = {"antbench_version": "9.9", "host": "testhost", "cpu": "cpu x 2"}
     with ResultStore(path) as store:
         run_id = store.begin_run(suite, env, backend="local", workers=2, planned=14, skipped=0)
@@ -133,3 +132,20 @@ def test_export_cli(db, tmp_path, capsys):
     assert "no such results file" in capsys.readouterr().err
     with pytest.raises(HarnessError):
         export_csv(tmp_path / "x.csv", tmp_path / "y.csv")
+
+
+def test_a_suite_name_with_a_leading_dot_writes_no_hidden_log(tmp_path):
+    from antbench.benchmarks.export import _safe_name
+
+    assert _safe_name(".hidden-problem") == "hidden-problem"
+    assert _safe_name("../..") == "experiment" and _safe_name("a/b") == "a_b"
+    path = tmp_path / "dot.db"
+    suite = parse_trusted(
+        SUITE.replace('name = "exp"', 'name = ".dot"').replace("seeds = 3", "seeds = 1")
+    )
+    with ResultStore(path) as store:
+        run_id = store.begin_run(suite, {}, backend="local", workers=1, planned=6, skipped=0)
+        run_local(suite.trials(), lambda row: store.add_trial(run_id, row), workers=1)
+    files = export_ompl_logs(path, tmp_path / "logs")
+    assert files and not any(f.name.startswith(".") for f in files)
+    assert sorted(f.name for f in (tmp_path / "logs").iterdir()) == sorted(f.name for f in files)

@@ -79,3 +79,18 @@ def test_equal_content_means_equal_key_and_pickle_round_trip() -> None:
     assert a != a.with_motion(MotionModel(4))
     c = pickle.loads(pickle.dumps(a))
     assert c == a and c.name == "a" and not c.blocked.flags.writeable
+
+
+def test_the_cells_cannot_be_made_writable_again() -> None:
+    """A holder of a GridMap (a planner) cannot switch its arrays back to writable (issue 10)."""
+    source = np.zeros((3, 4), dtype=bool)
+    grid = GridMap(source)
+    source[0, 0] = True  # the map keeps its own copy
+    assert not grid.blocked[0, 0]
+    for array in (grid.blocked, grid.move_mask, grid.blocked.view(), grid.blocked[1:]):
+        assert not array.flags.writeable
+        with pytest.raises(ValueError, match="WRITEABLE"):
+            array.setflags(write=True)
+    restored = pickle.loads(pickle.dumps(grid))
+    with pytest.raises(ValueError, match="WRITEABLE"):
+        restored.blocked.setflags(write=True)

@@ -152,6 +152,10 @@ GEN = ["maps", "generate", "random", "--height", "9", "--width", "9", "--seed", 
         ([*GEN[:3], "--height", "1", *GEN[5:], "-o", "x.map"], "--height = 1: must be a whole"),
         ([*GEN, "--set", "seed=3", "-o", "x.map"], "give seed as --seed"),
         ([*GEN, "-o", "x.bmp"], "cannot write maps as '.bmp'"),
+        (
+            [*GEN[:3], "--height", "1000000", "--width", "1000000", *GEN[7:], "-o", "x.map"],
+            "is 1000000000000 cells, more than a generator makes (67108864",
+        ),
     ],
 )
 def test_user_errors_are_one_line_with_exit_2(capsys, tmp_path, monkeypatch, argv, phrase):
@@ -169,3 +173,14 @@ def test_console_entry_point_in_a_subprocess(tmp_path):
                          capture_output=True, text=True, timeout=120)  # fmt: skip
     assert bad.returncode == 2
     assert "Traceback" not in bad.stderr and "no such map file" in bad.stderr
+
+
+def test_an_image_over_pillows_bomb_limit_is_one_line(capsys, tmp_path, monkeypatch):
+    """Above Pillow's decompression-bomb limit (warning) and twice it (error): one line, exit 2."""
+    image = tmp_path / "big.png"
+    Image.fromarray(np.full((60, 50), 255, dtype=np.uint8)).save(image)
+    for limit in (2000, 1000):  # 3000 pixels: over the limit, then over twice the limit
+        monkeypatch.setattr(Image, "MAX_IMAGE_PIXELS", limit)
+        line = run_error(capsys, "maps", "show", str(image), "-o", str(tmp_path / "x.png"))
+        assert "big.png" in line and "too large to read safely" in line and str(limit) in line
+    assert not (tmp_path / "x.png").exists()

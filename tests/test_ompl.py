@@ -417,3 +417,18 @@ def test_slice_schedule_ends_at_the_budget(points):
         .stats["iterations"]
         == 300
     )
+
+
+def test_distinct_seeds_stay_distinct_and_seeds_beyond_the_rule_are_refused():
+    """OMPL takes a nonzero 32-bit seed: the seed rule's range maps onto it one to one, and a seed
+    outside it (which would wrap onto another) is a FAILED result saying so."""
+    from antbench.maps.checks import SEED_MAX
+    from antbench.planners._ompl_runtime import ompl_seed
+
+    assert ompl_seed(0) == 1 and ompl_seed(SEED_MAX) == 2**32 - 1
+    assert len({ompl_seed(s) for s in (0, 1, SEED_MAX - 1, SEED_MAX)}) == 4
+    problem = maze(MotionModel())
+    for seed in (-1, SEED_MAX + 1):
+        result = RRTStar().solve(problem, Budget(iterations=50), seed)
+        assert result.status is Status.FAILED and "[0, 4294967294]" in result.message
+    assert RRTStar().solve(problem, Budget(iterations=50), SEED_MAX).status is not Status.FAILED

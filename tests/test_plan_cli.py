@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 import subprocess
 import sys
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import ClassVar
@@ -53,6 +55,38 @@ class Liar(Planner):
 
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
         return Result(Status.SOLVED, path=[problem.start, problem.goal])
+
+
+_CALLS = {"ColdFirst": 0}
+
+
+@dataclass(frozen=True)
+class ColdFirst(Planner):
+    """Its first solve in a process is slow (as a first import or numba compile is); it says in
+    its stats which call of the process each answer is."""
+
+    name: ClassVar[str] = "test-cold-first"
+    capabilities: ClassVar[Capabilities] = Capabilities(continuous=True, stochastic=False)
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        _CALLS["ColdFirst"] += 1
+        if _CALLS["ColdFirst"] == 1:
+            time.sleep(0.3)
+        stats = {"call": _CALLS["ColdFirst"]}
+        return Result(Status.SOLVED, path=[problem.start, problem.goal], stats=stats)
+
+
+@dataclass(frozen=True)
+class LateClock(Planner):
+    """Spends 0.3 s on its own setup before it first asks its budget for the time."""
+
+    name: ClassVar[str] = "test-late-clock"
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        time.sleep(0.3)
+        deadline = budget.start()
+        stats = {"expired_at_first_look": int(deadline(0)), "elapsed": deadline.elapsed()}
+        return Result(Status.EXHAUSTED, stats=stats)
 
 
 # -- helpers ---------------------------------------------------------------------------------------
@@ -240,6 +274,8 @@ P20 = ["paper-20a", "--planner", "astar"]
         ([*P20, "--budget-seconds", "soon"], ["--budget-seconds"]),
         ([*P20, "--connectivity", "6"], ["--connectivity"]),
         ([*P20, "--seed", "1.5"], ["--seed"]),
+        ([*P20, "--seed", "-1"], ["--seed", "'-1'", "[0, 4294967294]"]),
+        ([*P20, "--seed", "4294967295"], ["--seed", "'4294967295'", "[0, 4294967294]"]),
         ([*P20, "--plot", "out.jpg"], [".jpg"]),
         (["paper-20a"], ["--planner"]),
         ([*P20, "--frobnicate"], ["--frobnicate"]),
@@ -293,3 +329,67 @@ def test_the_installed_command_end_to_end(tmp_path):
     )
     assert bad.returncode == 2 and bad.stdout == ""
     assert len(bad.stderr.strip().splitlines()) == 1 and "outside" in bad.stderr
+
+
+# -- the harness's guarantees, in `plan` too (issue 10) ------------------------------------------
+PLUGINS = Path(__file__).parent / "plugins"
+
+
+@pytest.fixture
+def hostile_importable(monkeypatch):
+    monkeypatch.syspath_prepend(str(PLUGINS))
+
+
+def test_the_planner_is_warmed_before_solve_is_timed(capsys, wall_map):
+    """runtime_s is the time of a warm planner: the slow first call is the warm-up, recorded apart
+    as setup_s."""
+    _CALLS["ColdFirst"] = 0
+    query = [str(wall_map), "--planner", "test_plan_cli:ColdFirst", "--scenario", "1"]
+    data = plan_json(capsys, *query)
+    assert data["stats"]["call"] == 2  # the timed solve was not the process's first
+    assert data["metrics"]["setup_s"] >= 0.3  # the first one (and its sleep) was the warm-up
+    again = plan_json(capsys, *query)
+    assert again["stats"]["call"] == 3 and again["metrics"]["setup_s"] == 0.0  # warm already
+
+
+def test_the_budget_clock_starts_with_solve(capsys):
+    """A planner's deadline counts from the start of solve, not from its first look at it."""
+    data = plan_json(
+        capsys, "paper-20a", "--planner", "test_plan_cli:LateClock", "--budget-seconds", "0.2"
+    )
+    assert data["stats"]["expired_at_first_look"] == 1 and data["stats"]["elapsed"] >= 0.3
+
+
+def test_a_planner_that_changes_its_map_is_judged_invalid(capsys, wall_map, hostile_importable):
+    code, out, _ = plan(
+        capsys, str(wall_map), "--planner", "hostile:ClearsTheMap", "--scenario", "0", "--json"
+    )
+    data = json.loads(out)
+    assert code == 1 and data["status"] == "solved"
+    assert data["valid"] is False and data["success"] is False
+    assert "changed what it was handed: the map's cells" in data["invalid_reason"]
+    assert "length" not in data["metrics"]
+
+
+def test_json_stays_one_object_when_the_planner_prints(tmp_path):
+    """Planner output (Python's print, a raw write to fd 1) goes to stderr, never into the JSON."""
+    command = [sys.executable, "-m", "antbench.benchmarks.cli", "plan", "paper-20a"]
+    command += ["--planner", "hostile:Floods", "--set", "megabytes=1", "--json"]
+    env = {**os.environ, "PYTHONPATH": str(PLUGINS)}
+    done = subprocess.run(command, capture_output=True, text=True, timeout=300, env=env)
+    assert done.returncode == 0, done.stderr[-2000:]
+    data = json.loads(done.stdout)  # the whole of stdout is one JSON object
+    assert data["success"] is True
+    assert "raw bytes on fd 1" in done.stderr and len(done.stderr) > 1_000_000
+
+
+def test_a_wrong_scen_optimum_is_said_and_the_exact_one_used(capsys, tmp_path, wall_map):
+    scen = tmp_path / "wall.map.scen"
+    wrong = [Scenario(0, 0, (0, 0), (0, 15), 100.0)]
+    write_scen(scen, wrong, map_file="wall.map", width=16, height=12)
+    code, out, err = plan(capsys, str(wall_map), "--planner", "astar", "--scenario", "0", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["optimal_source"] == "dijkstra"
+    assert data["optimal_length"] != 100.0 and data["metrics"]["gap"] == pytest.approx(0.0)
+    (line,) = err.strip().splitlines()
+    assert "states optimum 100" in line and "the exact one is used" in line

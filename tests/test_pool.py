@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import pickle
+import re
 import sys
 import types
 from pathlib import Path
@@ -12,11 +13,10 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "plugins"))
-from harness_support import OPEN_MAP, WALL_MAP, flat, use_plugins
+from harness_support import OPEN_MAP, WALL_MAP, flat, parse_trusted, use_plugins
 
 from antbench.benchmarks.execute import run_trial
 from antbench.benchmarks.pool import IsolatedRunner, run_local
-from antbench.benchmarks.suite import parse_suite
 
 use_plugins()
 
@@ -40,7 +40,7 @@ MISBEHAVING = (
 
 @pytest.fixture(scope="module")
 def misbehaving_rows():
-    suite = parse_suite(MISBEHAVING)
+    suite = parse_trusted(MISBEHAVING)
     rows: list[dict] = []
     started = run_local(suite.trials(), lambda row: rows.append(flat(row)), workers=2)
     return suite, rows, started
@@ -64,8 +64,9 @@ def test_failures_are_recorded_with_reasons(misbehaving_rows):
         assert row["status"] == "error" and row["success"] == 0
         assert "Traceback" in row["error"] and "deliberate failure inside solve" in row["error"]
     for row in by_label(rows, "hanger"):
-        assert row["status"] == "timeout" and "2 s" in row["error"]
-        assert row["runtime_s"] == pytest.approx(2.0, abs=1.5)
+        # it hangs in its warm-up already (one solve on a 4x4 map, bounded by the same timeout)
+        assert row["status"] == "timeout" and "2 s" in row["error"] and "warm-up" in row["error"]
+        assert row["setup_s"] == pytest.approx(2.0, abs=1.5) and "runtime_s" not in row
     for row in by_label(rows, "suicide"):
         assert row["status"] == "crashed" and "SIGKILL" in row["error"]
     for row in by_label(rows, "hog"):
@@ -111,7 +112,7 @@ def test_dead_workers_are_replaced(misbehaving_rows):
 
 
 def test_runner_runs_again_after_a_crash():
-    suite = parse_suite(
+    suite = parse_trusted(
         'name = "x"\nseeds = 1\n'
         + OPEN_MAP
         + '[[planners]]\nplanner = "misbehaving:Suicide"\n'
@@ -130,7 +131,7 @@ def test_runner_runs_again_after_a_crash():
 
 
 def test_in_process_rows_match_isolated_rows():
-    suite = parse_suite(
+    suite = parse_trusted(
         'name = "x"\nseeds = [4]\n' + WALL_MAP + '[[planners]]\nplanner = "misbehaving:Good"\n'
     )
     (trial,) = suite.trials()
@@ -157,8 +158,10 @@ def test_in_process_rows_match_isolated_rows():
 
 # -- the planner travels with the trial ------------------------------------------------------------
 def _good_trials(seeds: str = "[0, 1]") -> list:
-    return parse_suite(
-        f'name = "x"\nseeds = {seeds}\n' + WALL_MAP + '[[planners]]\nplanner = "misbehaving:Good"\n'
+    return parse_trusted(
+        f'name = "x"\nseeds = {seeds}\n'
+        + WALL_MAP
+        + '[[planners]]\nplanner = "misbehaving:SeededGood"\n'
     ).trials()
 
 
@@ -179,7 +182,7 @@ def test_the_worker_runs_the_pickled_planner_and_imports_no_class_target():
 
 
 def test_the_trial_carries_the_instance_the_suite_built():
-    suite = parse_suite(
+    suite = parse_trusted(
         'name = "x"\nseeds = 1\n' + WALL_MAP + '[[planners]]\nplanner = "misbehaving:Good"\n'
         "grid = { delay = [0.0, 0.01] }\n"
     )
@@ -216,3 +219,86 @@ def test_a_planner_the_worker_cannot_unpickle_is_an_error_row(monkeypatch):
         assert runner.started == 1  # the worker survived the bad trial
     finally:
         runner.close()
+
+
+# -- the harness's own work is not the planner's (issue 10) ---------------------------------------
+def _one_trial(planner: str, extra: str = "", grid: str = WALL_MAP):
+    (trial,) = parse_trusted(
+        f'name = "x"\nseeds = 1\ntimeout = 5\n{extra}'
+        + grid
+        + f'[[planners]]\nplanner = "{planner}"\n'
+    ).trials()
+    return trial
+
+
+def test_the_warm_up_runs_once_per_class_and_worker_and_is_recorded_apart():
+    trials = _good_trials("[0, 1, 2]")
+    runner = IsolatedRunner()
+    try:
+        rows = [flat(runner.run(t)) for t in trials]
+    finally:
+        runner.close()
+    assert [r["setup_s"] > 0 for r in rows] == [True, False, False]
+    assert all(r["setup_s"] == 0.0 for r in rows[1:])
+    assert len({r["worker"] for r in rows}) == 1
+
+
+def test_a_memory_limit_below_what_the_worker_maps_is_a_memory_row(monkeypatch):
+    """memory_mb = 1 was recorded as `error`: a MemoryError anywhere in a trial, the harness's
+    own work included, is `memory`, with the limit and what the worker maps already."""
+    row = flat(run_isolated(_one_trial("hostile:HugePath", "memory_mb = 1\n")))
+    assert row["status"] == "memory", row["error"]
+    assert "limit is 1 MB" in row["error"] and "MemoryError" in row["error"]
+    import antbench.benchmarks.handover as handover
+
+    def no_memory(*args, **kwargs):
+        raise MemoryError
+
+    monkeypatch.setattr(handover.Handover, "of", no_memory)
+    row = run_trial(_one_trial("misbehaving:Good", "memory_mb = 1\n"))
+    assert row["status"] == "memory" and "MemoryError in building the problem" in row["error"]
+
+
+def run_isolated(trial):
+    runner = IsolatedRunner()
+    try:
+        return runner.run(trial)
+    finally:
+        runner.close()
+
+
+def test_measuring_has_its_own_bound_and_reason(monkeypatch):
+    """A path the harness cannot measure in time is not the planner's timeout: the row keeps the
+    planner's status and runtime and says why it was not judged."""
+    import antbench.benchmarks.pool as pool
+
+    monkeypatch.setattr(pool, "MEASURE_S", 0.01)  # far less than 1,000,000 points take
+    row = flat(run_isolated(_one_trial("hostile:HugePath")))
+    assert row["status"] == "solved" and row["valid"] == 0 and row["success"] == 0
+    reason = row["invalid_reason"]
+    pattern = r"could not measure the returned path \(100\d{4} points\) within 0.01 s"
+    assert re.search(pattern, reason)
+    assert "not the planner's timeout" in reason
+    assert row["runtime_s"] < 5 and "length" not in row
+
+
+def test_a_path_beyond_the_measured_size_is_invalid_and_not_stored(monkeypatch):
+    import antbench.benchmarks.execute as execute
+
+    monkeypatch.setattr(execute, "MAX_PATH_POINTS", 1000)
+    trial = _one_trial("hostile:HugePath")
+    row = flat(run_trial(dataclasses.replace(trial, planner=type(trial.planner)(points=2000))))
+    assert row["status"] == "solved" and row["valid"] == 0 and row["success"] == 0
+    reason = row["invalid_reason"]
+    assert re.search(r"the path has 20\d\d points, more than the harness measures \(1000\)", reason)
+    assert row.get("path_json") is None and "measured_length" not in row
+
+
+def test_the_planner_gets_a_copy_and_the_keys_come_from_the_harness():
+    """The map the planner is handed is not the trial's own; changing it changes no key."""
+    trial = _one_trial("hostile:ClearsTheMap")
+    key, map_key = trial.key, trial.map_key
+    row = flat(run_trial(trial))
+    assert row["trial_key"] == key and row["map_key"] == map_key
+    assert trial.map.blocked[1, 1]  # the trial's own copy still has its wall
+    assert row["valid"] == 0 and "the map's cells" in row["invalid_reason"]

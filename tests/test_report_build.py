@@ -104,7 +104,7 @@ def test_markdown_references_pngs_that_exist(built):
         assert ref.endswith(".png") and (out / ref).is_file()
     assert "## Suite" in text and 'name = "fixture"' in text
     assert "## Environment" in text and "fixture-host" in text
-    assert "| Family | Planner | Trials | Success [95% CI] | Length, cells |" in text
+    assert r"| Family | Planner | Trials | Success \[95% CI\] | Length, cells |" in text
 
 
 def test_html_is_self_contained(built):
@@ -336,3 +336,17 @@ def test_report_md_renders_as_markdown_without_raw_html(built):
     anchors = {views.anchor(h) for h in headings}
     links = [t.attrs["href"] for t in walk(tokens) if t.type == "link_open"]
     assert links and all(href.lstrip("#") in anchors for href in links if href.startswith("#"))
+
+
+def test_markdown_shows_labels_as_text(tmp_path):
+    """A label is text in report.md, as in index.html: no emphasis, link, image, HTML or cell
+    break can come out of it."""
+    evil = "x*bold* [link](http://e) <img src=y onerror=alert(1)> a|b `code`"
+    trials = paired_trials([open_map()], range(6), candidate=evil)
+    db = write_store(tmp_path / "results.db", trials)
+    build_report(db, tmp_path / "out")
+    text = (tmp_path / "out" / "report.md").read_text()
+    escaped = r"x\*bold\* \[link\](http://e) \<img src=y onerror=alert(1)\> a\|b \`code\`"
+    assert escaped in text
+    for raw in ("*bold*", "[link](", "<img", "a|b", "`code`"):
+        assert raw not in text.replace(escaped, ""), raw

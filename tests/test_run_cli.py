@@ -39,6 +39,9 @@ RESULT_COLUMNS = (
 
 
 def antbench(*args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """`antbench ARGS`; `run` gets --allow-module-targets (the test planners are module:Class)."""
+    if args and args[0] == "run":
+        args = ("run", "--allow-module-targets", *args[1:])
     done = subprocess.run(
         [*ANTBENCH, *args], env=plugin_env(), capture_output=True, text=True, timeout=300
     )
@@ -50,6 +53,9 @@ def antbench(*args: str, check: bool = True) -> subprocess.CompletedProcess:
 def results(db: Path) -> list[tuple]:
     query = f"SELECT {', '.join(RESULT_COLUMNS)} FROM trials_wide ORDER BY trial_key"
     return [tuple(r.values()) for r in rows(db, query)]
+
+
+GOOD_PLANNER = '[[planners]]\nplanner = "misbehaving:Good"\nlabel = "good"\n'
 
 
 def small_suite(folder: Path, *, delay: float = 0.0, seeds: int = 3) -> Path:
@@ -136,6 +142,31 @@ def test_bad_suite_is_one_line_exit_2(tmp_path):
     assert done.stderr.count("\n") == 1 and "astar" in done.stderr and str(bad) in done.stderr
 
 
+def test_a_suite_states_its_size_and_module_targets_need_the_flag(tmp_path):
+    suite = small_suite(tmp_path)
+    for extra in ([], ["--list"]):
+        done = subprocess.run(
+            [*ANTBENCH, "run", str(suite), "-o", str(tmp_path / "x.db"), *extra],
+            env=plugin_env(), capture_output=True, text=True, timeout=120,
+        )  # fmt: skip
+        assert done.returncode == 2 and done.stdout == ""
+        (line,) = done.stderr.strip().splitlines()
+        assert "planners[0].planner = 'misbehaving:SeededGood'" in line
+        assert "--allow-module-targets" in line
+    listed = antbench("run", str(suite), "--list")
+    assert (
+        listed.stderr.strip() == "antbench: suite 't': 12 trials (2 problems x 3 seeds x 2 labels)"
+    )
+    assert len(listed.stdout.splitlines()) == 12
+    big = write_suite(tmp_path, "seeds = 100000000\n" + WALL_MAP + GOOD_PLANNER, name="big")
+    refused = antbench("run", str(big), "--list", check=False)
+    assert refused.returncode == 2 and refused.stdout == ""
+    assert "above the limit of 100000" in refused.stderr and "--max-trials" in refused.stderr
+    lowered = antbench("run", str(suite), "--list", "--max-trials", "11", check=False)
+    assert lowered.returncode == 2 and "above the limit of 11" in lowered.stderr
+    assert antbench("run", str(suite), "--list", "--max-trials", "12").returncode == 0
+
+
 @pytest.fixture(scope="module")
 def slow_suite(tmp_path_factory):
     """A suite whose good trials take 0.3 s each, and the table of its uninterrupted run."""
@@ -154,7 +185,7 @@ def test_interrupt_keeps_finished_trials_and_resume_completes(tmp_path, slow_sui
 
     db = tmp_path / "interrupted.db"
     proc = subprocess.Popen(
-        [*ANTBENCH, "run", str(suite), "-o", str(db), "--workers", "2"],
+        [*ANTBENCH, "run", "--allow-module-targets", str(suite), "-o", str(db), "--workers", "2"],
         env=plugin_env(),
         stderr=subprocess.PIPE,
         text=True,
@@ -184,7 +215,8 @@ def test_interrupt_keeps_finished_trials_and_resume_completes(tmp_path, slow_sui
     assert 6 <= kept < total
     assert conn.execute("SELECT status FROM suite_runs").fetchone()[0] == "interrupted"
     bad = conn.execute("SELECT COUNT(*) FROM trials WHERE status NOT IN ('solved')").fetchone()[0]
-    assert bad == 0  # trials cut short by the interrupt leave no row, not a failure row
+    odd = conn.execute("SELECT status, error FROM trials WHERE status != 'solved'").fetchall()
+    assert bad == 0, odd  # trials cut short by the interrupt leave no row, not a failure row
     conn.close()
 
     done = antbench("run", str(suite), "-o", str(db), "--resume", "--workers", "2")

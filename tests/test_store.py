@@ -11,13 +11,12 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "plugins"))
-from harness_support import OPEN_MAP, WALL_MAP, use_plugins
+from harness_support import OPEN_MAP, WALL_MAP, parse_trusted, use_plugins
 
 from antbench.benchmarks.errors import StoreError
 from antbench.benchmarks.execute import run_trial
 from antbench.benchmarks.schema import SCHEMA_VERSION
 from antbench.benchmarks.store import ResultStore
-from antbench.benchmarks.suite import parse_suite
 
 use_plugins()
 DOC = Path(__file__).resolve().parents[1] / "docs" / "results-schema.md"
@@ -64,7 +63,7 @@ def test_store_has_every_documented_column(tmp_path):
 
 
 def test_rows_are_written_once_and_maps_round_trip(tmp_path):
-    suite = parse_suite(SUITE)
+    suite = parse_trusted(SUITE)
     trials = suite.trials()
     path = tmp_path / "r.db"
     with ResultStore(path) as store:
@@ -73,7 +72,10 @@ def test_rows_are_written_once_and_maps_round_trip(tmp_path):
         )
         rows = [run_trial(t) for t in trials]
         assert all(store.add_trial(run_id, row) for row in rows)
-        assert not store.add_trial(run_id, rows[0])  # the same key again: nothing written
+        with pytest.raises(
+            StoreError, match=f"trial {rows[0]['trial_key'][:12]} .* stored already"
+        ):
+            store.add_trial(run_id, rows[0])  # the same key again: an error, never a silent drop
         assert store.trial_count() == len(trials)
         assert store.trial_keys() == {t.key for t in trials}
         store.end_run(run_id, "finished")
@@ -100,7 +102,7 @@ def test_rows_are_written_once_and_maps_round_trip(tmp_path):
 
 
 def test_a_second_run_adds_a_run_row_but_no_map_twice(tmp_path):
-    suite = parse_suite(SUITE)
+    suite = parse_trusted(SUITE)
     with ResultStore(tmp_path / "r.db") as store:
         first = store.begin_run(suite, ENV, backend="local", workers=1, planned=4, skipped=0)
         second = store.begin_run(suite, ENV, backend="local", workers=1, planned=4, skipped=4)
@@ -116,7 +118,7 @@ def test_foreign_files_are_refused(tmp_path):
         ResultStore(other)
     junk = tmp_path / "junk.db"
     junk.write_bytes(b"this is not sqlite" * 100)
-    with pytest.raises(StoreError, match="not an antbench results file"):
+    with pytest.raises(StoreError, match="not an SQLite results file"):
         ResultStore(junk)
     newer = tmp_path / "newer.db"
     ResultStore(newer).close()

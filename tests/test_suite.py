@@ -10,10 +10,17 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "plugins"))
-from harness_support import OPEN_MAP, WALL_MAP, use_plugins, write_suite
+from harness_support import (
+    OPEN_MAP,
+    WALL_MAP,
+    load_trusted,
+    parse_trusted,
+    use_plugins,
+    write_suite,
+)
 
 from antbench.benchmarks.errors import SuiteError
-from antbench.benchmarks.suite import load_suite, packaged_suites, parse_suite
+from antbench.benchmarks.suite import ReadOptions, load_suite, packaged_suites, parse_suite
 from antbench.maps.grid import GridMap, MotionModel
 from antbench.maps.shortest import optimal_cost
 
@@ -32,7 +39,7 @@ def test_expansion_counts_labels_and_same_seeds(tmp_path):
         + '[[planners]]\nplanner = "misbehaving:SeededGood"\nlabel = "slow"\n'
         "grid = { delay = [0.0, 0.5] }\n"
     )
-    suite = load_suite(write_suite(tmp_path, text))
+    suite = load_trusted(write_suite(tmp_path, text))
     labels = [p.label for p in suite.planners]
     assert labels == ["seeded", "slow[delay=0]", "slow[delay=0.5]"]
     assert [p.params for p in suite.planners] == [{}, {"delay": 0.0}, {"delay": 0.5}]
@@ -50,33 +57,33 @@ def test_expansion_counts_labels_and_same_seeds(tmp_path):
 
 def test_a_deterministic_planner_has_one_trial_per_problem_for_every_seed(tmp_path):
     text = "seeds = [3, 5, 8]\n" + WALL_MAP + OPEN_MAP + GOOD + SEEDED
-    trials = load_suite(write_suite(tmp_path, text)).trials()
+    trials = load_trusted(write_suite(tmp_path, text)).trials()
     good = [t for t in trials if t.planner_label == "good"]
     assert [t.problem_name for t in good] == ["wall", "open"]
     assert all(t.deterministic and t.seed == 3 and t.seeds == (3, 5, 8) for t in good)
     assert len(trials) == 2 + 2 * 3
     # the key has no seed: other seeds, the same runs (a resume only adds the new seeds' rows)
-    others = parse_suite('name = "t"\nseeds = [0, 9]\n' + WALL_MAP + OPEN_MAP + GOOD).trials()
+    others = parse_trusted('name = "t"\nseeds = [0, 9]\n' + WALL_MAP + OPEN_MAP + GOOD).trials()
     assert [t.key for t in others] == [t.key for t in good]
 
 
 def test_seed_count_means_zero_to_n_minus_one(tmp_path):
-    suite = load_suite(write_suite(tmp_path, "seeds = 4\n" + WALL_MAP + GOOD))
-    assert suite.seeds == (0, 1, 2, 3)
+    suite = load_trusted(write_suite(tmp_path, "seeds = 4\n" + WALL_MAP + GOOD))
+    assert tuple(suite.seeds) == (0, 1, 2, 3)
 
 
 def test_trial_keys_are_stable_and_change_with_what_they_name(tmp_path):
     text = "seeds = 2\n" + WALL_MAP + SEEDED
-    a = [t.key for t in load_suite(write_suite(tmp_path, text)).trials()]
-    b = [t.key for t in load_suite(write_suite(tmp_path, text)).trials()]
+    a = [t.key for t in load_trusted(write_suite(tmp_path, text)).trials()]
+    b = [t.key for t in load_trusted(write_suite(tmp_path, text)).trials()]
     assert a == b
     other_seeds = [
-        t.key for t in parse_suite('name = "t"\nseeds = [1, 2]\n' + WALL_MAP + SEEDED).trials()
+        t.key for t in parse_trusted('name = "t"\nseeds = [1, 2]\n' + WALL_MAP + SEEDED).trials()
     ]
     assert a[1] == other_seeds[0] and a[0] not in other_seeds
-    renamed = [t.key for t in parse_suite('name = "u"\nseeds = 2\n' + WALL_MAP + SEEDED).trials()]
+    renamed = [t.key for t in parse_trusted('name = "u"\nseeds = 2\n' + WALL_MAP + SEEDED).trials()]
     assert not set(a) & set(renamed)
-    params = parse_suite(
+    params = parse_trusted(
         'name = "t"\nseeds = 2\n' + WALL_MAP + SEEDED + "params = { delay = 0.1 }\n"
     ).trials()
     assert not set(a) & {t.key for t in params}
@@ -92,7 +99,7 @@ def test_budgets_per_suite_and_per_planner(tmp_path):
         '[[planners]]\nplanner = "misbehaving:Good"\nlabel = "free"\n'
         "budget = { iterations = false, seconds = false }\n"
     )
-    by_label = {t.planner_label: t for t in load_suite(write_suite(tmp_path, text)).trials()}
+    by_label = {t.planner_label: t for t in load_trusted(write_suite(tmp_path, text)).trials()}
     assert (by_label["good"].budget_iterations, by_label["good"].budget_seconds) == (50, 2.5)
     assert by_label["good"].timeout_s == 7
     assert (by_label["own"].budget_iterations, by_label["own"].budget_seconds) == (9, 2.5)
@@ -109,7 +116,7 @@ def test_a_budget_sweep_gives_each_label_one_trial_per_budget(tmp_path):
         + '[[planners]]\nplanner = "misbehaving:SeededGood"\nlabel = "fixed"\n'
         "budget = { seconds = 1 }\n"
     )
-    trials = load_suite(write_suite(tmp_path, text)).trials()
+    trials = load_trusted(write_suite(tmp_path, text)).trials()
     by_label: dict[str, list] = {}
     for t in trials:
         by_label.setdefault(t.planner_label, []).append((t.budget_iterations, t.budget_seconds))
@@ -128,7 +135,7 @@ def test_budget_seconds_overrides_every_label(tmp_path):
         + '[[planners]]\nplanner = "misbehaving:SeededGood"\nlabel = "own"\n'
         "budget = { iterations = 9 }\ntimeout = 3\n"
     )
-    suite = load_suite(write_suite(tmp_path, text))
+    suite = load_trusted(write_suite(tmp_path, text))
     equal = suite.with_budget(1.5)
     assert {(t.budget_iterations, t.budget_seconds) for t in equal.trials()} == {(None, 1.5)}
     assert len(equal.trials()) == 2 and len(suite.trials()) == 4  # the original is untouched
@@ -142,7 +149,7 @@ def test_none_sets_parameters_to_none(tmp_path):
         "seeds = 1\n" + WALL_MAP + '[[planners]]\nplanner = "aco-modified"\n'
         'none = ["turning_operator"]\nparams = { ants = 5 }\n'
     )
-    entry = load_suite(write_suite(tmp_path, text)).planners[0]
+    entry = load_trusted(write_suite(tmp_path, text)).planners[0]
     assert entry.params == {"ants": 5, "turning_operator": None}
 
 
@@ -152,7 +159,7 @@ def test_motion_model_applies_and_optimum_is_exact(tmp_path):
     blocked = np.array([[c == "#" for c in r] for r in rows])
     for cutting in (False, True):
         text = f"seeds = 1\n[motion]\ncorner_cutting = {str(cutting).lower()}\n" + grid_toml + GOOD
-        suite = load_suite(write_suite(tmp_path, text))
+        suite = load_trusted(write_suite(tmp_path, text))
         suite_map = suite.maps[0]
         assert suite_map.grid.motion == MotionModel(8, cutting)
         expected = optimal_cost(GridMap(blocked, motion=MotionModel(8, cutting)), (0, 0), (3, 3))
@@ -167,7 +174,7 @@ def test_presets_and_generators_expand(tmp_path):
         '[[maps]]\ngenerator = "random"\nheight = 12\nwidth = 15\nseeds = [1, 2]\n'
         "params = { density = [0.1, 0.25] }\n" + GOOD
     )
-    suite = load_suite(write_suite(tmp_path, text))
+    suite = load_trusted(write_suite(tmp_path, text))
     names = [m.name for m in suite.maps]
     assert names[0] == "paper-20a"
     assert names[1:] == [
@@ -189,17 +196,16 @@ def test_presets_and_generators_expand(tmp_path):
 
 
 def test_files_and_globs_are_relative_to_the_suite(tmp_path):
-    folder = tmp_path / "maps"
-    folder.mkdir()
+    suite_dir = tmp_path / "suites"
+    folder = suite_dir / "maps"
+    folder.mkdir(parents=True)
     for i in range(3):
         rows = ["0 0 0", "0 0 0", "0 0 0"]
         if i:
             rows[i] = "0 1 0"  # three different maps
         (folder / f"m{i}.txt").write_text("\n".join(rows) + "\n")
-    suite_dir = tmp_path / "suites"
-    suite_dir.mkdir()
-    text = 'seeds = 1\n[[maps]]\nfile = "../maps/m*.txt"\nstart = [0, 0]\ngoal = [2, 2]\n' + GOOD
-    suite = load_suite(write_suite(suite_dir, text))
+    text = 'seeds = 1\n[[maps]]\nfile = "maps/m*.txt"\nstart = [0, 0]\ngoal = [2, 2]\n' + GOOD
+    suite = load_trusted(write_suite(suite_dir, text))
     assert [m.name for m in suite.maps] == ["m0.txt", "m1.txt", "m2.txt"]
     assert suite.maps[1].grid.blocked[1, 1] and suite.maps[2].grid.blocked[2, 1]
 
@@ -232,7 +238,7 @@ def test_scenarios_with_bucket_index_and_sample_selection(tmp_path):
     base = 'seeds = 1\n[[maps]]\nscenario = "small.map.scen"\n'
 
     def pick(extra: str) -> list[str]:
-        suite = load_suite(write_suite(tmp_path, base + extra + GOOD))
+        suite = load_trusted(write_suite(tmp_path, base + extra + GOOD))
         return [p.name for p in suite.maps[0].problems]
 
     assert pick("") == [f"small.map#{i}" for i in range(6)]
@@ -247,18 +253,19 @@ def test_scenarios_with_bucket_index_and_sample_selection(tmp_path):
     sampled = pick("sample = 3\nsample_seed = 7\n")
     assert len(sampled) == 3 and sampled == pick("sample = 3\nsample_seed = 7\n")
     assert any(pick(f"sample = 3\nsample_seed = {s}\n") != sampled for s in range(8, 20))
-    problems = load_suite(write_suite(tmp_path, base + GOOD)).maps[0].problems
+    problems = load_trusted(write_suite(tmp_path, base + GOOD)).maps[0].problems
     assert {p.optimal_source for p in problems} == {"scen"}
     # under another motion model the .scen optimum does not hold: recomputed exactly
     cut_text = base.replace("seeds = 1\n", "seeds = 1\n[motion]\ncorner_cutting = true\n")
-    cut = load_suite(write_suite(tmp_path, cut_text + GOOD))
+    cut = load_trusted(write_suite(tmp_path, cut_text + GOOD))
     assert {p.optimal_source for p in cut.maps[0].problems} == {"dijkstra"}
 
 
 def test_movingai_scenarios_from_shared(shared, tmp_path):
     scen = shared / "maps" / "movingai" / "arena2.map.scen"
     text = f'seeds = 1\n[[maps]]\nscenario = "{scen}"\nsample = 4\nsample_seed = 1\n' + GOOD
-    suite_map = load_suite(write_suite(tmp_path, text)).maps[0]
+    options = ReadOptions(allow_module_targets=True, map_roots=(shared,))
+    suite_map = load_suite(write_suite(tmp_path, text), options).maps[0]
     assert suite_map.grid.shape == (209, 281)  # rows x cols (the README says 281x209, W x H)
     assert suite_map.family == "movingai"
     assert len(suite_map.problems) == 4
@@ -271,7 +278,7 @@ def test_movingai_scenarios_from_shared(shared, tmp_path):
 def _error(tmp_path: Path, text: str) -> SuiteError:
     path = write_suite(tmp_path, text, name="bad")
     with pytest.raises(SuiteError) as info:
-        load_suite(path)
+        load_trusted(path)
     assert str(path) in str(info.value)
     return info.value
 
@@ -361,12 +368,12 @@ def test_errors_name_file_key_and_value(tmp_path, text, key, value, words):
 def test_not_toml_and_missing_suite(tmp_path):
     assert "not valid TOML" in str(_error(tmp_path, "seeds = [1,\n"))
     with pytest.raises(SuiteError, match="no such file"):
-        load_suite(tmp_path / "absent.toml")
+        load_trusted(tmp_path / "absent.toml")
 
 
 @pytest.mark.parametrize("name", sorted(packaged_suites()))
 def test_shipped_suites_parse(name):
-    suite = load_suite(packaged_suites()[name])
+    suite = load_trusted(packaged_suites()[name])
     trials = suite.trials()
     assert trials and len({t.key for t in trials}) == len(trials)
     for suite_map in suite.maps:
@@ -375,7 +382,7 @@ def test_shipped_suites_parse(name):
 
 
 def test_default_suite_has_the_card(tmp_path):
-    suite = load_suite(packaged_suites()["default"])
+    suite = load_trusted(packaged_suites()["default"])
     assert {p.planner for p in suite.planners} == {
         "astar",
         "aco-classic",
@@ -427,7 +434,7 @@ def test_each_optimum_is_computed_once(tmp_path, monkeypatch):
         + SEEDED
         + '[[planners]]\nplanner = "misbehaving:SeededGood"\nlabel = "other"\n'
     )
-    suite = load_suite(write_suite(tmp_path, text))
+    suite = load_trusted(write_suite(tmp_path, text))
     assert len(suite.trials()) == 5 * 2
     assert len(calls) == 1
 
@@ -436,3 +443,137 @@ def test_the_same_query_twice_is_refused(tmp_path):
     text = '[[maps]]\npreset = "paper-20a"\n[[maps]]\npreset = "paper-20a"\nname = "again"\n'
     error = _error(tmp_path, text + GOOD)
     assert error.key == "maps" and "same map and query as 'paper-20a'" in str(error)
+
+
+# -- what a suite may make antbench do (issue 10) ------------------------------------------------
+def test_a_module_target_needs_the_flag_and_is_not_imported_without_it(tmp_path):
+    text = WALL_MAP + '[[planners]]\nplanner = "hostile_exit_at_import:Planner"\n'
+    path = write_suite(tmp_path, text)
+    with pytest.raises(SuiteError) as info:
+        load_suite(path)
+    assert info.value.key == "planners[0].planner"
+    assert "--allow-module-targets" in str(info.value) and "run its code" in str(info.value)
+    assert "hostile_exit_at_import" not in sys.modules  # refused before any import
+    with pytest.raises(SuiteError, match="SystemExit"):  # with the flag it is imported, and fails
+        load_trusted(path)
+
+
+def _outside_file(tmp_path: Path) -> tuple[Path, Path]:
+    """(the suite's folder, a map file beside it but outside it)."""
+    suite_dir = tmp_path / "suite"
+    suite_dir.mkdir()
+    outside = tmp_path / "secret.txt"
+    outside.write_text("0 0 0\n0 0 0\n")
+    return suite_dir, outside
+
+
+@pytest.mark.parametrize("kind", ["dotdot", "absolute", "symlink", "glob", "scenario-map"])
+def test_files_outside_the_suites_folder_are_refused_before_reading(tmp_path, monkeypatch, kind):
+    suite_dir, outside = _outside_file(tmp_path)
+    entry = {
+        "dotdot": 'file = "../../../../../../../../etc/passwd"',
+        "absolute": f'file = "{outside}"',
+        "symlink": 'file = "link.txt"',
+        "glob": 'file = "*.txt"',
+        "scenario-map": 'scenario = "s.map.scen"\nmap = "../secret.map"',
+    }[kind]
+    (suite_dir / "link.txt").symlink_to(outside)
+    (suite_dir / "s.map.scen").write_text("version 1\n")
+    (tmp_path / "secret.map").write_text("type octile\n")
+    read = []
+    import antbench.maps.loading
+
+    real_load = antbench.maps.loading.load
+    monkeypatch.setattr(
+        antbench.maps.loading, "load", lambda p, **k: read.append(p) or real_load(p)
+    )
+    text = f"seeds = 1\n[[maps]]\n{entry}\nstart = [0, 0]\ngoal = [1, 2]\n" + GOOD
+    if kind == "scenario-map":
+        text = text.replace("start = [0, 0]\ngoal = [1, 2]\n", "")
+    with pytest.raises(SuiteError) as info:
+        load_trusted(write_suite(suite_dir, text))
+    message = str(info.value)
+    assert "outside the suite's folder" in message and "--map-root" in message
+    assert read == []  # nothing was read
+    assert ("passwd" if kind == "dotdot" else "secret") in message
+
+
+def test_a_map_root_allows_a_folder_and_shipped_suites_read_shipped_maps(tmp_path):
+    suite_dir, outside = _outside_file(tmp_path)
+    text = f'seeds = 1\n[[maps]]\nfile = "{outside}"\nstart = [0, 0]\ngoal = [1, 2]\n' + GOOD
+    options = ReadOptions(allow_module_targets=True, map_roots=(tmp_path,))
+    assert load_suite(write_suite(suite_dir, text), options).maps[0].grid.shape == (2, 3)
+    shipped = load_suite(packaged_suites()["map-sources"])  # reads ../../maps/presets/...
+    assert {m.family for m in shipped.maps} >= {"movingai"}
+
+
+def test_a_suite_that_is_not_utf8_is_one_error(tmp_path):
+    path = tmp_path / "latin.toml"
+    path.write_bytes(b'name = "caf\xe9"\n')
+    with pytest.raises(SuiteError) as info:
+        load_suite(path)
+    assert "not UTF-8 text (byte 0xe9 at offset 11, line 1)" in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        ("seeds = 100000000\n" + WALL_MAP + GOOD, "seeds"),
+        (
+            "seeds = 10\n" + WALL_MAP + GOOD + "grid = { delay = " + str([0.0] * 20000) + " }\n",
+            "planners[0].grid",
+        ),
+        (
+            "seeds = 1\n"
+            + '[[maps]]\ngenerator = "random"\nheight = 9\nwidth = 9\nseeds = 1000000\n'
+            + GOOD,
+            "maps[0].seeds",
+        ),
+    ],
+)
+def test_a_suite_above_the_trial_limit_is_refused_before_it_is_expanded(text, key, monkeypatch):
+    import antbench.maps.generators
+
+    monkeypatch.setattr(antbench.maps.generators, "generate", None)  # never reached
+    with pytest.raises(SuiteError) as info:
+        parse_suite(text, options=ReadOptions(allow_module_targets=True, max_trials=100_000))
+    assert info.value.key == key
+    assert "above the limit of 100000" in str(info.value) and "--max-trials" in str(info.value)
+
+
+def test_the_trial_count_is_known_without_expanding(tmp_path):
+    suite = parse_trusted(
+        "seeds = 3000\n" + WALL_MAP + OPEN_MAP + SEEDED + SEEDED.replace("seeded", "b")
+    )
+    assert suite.trial_count == 2 * 3000 * 2 and "_trials" not in vars(suite)
+    assert suite.describe_count() == "12000 trials (2 problems x 3000 seeds x 2 labels)"
+    assert len(suite.trials()) == suite.trial_count
+
+
+@pytest.mark.parametrize("seeds", ["[-1]", "[4294967295]", "4294967296"])
+def test_one_seed_rule(seeds):
+    with pytest.raises(SuiteError, match=r"\[0, 4294967294\]|\[1, 4294967295\]"):
+        parse_trusted(f"seeds = {seeds}\n" + WALL_MAP + GOOD)
+    assert parse_trusted("seeds = [0, 4294967294]\n" + WALL_MAP + GOOD).seeds == (0, 4294967294)
+
+
+def test_a_wrong_scen_optimum_is_said_once_per_file(tmp_path, capsys):
+    from antbench.maps.formats.movingai import write_scen
+    from antbench.maps.scenario import Scenario
+
+    _write_scen_map(tmp_path)
+    cells = [((0, 0), (5, 5)), ((0, 5), (5, 0)), ((1, 1), (4, 4))]
+    wrong = [Scenario(i, 0, s, g, 99.0 + i) for i, (s, g) in enumerate(cells)]
+    write_scen(tmp_path / "small.map.scen", wrong, map_file="small.map", width=6, height=6)
+    entry = '[[maps]]\nscenario = "small.map.scen"\n'
+    text = "seeds = 1\n" + entry + entry + 'indices = [0]\nfamily = "again"\n' + GOOD
+    with pytest.raises(SuiteError):  # the same queries twice; the warning came first, once
+        load_trusted(write_suite(tmp_path, text))
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "small.map.scen: 3 of 3 selected scenarios state an optimum that is not" in line
+    suite = load_trusted(write_suite(tmp_path, "seeds = 1\n" + entry + GOOD))
+    for problem in suite.maps[0].problems:
+        assert problem.optimal_source == "dijkstra"
+        assert problem.optimal_cost == pytest.approx(
+            optimal_cost(suite.maps[0].grid, problem.start, problem.goal)
+        )

@@ -112,6 +112,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except _user_errors() as error:
         print(f"antbench: error: {error}", file=sys.stderr)
         return 2
+    except MemoryError:
+        print(
+            "antbench: error: out of memory (MemoryError): the input is too large for this machine",
+            file=sys.stderr,
+        )
+        return 2
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sqlite3
 import sys
 from pathlib import Path
 
@@ -34,9 +35,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from antbench.benchmarks.export import export_csv, export_ompl_logs
+    from antbench.benchmarks.errors import HarnessError
+    from antbench.benchmarks.schema import damaged
 
     db = Path(args.database)
+    try:
+        return _export(args, db)
+    except sqlite3.DatabaseError as error:  # read after the store's check: damaged all the same
+        raise HarnessError(damaged(db, str(error))) from None
+    except OSError as error:
+        where = error.filename or args.output
+        raise HarnessError(f"cannot write {where}: {error.strerror or error}") from None
+
+
+def _export(args: argparse.Namespace, db: Path) -> int:
+    from antbench.benchmarks.export import export_csv, export_ompl_logs
+
     if args.format == "csv":
         out = Path(args.output) if args.output else db.with_suffix(".csv")
         count = export_csv(db, out)

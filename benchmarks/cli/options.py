@@ -49,7 +49,9 @@ def _checked(text: str, convert: Callable[[str], Any], rule: Callable[[Any, Any]
         raise argparse.ArgumentTypeError(f"{error.problem}, got {text!r}") from None
 
 
-SEED = whole_number(minimum=0)  # seeds feed numpy.random.default_rng, which takes no negatives
+def SEED(text: str) -> int:
+    """An argparse type: a random seed, by the one rule of every seed (`Checker.seed`)."""
+    return _checked(text, int, lambda check, value: check.seed("", value))
 
 
 def exit_statuses(own: Mapping[int, str]) -> dict[int, str]:

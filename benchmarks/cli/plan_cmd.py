@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 import time
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -212,11 +213,20 @@ def build_query(args: argparse.Namespace) -> tuple[LoadedMap, Query]:
             "it); give --start R,C --goal R,C"
         )
     problem = Problem(loaded.map, start, goal, name=name)  # checks both ends: free, inside
-    if optimal is None:
-        from antbench.maps.shortest import optimal_cost
+    from antbench.maps.shortest import disagrees, optimal_cost
 
-        optimal = optimal_cost(loaded.map, problem.start, problem.goal)
-        source = "dijkstra" if optimal is not None else None
+    exact = optimal_cost(loaded.map, problem.start, problem.goal)
+    # a .scen optimum is MovingAI's motion model's, and is used only when it is the exact one
+    movingai = loaded.map.motion == MotionModel(8, False)
+    if optimal is not None and movingai and disagrees(optimal, exact):
+        shown = "unreachable" if exact is None else f"{exact:.6g}"
+        print(
+            f"antbench: warning: {loaded.source}: scenario {scenario_index} states optimum "
+            f"{optimal:.6g}, the exact optimum on this map is {shown}; the exact one is used",
+            file=sys.stderr,
+        )
+    if optimal is None or not movingai or disagrees(optimal, exact):
+        optimal, source = exact, "dijkstra" if exact is not None else None
     problem = Problem(loaded.map, problem.start, problem.goal, optimal_cost=optimal, name=name)
     from antbench.maps.anyangle import anyangle_optimum
 
@@ -242,34 +252,56 @@ def _jsonable(value: Any) -> Any:
 
 
 def solve_timed(planner: Any, problem: Problem, budget: Budget, seed: int) -> tuple[Result, float]:
-    """The planner's Result and the wall seconds of `solve`; an exception becomes FAILED."""
+    """The planner's Result (read once, as the harness takes it back) and the wall seconds of
+    `solve` (its budget's clock started as it begins); an exception, sys.exit included, or an
+    answer that is not a Result becomes FAILED."""
+    from antbench.benchmarks.handover import taken_back
+
+    budget = budget.started()
     started = time.perf_counter()
     try:
         result = planner.solve(problem, budget, seed)
-    except Exception as exc:  # the planner's own failure is a result, not a crash of the CLI
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:  # the planner's own failure is a result, not a crash of the CLI
         runtime = time.perf_counter() - started
+        detail = f"exit({exc.code!r})" if isinstance(exc, SystemExit) else str(exc)
         return Result(
-            Status.FAILED, message=f"{type(exc).__name__}: {exc}".splitlines()[0]
+            Status.FAILED, message=f"{type(exc).__name__}: {detail}".splitlines()[0]
         ), runtime
     runtime = time.perf_counter() - started
-    if not isinstance(result, Result):
-        message = f"solve returned {type(result).__name__}, not a Result"
-        return Result(Status.FAILED, message=message), runtime
-    return result, runtime
+    try:
+        return taken_back(result), runtime
+    except (TypeError, ValueError) as error:
+        return Result(Status.FAILED, message=str(error).splitlines()[0]), runtime
 
 
 def run(args: argparse.Namespace) -> int:
+    from antbench.benchmarks.cli.output import planner_output_to_stderr
+    from antbench.benchmarks.handover import Handover
     from antbench.benchmarks.judge import judge
+    from antbench.benchmarks.warmup import ensure_warm
 
     seed = args.seed
     params = parse_settings(args.set, nones=args.none, none_option="--none")
     budget = Budget(iterations=args.budget_iterations, seconds=args.budget_seconds)
-    planner = make_planner(args.planner, params, args.none)
+    with planner_output_to_stderr():  # a plugin may print when it is imported
+        planner = make_planner(args.planner, params, args.none)
     postprocess = parse_postprocess(args.postprocess)
     loaded, query = build_query(args)
     problem = query.problem
 
-    result, runtime = solve_timed(planner, problem, budget, seed)
+    # the planner gets its own copy; the harness judges against `problem`
+    handover = Handover.of(
+        problem.map,
+        problem.start,
+        problem.goal,
+        optimal_cost=problem.optimal_cost,
+        name=problem.name,
+    )
+    with planner_output_to_stderr():
+        setup_s = ensure_warm(planner, problem.map.motion)  # imports, numba, OMPL: not timed
+        result, runtime = solve_timed(planner, handover.problem, budget, seed)
     verdict = judge(
         problem.map,
         problem.start,
@@ -283,6 +315,8 @@ def run(args: argparse.Namespace) -> int:
         trace=result.trace,
         stats=result.stats,
         runtime_s=runtime,
+        setup_s=setup_s,
+        invalid_because=handover.changes(),
     )
     report: dict[str, Any] = {
         "planner": args.planner,

@@ -92,7 +92,10 @@ def format_table(table: list[dict[str, Any]]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    table = rows()
+    from antbench.benchmarks.cli.output import planner_output_to_stderr
+
+    with planner_output_to_stderr():  # a plugin may print when it is imported
+        table = rows()
     if args.json:
         print(json.dumps(table, indent=2))
     elif table:

@@ -9,9 +9,10 @@ import signal
 import sys
 import time
 from fnmatch import fnmatchcase
+from pathlib import Path
 from typing import Any
 
-from antbench.benchmarks.cli.options import describe_exit_status, whole_number
+from antbench.benchmarks.cli.options import describe_exit_status, positive_seconds, whole_number
 from antbench.benchmarks.errors import HarnessError, StoreError
 from antbench.benchmarks.trials import Trial
 
@@ -65,12 +66,31 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--budget-seconds",
-        type=float,
+        type=positive_seconds,
         metavar="T",
         help="give every planner label the same budget of T seconds (no iteration limit), in "
         'place of the suite\'s budgets (docs/suites.md, "Budgets")',
     )
     parser.add_argument("--list", action="store_true", help="print the trials and exit")
+    parser.add_argument(
+        "--max-trials",
+        type=whole_number(minimum=1),
+        default=None,
+        metavar="N",
+        help="refuse a suite of more than N trials before expanding it (default 100000)",
+    )
+    parser.add_argument(
+        "--allow-module-targets",
+        action="store_true",
+        help="let the suite name planners as module:Class, which imports (runs) that module",
+    )
+    parser.add_argument(
+        "--map-root",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a folder besides the suite's own that its map files may come from (repeatable)",
+    )
     describe_exit_status(parser, EXIT_STATUS)
 
 
@@ -123,13 +143,27 @@ def run(args: argparse.Namespace) -> int:
     from antbench.benchmarks import environment
     from antbench.benchmarks.progress import Progress
     from antbench.benchmarks.store import ResultStore
-    from antbench.benchmarks.suite import load_suite, resolve_suite_path
+    from antbench.benchmarks.suite import (
+        DEFAULT_MAX_TRIALS,
+        ReadOptions,
+        load_suite,
+        resolve_suite_path,
+    )
 
-    suite = load_suite(resolve_suite_path(args.suite))
+    max_trials = DEFAULT_MAX_TRIALS if args.max_trials is None else args.max_trials
+    roots = []
+    for root in args.map_root:
+        if not os.path.isdir(root):
+            raise HarnessError(f"--map-root {root}: no such folder")
+        roots.append(Path(root))
+    options = ReadOptions(
+        allow_module_targets=args.allow_module_targets,
+        map_roots=tuple(roots),
+        max_trials=max_trials,
+    )
+    suite = load_suite(resolve_suite_path(args.suite), options)
     warn_missing_optima(suite)
     if args.budget_seconds is not None:
-        if not args.budget_seconds > 0 or args.budget_seconds == float("inf"):
-            raise HarnessError(f"--budget-seconds must be a number > 0, got {args.budget_seconds}")
         suite = suite.with_budget(args.budget_seconds)
     trials = selected(suite.trials(), args.only)
     if args.only and not trials:
@@ -139,6 +173,7 @@ def run(args: argparse.Namespace) -> int:
     if args.list:
         for trial in trials:
             print(f"{trial.key[:12]}  {trial.display}")
+        print(f"antbench: suite {suite.name!r}: {suite.describe_count()}", file=sys.stderr)
         return 0
     if args.dask or args.dask_local:
         from antbench.benchmarks.distributed import require_dask
@@ -164,6 +199,12 @@ def run(args: argparse.Namespace) -> int:
             planned=len(trials),
             skipped=len(trials) - len(todo),
             argv=sys.argv[1:],
+        )
+        print(
+            f"antbench: suite {suite.name!r}: {suite.describe_count()}; running {len(todo)}"
+            + (f" (--only keeps {len(trials)})" if args.only else "")
+            + (f", {len(trials) - len(todo)} already stored" if len(trials) != len(todo) else ""),
+            file=sys.stderr,
         )
         # a stored deterministic trial now also stands for any seed the suite gained since
         store.add_seeds([t for t in trials if t.key in done_keys])
@@ -195,6 +236,11 @@ def run(args: argparse.Namespace) -> int:
                 file=sys.stderr,
             )
             return 143 if isinstance(interrupt, _Terminated) else 130
+        except BaseException:  # a harness or store error: the run's row must not stay "running"
+            progress.close()
+            with contextlib.suppress(Exception):
+                store.end_run(run_id, "failed")
+            raise
         finally:
             with contextlib.suppress(ValueError):
                 signal.signal(signal.SIGTERM, previous)

@@ -19,12 +19,12 @@ import pytest
 
 PLUGINS = Path(__file__).resolve().parents[2] / "tests" / "plugins"
 sys.path.insert(0, str(PLUGINS))
-from harness_support import use_plugins  # noqa: E402
+from harness_support import load_trusted, parse_trusted, use_plugins  # noqa: E402
 
 from antbench.benchmarks.execute import run_trial  # noqa: E402
 from antbench.benchmarks.pool import IsolatedRunner, run_local  # noqa: E402
 from antbench.benchmarks.store import ResultStore  # noqa: E402
-from antbench.benchmarks.suite import load_suite, packaged_suites, parse_suite  # noqa: E402
+from antbench.benchmarks.suite import packaged_suites  # noqa: E402
 
 use_plugins()
 
@@ -41,7 +41,7 @@ ENV = {"antbench_version": "speed", "host": "h", "cpu": "c"}
 
 
 def synthetic(seeds: int):
-    return parse_suite(f'name = "synthetic"\nseeds = {seeds}\n' + OPEN)
+    return parse_trusted(f'name = "synthetic"\nseeds = {seeds}\n' + OPEN)
 
 
 def test_in_process_cost_per_trial(benchmark):
@@ -116,7 +116,7 @@ def test_synthetic_suite(benchmark, tmp_path, workers):
 @pytest.mark.parametrize("workers", [1, 2])
 def test_default_suite_throughput(benchmark, tmp_path, workers):
     """The default suite's trials per second (its first 8 trials in smoke mode)."""
-    suite = load_suite(packaged_suites()["default"])
+    suite = load_trusted(packaged_suites()["default"])
     trials = suite.trials()
     if benchmark.disabled:
         trials = trials[:8]

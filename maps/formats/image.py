@@ -10,6 +10,7 @@ blocked 0, free 255.
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -30,8 +31,14 @@ def read_image(
     if not (0.0 < threshold <= 1.0):
         raise MapError(f"image threshold must be in (0, 1], got {threshold!r}")
     try:
-        with Image.open(path) as image:
-            image.load()
+        with warnings.catch_warnings():
+            # Pillow warns above MAX_IMAGE_PIXELS and raises at twice that: both refuse the map
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            image = Image.open(path)
+        with image:
+            with warnings.catch_warnings():
+                warnings.simplefilter("error", Image.DecompressionBombWarning)
+                image.load()
             grey = _grey_fraction(path, image)
             has_alpha = image.mode in ("RGBA", "LA", "PA") or "transparency" in image.info
             alpha = np.asarray(image.convert("RGBA"))[..., 3] if has_alpha else None
@@ -39,6 +46,15 @@ def read_image(
         raise MapFormatError(path, None, "no such file") from None
     except IsADirectoryError:
         raise MapFormatError(path, None, "is a directory, not a file") from None
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning) as error:
+        raise MapFormatError(
+            path,
+            None,
+            f"the image is too large to read safely ({error}); a map image may have at most "
+            f"{Image.MAX_IMAGE_PIXELS} pixels (Pillow's decompression-bomb limit)",
+        ) from None
+    except MemoryError:
+        raise MapFormatError(path, None, "the image does not fit in memory") from None
     except (UnidentifiedImageError, OSError, SyntaxError) as error:
         raise MapFormatError(path, None, f"not a readable PNG/PGM image ({error})") from None
     blocked = grey < threshold

@@ -14,6 +14,10 @@ from antbench.maps.grid import Cell, GridMap
 from antbench.maps.loaded import LoadedMap
 from antbench.maps.scenario import Scenario
 
+# The largest map a generator makes (8192 x 8192): generating needs several float arrays of this
+# size, and far larger maps are typos (a MemoryError, minutes later) rather than benchmarks.
+MAX_CELLS = 2**26
+
 
 class Params(Checker):
     """Checks one generator's parameters; every error names the generator, parameter and value."""
@@ -23,6 +27,13 @@ class Params(Checker):
         self.generator = generator
         self.height = self.integer("height", height, minimum=2)
         self.width = self.integer("width", width, minimum=2)
+        if self.height * self.width > MAX_CELLS:
+            raise self.fail(
+                "height x width",
+                f"{self.height} x {self.width}",
+                f"is {self.height * self.width} cells, more than a generator makes ({MAX_CELLS}, "
+                "e.g. 8192 x 8192)",
+            )
         self.seed = self.integer("seed", seed, minimum=0)
 
     def cell(self, name: str, value: Any, default: Cell) -> Cell:

@@ -170,7 +170,10 @@ def _run(
     keep = params.rho if params.rho_form == "residue" else 1.0 - params.rho
     early_end, late_start = _stage_bounds(params, iterations)
 
-    series = np.full((kernel.N_SERIES, iterations), np.nan, dtype=np.float64)
+    # every row is written for each iteration run, and only those are read: np.empty touches no
+    # page for the iterations a time budget never reaches (np.full of a million iterations is
+    # 100 MB written before the first ant moves, half a second of a 0.5 s budget)
+    series = np.empty((kernel.N_SERIES, iterations), dtype=np.float64)
     stats = np.zeros(kernel.N_STATS, dtype=np.int64)
     best_path = np.zeros(h * w, dtype=np.int64)
     best_dir = np.zeros(h * w, dtype=np.int64)

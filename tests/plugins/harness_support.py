@@ -43,6 +43,26 @@ goal = [3, 7]
 """
 
 
+def trusted():
+    """Suite options for the test planners: they are `misbehaving:Class` targets, which a suite
+    may name only with --allow-module-targets (docs/suites.md)."""
+    from antbench.benchmarks.suite import ReadOptions
+
+    return ReadOptions(allow_module_targets=True)
+
+
+def parse_trusted(text: str, **kwargs):
+    from antbench.benchmarks.suite import parse_suite
+
+    return parse_suite(text, options=trusted(), **kwargs)
+
+
+def load_trusted(path: Path):
+    from antbench.benchmarks.suite import load_suite
+
+    return load_suite(path, trusted())
+
+
 def write_suite(folder: Path, body: str, name: str = "t") -> Path:
     path = folder / f"{name}.toml"
     path.write_text(f'name = "{name}"\n' + body)

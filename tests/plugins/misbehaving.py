@@ -128,11 +128,15 @@ class WallWalker(Planner):
 
 @dataclass(frozen=True)
 class MemoryHog(Planner):
-    """Allocates (and touches) memory without bound."""
+    """Allocates memory without bound (64 MB blocks, each touched on its first page: the limit
+    is on the address space, and touching every page would make the test as slow as the VM's
+    page faults)."""
 
     name: ClassVar[str] = "test-memoryhog"
 
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
         hoard = []
         while True:
-            hoard.append(np.ones(16 * 1024 * 1024 // 8))  # 16 MB, touched
+            block = np.empty(64 * 1024 * 1024, dtype=np.uint8)
+            block[:4096] = 1
+            hoard.append(block)

@@ -1,0 +1,40 @@
+"""Output files appear whole or not at all: written under a temporary name, then renamed.
+
+An export, a report table or a comparison CSV that fails half-way (a damaged store, a full disk,
+Ctrl-C) leaves the previous file, or none, never a truncated one.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO, Any
+
+
+@contextlib.contextmanager
+def replacing(path: str | os.PathLike[str], mode: str = "w", **options: Any) -> Iterator[IO[Any]]:
+    """Open a temporary file beside `path`; it replaces `path` when the block ends without error
+    and is removed when it raises."""
+    path = Path(path)
+    temporary = path.with_name(f".{path.name}.{os.getpid()}.partial")
+    try:
+        handle = open(temporary, mode, **options)  # noqa: SIM115 - closed below
+    except OSError as error:  # name the file asked for, not the temporary one
+        raise type(error)(error.errno, error.strerror, str(path)) from None
+    try:
+        with handle:
+            yield handle
+        os.replace(temporary, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(temporary)
+        raise
+
+
+def write_text(path: str | os.PathLike[str], text: str, encoding: str = "utf-8") -> Path:
+    """`Path.write_text`, whole or not at all."""
+    with replacing(path, "w", encoding=encoding) as handle:
+        handle.write(text)
+    return Path(path)
