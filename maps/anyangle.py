@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from antbench.maps.geometry import blocked_or_outside as _shut
 from antbench.maps.geometry import blocked_u8, segment_clear
 from antbench.maps.grid import Cell, GridMap
 
@@ -61,14 +62,6 @@ class AnyAngleOptimum:
 
 
 # -- exact predicates on the half-cell lattice (doubled integer coordinates) ---------------------
-@njit(cache=True, nogil=True)
-def _shut(blocked: np.ndarray, r: int, c: int) -> bool:
-    height, width = blocked.shape
-    if r < 0 or c < 0 or r >= height or c >= width:
-        return True
-    return blocked[r, c] != 0
-
-
 @njit(cache=True, nogil=True)
 def _is_pinch(blocked: np.ndarray, rr: int, cc: int) -> bool:
     """Whether the corner at doubled (rr, cc) (both odd) is where two blocked cells touch

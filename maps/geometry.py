@@ -45,7 +45,8 @@ def _row_range(ya: float, yb: float, closed: bool, height: int) -> tuple[int, in
 
 
 @njit(cache=True, nogil=True)
-def _blocked_or_outside(blocked: np.ndarray, r: int, c: int) -> bool:
+def blocked_or_outside(blocked: np.ndarray, r: int, c: int) -> bool:
+    """A cell off the map counts as blocked: the map's border is a wall for every segment rule."""
     height, width = blocked.shape
     if r < 0 or c < 0 or r >= height or c >= width:
         return True
@@ -57,7 +58,7 @@ def _crack_across_rows(blocked: np.ndarray, k: int, c_lo: int, c_hi: int) -> boo
     """True when, for a column in c_lo..c_hi, the cells above and below row boundary k + 0.5
     are both blocked (or outside): a segment along that boundary runs inside a wall."""
     for c in range(c_lo, c_hi + 1):
-        if _blocked_or_outside(blocked, k, c) and _blocked_or_outside(blocked, k + 1, c):
+        if blocked_or_outside(blocked, k, c) and blocked_or_outside(blocked, k + 1, c):
             return True
     return False
 
@@ -90,7 +91,7 @@ def segment_clear(
                 return True
             r_lo, r_hi = _row_range(ya, yb, False, height)
             for r in range(r_lo, r_hi + 1):
-                if _blocked_or_outside(blocked, r, k) and _blocked_or_outside(blocked, r, k + 1):
+                if blocked_or_outside(blocked, r, k) and blocked_or_outside(blocked, r, k + 1):
                     return False
             return True
         c_lo = c_hi = math.floor(x0 + 0.5)
