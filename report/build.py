@@ -17,6 +17,7 @@ from antbench.report.compare import Comparison, as_dicts, compare_labels, parse_
 from antbench.report.content import FigureItem, ReportContent
 from antbench.report.errors import ReportError
 from antbench.report.figures.ablation import ablation_figure, ablation_groups
+from antbench.report.figures.anytime import anytime_figure, budget_axis, budget_figure
 from antbench.report.figures.convergence import convergence_figure
 from antbench.report.figures.distributions import distribution_figure
 from antbench.report.figures.gallery import gallery_figure
@@ -31,7 +32,7 @@ from antbench.report.markdown import write_markdown
 from antbench.report.owned import clear_owned, record_owned
 from antbench.report.progress import Steps, quiet
 from antbench.report.selection import select
-from antbench.report.store_reader import Results, load_results
+from antbench.report.store_reader import Results, TrialRecord, load_results
 from antbench.report.suite_labels import SuiteLabels, suite_labels
 
 REPORT_METRICS = "success,length,turns,runtime"
@@ -94,6 +95,7 @@ def _figure_builders(
                 lambda family=family: convergence_figure(results, family, styles),
             )
         )
+    builders += _anytime_builders(results, styles)
     for family in results.families:
         builders.append(
             (
@@ -137,7 +139,76 @@ def _figure_builders(
     return builders
 
 
-SMALL_SECTIONS = ("Paths per map",)
+ANYTIME_CAPTION = (
+    "Left: length of the best path so far{relative}, median (line) and interquartile band over "
+    "the trials that have a path at that moment, so a curve starts at its label's first "
+    "solution. Right: the share of trials that have a path by then (the rest are unsolved). "
+    "Time is each planner's own clock from its start; in a budget sweep only each label's "
+    "largest budget enters."
+)
+BUDGET_CAPTION = (
+    "Planner Arena style, from the budget sweep: left, the share of trials solved within each "
+    "budget (95% Wilson intervals); right, the median length of the solved trials{relative} with "
+    "interquartile bars. Every budget is its own set of trials."
+)
+
+
+def _relative(results: Results, trials: Sequence[TrialRecord]) -> str:
+    if all((p := results.problems.get(t.problem_key)) and p.optimal_cost for t in trials):
+        return " relative to the optimum"
+    return ""
+
+
+def _problem_title(results: Results, problem_key: str) -> str:
+    problem = results.problems.get(problem_key)
+    record = results.maps.get(problem.map_key) if problem else None
+    map_name = record.name if record else "?"
+    name = problem.name if problem else problem_key[:12]
+    return map_name if name == map_name else f"{map_name} ({name})"
+
+
+def _anytime_builders(results: Results, styles: Styles) -> list[Builder]:
+    """Anytime figures per family and per problem; budget figures when the store has a sweep."""
+    by_family: dict[str, list[TrialRecord]] = {}
+    by_problem: dict[str, list[TrialRecord]] = {}
+    for t in results.trials:
+        by_family.setdefault(results.family_of(t), []).append(t)
+        by_problem.setdefault(t.problem_key, []).append(t)
+    problems = sorted(by_problem, key=lambda k: (results.family_of(by_problem[k][0]),
+                                                 _problem_title(results, k)))  # fmt: skip
+    builders: list[Builder] = []
+    for kind, figure, caption in (
+        ("Anytime", anytime_figure, ANYTIME_CAPTION),
+        ("Budget", budget_figure, BUDGET_CAPTION),
+    ):
+        if kind == "Budget" and budget_axis(results.trials) is None:
+            continue
+        for family in results.families:
+            chosen = by_family[family]
+            builders.append(
+                (
+                    kind,
+                    f"{kind.lower()}-{slug(family)}",
+                    f"{kind} on {family} maps",
+                    caption.format(relative=_relative(results, chosen)),
+                    lambda f=figure, c=chosen, w=f"{family} maps": f(results, c, styles, w),
+                )
+            )
+        for key in problems:
+            chosen, where = by_problem[key], _problem_title(results, key)
+            builders.append(
+                (
+                    f"{kind} per problem",
+                    f"{kind.lower()}-problem-{slug(where)}-{key[:8]}",
+                    f"{kind} on {where}",
+                    caption.format(relative=_relative(results, chosen)),
+                    lambda f=figure, c=chosen, w=where: f(results, c, styles, w),
+                )
+            )
+    return builders
+
+
+SMALL_SECTIONS = ("Paths per map", "Anytime per problem", "Budget per problem")
 
 
 def _draw_figures(

@@ -67,6 +67,8 @@ class FixtureTrial:
     ant_steps: int | None = None
     # the suite seeds the trial stands for (a deterministic planner's one run); None: its own
     seeds: Sequence[int] | None = None
+    budget_iterations: int | None = 50
+    budget_seconds: float | None = None  # set on every trial of a budget sweep
 
 
 def wall_map(name: str = "wall-12", family: str = "trap", size: int = 12) -> FixtureMap:
@@ -217,7 +219,8 @@ def write_store(
         path_points = (
             (t.path if t.path is not None else detour_path(m, t.seed)) if t.success else []
         )
-        key = _hash(t.suite_name, m.key, t.label, dict(t.params), t.seed)
+        budget = () if t.budget_seconds is None else (t.budget_seconds,)
+        key = _hash(t.suite_name, m.key, t.label, dict(t.params), t.seed, *budget)
         conn.executemany(
             "INSERT INTO trial_seeds VALUES (?, ?)",
             [(key, seed) for seed in (t.seeds if t.seeds is not None else [t.seed])],
@@ -237,8 +240,8 @@ def write_store(
                 name,
                 json.dumps({"ants": 20, **t.params}),
                 t.seed,
-                50,
-                None,
+                t.budget_iterations,
+                t.budget_seconds,
                 60.0,
                 "solved" if t.success else "exhausted",
                 int(t.success),

@@ -1,0 +1,212 @@
+"""Anytime and budget figures: what a planner reaches by a given time, and within a given budget.
+
+Anytime (`anytime_figure`): from the stored traces, the best path length so far against wall time
+(left) beside the share of trials that have a path by then (right). The left curves are over the
+trials that have a path at that moment (the median line and the interquartile band), so each
+label's curve starts at its first solution instead of once half of the trials have one; the right
+panel shows how many trials the left one stands for. A trial's curve holds its last value after it
+ends. In a budget sweep only each label's largest budget on a problem enters (a shorter budget's
+run is a prefix of the same kind of run, and would count as unsolved after it stopped).
+
+Budget (`budget_figure`), Planner Arena style: solved fraction (95% Wilson intervals) and median
+length of the solved trials (interquartile bars) against the trials' stored budget. Drawn only when
+a label was run under more than one budget (the `budget-sweep` suite).
+
+Lengths are divided by the problem's exact optimum when every problem drawn has one.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
+
+from antbench.report.figures.convergence import step_values
+from antbench.report.figures.style import Styles, new_figure
+from antbench.report.stats import wilson_interval
+from antbench.report.store_reader import LengthCurve, Results, TrialRecord
+
+TIME_POINTS = 200
+
+
+def _budget_key(trial: TrialRecord) -> tuple[float, float]:
+    """A trial's budget as a sortable pair (seconds, iterations); no limit sorts as infinite."""
+
+    def limit(value: float) -> float:
+        return math.inf if math.isnan(value) else value
+
+    return limit(trial.budget_seconds), limit(trial.budget_iterations)
+
+
+def largest_budget(trials: Sequence[TrialRecord]) -> list[TrialRecord]:
+    """The trials of each (label, problem) run under its largest budget (all of them when there is
+    one budget, as in every suite but a sweep)."""
+    top: dict[tuple[str, str], tuple[float, float]] = {}
+    for t in trials:
+        key = (t.planner_label, t.problem_key)
+        top[key] = max(top.get(key, (-math.inf, -math.inf)), _budget_key(t))
+    return [t for t in trials if _budget_key(t) == top[(t.planner_label, t.problem_key)]]
+
+
+def _optimum_scale(results: Results, trials: Sequence[TrialRecord]) -> dict[str, float] | None:
+    """problem key -> its optimum when every problem drawn has one (lengths relative), else None."""
+    optima = {}
+    for t in trials:
+        problem = results.problems.get(t.problem_key)
+        if problem is None or not problem.optimal_cost:
+            return None
+        optima[t.problem_key] = problem.optimal_cost
+    return optima
+
+
+def _curves(results: Results, trials: Sequence[TrialRecord]) -> tuple[dict, dict | None]:
+    traces = results.length_curves(t.trial_key for t in trials)
+    optima = _optimum_scale(results, trials)
+    by_label: dict[str, list[LengthCurve]] = {}
+    for t in trials:
+        trace = traces.get(t.trial_key)
+        if trace is None:  # no trace stored: a trial with no progress record counts as unsolved
+            trace = LengthCurve(np.zeros(0), np.zeros(0), np.zeros(0))
+        if optima is not None:
+            trace = LengthCurve(
+                trace.iteration, trace.seconds, trace.best_length / optima[t.problem_key]
+            )
+        by_label.setdefault(t.planner_label, []).append(trace)
+    return by_label, optima
+
+
+def solved_quartiles(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per column (a moment): the solved share, and the 25th, 50th and 75th percentiles of the
+    finite values (the trials that have a path then); nan where none has."""
+    finite = np.isfinite(curves)
+    share = finite.mean(axis=0) if curves.shape[0] else np.zeros(curves.shape[1])
+    values = np.where(finite, curves, np.nan)
+    out = np.full((3, curves.shape[1]), np.nan)
+    some = finite.any(axis=0)
+    if some.any():
+        out[:, some] = np.nanquantile(
+            values[:, some], [0.25, 0.5, 0.75], axis=0, method="inverted_cdf"
+        )
+    return share, out[0], out[1], out[2]
+
+
+def anytime_figure(
+    results: Results, trials: Sequence[TrialRecord], styles: Styles, where: str
+) -> Figure | None:
+    """Best length against time beside the solved share against time, for `trials` (one problem or
+    one family); None when no trace has a positive time."""
+    trials = largest_budget(trials)
+    by_label, optima = _curves(results, trials)
+    seconds = np.concatenate([c.seconds for cs in by_label.values() for c in cs] or [np.zeros(0)])
+    positive = seconds[np.isfinite(seconds) & (seconds > 0)]
+    if positive.size == 0:
+        return None
+    grid = np.geomspace(positive.min(), positive.max() * 1.0001, TIME_POINTS)
+    figure = new_figure(11.0, 4.0)
+    cost_ax, share_ax = figure.subplots(1, 2, sharex=True)
+    for label in [lb for lb in results.labels if lb in by_label]:
+        curves = np.array([step_values(c.seconds, c.best_length, grid) for c in by_label[label]])
+        share, low, mid, high = solved_quartiles(curves)
+        n = len(curves)
+        cost_ax.plot(grid, mid, linewidth=1.8, label=f"{label} (n={n})", **styles.line(label))
+        cost_ax.fill_between(grid, low, high, color=styles.colour(label), alpha=0.18, linewidth=0)
+        share_ax.plot(grid, share, linewidth=1.8, label=label, **styles.line(label))
+    cost_ax.set_ylabel("best path length / optimum" if optima else "best path length")
+    cost_ax.set_title(f"{where}: best length of the solved trials")
+    share_ax.set_ylabel("share of trials with a path")
+    share_ax.set_ylim(-0.02, 1.05)
+    share_ax.set_title(f"{where}: solved fraction")
+    for ax in (cost_ax, share_ax):
+        ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel("time, s (log scale)")
+        ax.grid(True, alpha=0.3)
+    if cost_ax.get_lines():
+        cost_ax.legend(fontsize="small", title="median, IQR band")
+    return figure
+
+
+def budget_axis(trials: Sequence[TrialRecord]) -> str | None:
+    """ "seconds" or "iterations" when some label has trials under more than one budget of that
+    kind (a sweep), else None."""
+    for axis in ("seconds", "iterations"):
+        seen: dict[str, set[float]] = {}
+        for t in trials:
+            value = getattr(t, f"budget_{axis}")
+            if not math.isnan(value):
+                seen.setdefault(t.planner_label, set()).add(value)
+        if any(len(values) > 1 for values in seen.values()):
+            return axis
+    return None
+
+
+def budget_figure(
+    results: Results, trials: Sequence[TrialRecord], styles: Styles, where: str
+) -> Figure | None:
+    """Solved fraction and median length against budget; None unless the trials hold a sweep."""
+    axis = budget_axis(trials)
+    if axis is None:
+        return None
+    optima = _optimum_scale(results, trials)
+    figure = new_figure(11.0, 4.0)
+    share_ax, cost_ax = figure.subplots(1, 2)
+    labels = [lb for lb in results.labels if any(t.planner_label == lb for t in trials)]
+    for label in labels:
+        by_budget: dict[float, list[TrialRecord]] = {}
+        for t in trials:
+            value = getattr(t, f"budget_{axis}")
+            if t.planner_label == label and not math.isnan(value):
+                by_budget.setdefault(value, []).append(t)
+        budgets = sorted(by_budget)
+        share, share_err, mid, err = [], [[], []], [], [[], []]
+        for budget in budgets:
+            chosen = by_budget[budget]
+            wins = sum(t.success for t in chosen)
+            rate = wins / len(chosen)
+            lo, hi = wilson_interval(wins, len(chosen))
+            share.append(rate)
+            share_err[0].append(rate - lo)
+            share_err[1].append(hi - rate)
+            lengths = np.array(
+                [
+                    t.value("length") / (optima[t.problem_key] if optima else 1.0)
+                    for t in chosen
+                    if t.success and not math.isnan(t.value("length"))
+                ]
+            )
+            if lengths.size:
+                q1, q2, q3 = np.quantile(lengths, [0.25, 0.5, 0.75], method="inverted_cdf")
+                mid.append(q2)
+                err[0].append(q2 - q1)
+                err[1].append(q3 - q2)
+            else:
+                mid.append(np.nan)
+                err[0].append(0.0)
+                err[1].append(0.0)
+        common = dict(capsize=3, markersize=5, linewidth=1.4, **styles.points(label))
+        line = styles.line(label)["linestyle"]
+        share_ax.errorbar(budgets, share, yerr=share_err, label=label, linestyle=line, **common)
+        cost_ax.errorbar(budgets, mid, yerr=err, label=label, linestyle=line, **common)
+    unit = "s" if axis == "seconds" else "iterations"
+    for ax in (share_ax, cost_ax):
+        ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel(f"budget, {unit} (log scale)")
+        ax.grid(True, alpha=0.3)
+    share_ax.set_ylim(-0.02, 1.05)
+    share_ax.set_ylabel("solved fraction (95% Wilson CI)")
+    share_ax.set_title(f"{where}: solved fraction by budget")
+    cost_ax.set_ylabel(
+        "median length / optimum (IQR bars)" if optima else "median length (IQR bars)"
+    )
+    cost_ax.set_title(f"{where}: length of the solved trials by budget")
+    figure.legend(
+        *share_ax.get_legend_handles_labels(),
+        loc="outside lower center",
+        fontsize="small",
+        ncols=min(4, max(1, len(labels))),
+    )
+    return figure
