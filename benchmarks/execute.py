@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from antbench.benchmarks.fields import encoded_extras
 from antbench.benchmarks.trials import Trial
 
 # Harness statuses besides the planner's own (solved, exhausted, infeasible, failed).
@@ -239,6 +240,7 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
             peak_rss_since="trial" if peak_reset else "process",
             stats_json=json.dumps(_plain(dict(result.stats)), sort_keys=True),
             trace_json=json.dumps(_plain(result.trace.to_dict())),
+            fields=encoded_extras(result.extras),  # kept or not by the store (docs/suites.md)
         )
         if len(result.path) > MAX_PATH_POINTS:
             reason = (

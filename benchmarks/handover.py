@@ -116,4 +116,5 @@ def taken_back(result: Any) -> Result:
         trace=plain_trace,
         stats=dict(result.stats),
         message=str(result.message),
+        extras={str(k): np.array(v) for k, v in dict(getattr(result, "extras", {})).items()},
     )

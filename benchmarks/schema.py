@@ -55,6 +55,11 @@ CREATE TABLE IF NOT EXISTS trial_seeds (
 CREATE VIEW IF NOT EXISTS trials_by_seed AS
     SELECT s.seed AS for_seed, s.seed != t.seed AS reused, t.*
     FROM trial_seeds s JOIN trials t ON t.trial_key = s.trial_key;
+CREATE TABLE IF NOT EXISTS trial_fields (
+    trial_key TEXT NOT NULL REFERENCES trials(trial_key),
+    name TEXT NOT NULL, dtype TEXT NOT NULL, shape_json TEXT NOT NULL, data BLOB NOT NULL,
+    PRIMARY KEY (trial_key, name)
+) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS trial_metrics (
     trial_key TEXT NOT NULL REFERENCES trials(trial_key),
     metric TEXT NOT NULL REFERENCES metrics(name),
@@ -64,6 +69,10 @@ CREATE TABLE IF NOT EXISTS trial_metrics (
 """
 
 WIDE_VIEW = "trials_wide"
+
+# Tables added after schema 2 was first written: `CREATE TABLE IF NOT EXISTS` adds them to an
+# older file a writer opens; a reader of a file without them finds no rows there.
+ADDED_TABLES = ("trial_fields",)
 
 # Columns added after schema 2 was first written (a compatible change: a writer adds them to an
 # older file it resumes into; readers treat them as NULL where absent).

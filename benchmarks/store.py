@@ -21,6 +21,7 @@ import numpy as np
 
 from antbench.benchmarks.errors import StoreError
 from antbench.benchmarks.execute import now_iso
+from antbench.benchmarks.fields import DEFAULT_POLICY
 from antbench.benchmarks.schema import (
     ADDED_COLUMNS,
     SCHEMA,
@@ -64,6 +65,9 @@ class ResultStore:
             raise StoreError(f"{self.path} is a directory; give a results file (e.g. results.db)")
         if self.path.parent and not self.path.parent.exists():
             raise StoreError(f"{self.path}: folder {self.path.parent} does not exist")
+        # which trials keep their fields (`Result.extras`): the suite's `[report] pheromone`,
+        # set by `begin_run`
+        self.field_policy = DEFAULT_POLICY
         self.lock = StoreLock(self.path).acquire()
         try:
             self._open()
@@ -160,6 +164,7 @@ class ResultStore:
         """Record a new invocation (a resume is a new row) with the suite's maps and problems."""
         import hashlib
 
+        self.field_policy = getattr(suite, "pheromone", DEFAULT_POLICY)
         row = {
             "suite_name": suite.name,
             "suite_path": str(suite.path) if suite.path is not None else None,
@@ -290,6 +295,14 @@ class ResultStore:
                 "INSERT INTO trial_metrics VALUES (?, ?, ?)",
                 [(values["trial_key"], name, float(value)) for name, value in metrics.items()],
             )
+            if self.field_policy != "none":
+                self.conn.executemany(
+                    "INSERT INTO trial_fields VALUES (?, ?, ?, ?, ?)",
+                    [
+                        (values["trial_key"], name, dtype, shape, sqlite3.Binary(blob))
+                        for name, (dtype, shape, blob) in (row.get("fields") or {}).items()
+                    ],
+                )
             seeds = row.get("seeds") or [values.get("seed")]
             self.conn.executemany(
                 "INSERT OR IGNORE INTO trial_seeds VALUES (?, ?)",
@@ -306,7 +319,36 @@ class ResultStore:
                 self.conn.execute("BEGIN")
                 self.conn.executemany("INSERT OR IGNORE INTO trial_seeds VALUES (?, ?)", rows)
 
+    def keep_median_fields(self) -> int:
+        """Delete the fields of every trial but one per (planner label, problem): the trial with
+        the median length among the successful ones that have fields (sorted by length, then
+        seed: index (n - 1) // 2, the report's representative path), else the lowest seed.
+        Returns the number of trials whose fields were deleted."""
+        rows = self.conn.execute(
+            "SELECT t.trial_key, t.planner_label, t.problem_key, t.seed, t.success, m.value "
+            "FROM trials t LEFT JOIN trial_metrics m ON m.trial_key = t.trial_key "
+            "AND m.metric = 'length' "
+            "WHERE t.trial_key IN (SELECT DISTINCT trial_key FROM trial_fields)"
+        ).fetchall()
+        groups: dict[tuple[str, str], list[tuple[Any, ...]]] = {}
+        for key, label, problem, seed, success, length in rows:
+            groups.setdefault((label, problem), []).append((key, seed, success, length))
+        dropped = []
+        for members in groups.values():
+            solved = sorted(
+                (m for m in members if m[2] and m[3] is not None), key=lambda m: (m[3], m[1])
+            )
+            chosen = solved[(len(solved) - 1) // 2] if solved else min(members, key=lambda m: m[1])
+            dropped += [(m[0],) for m in members if m[0] != chosen[0]]
+        if dropped:
+            with self.conn:
+                self.conn.execute("BEGIN")
+                self.conn.executemany("DELETE FROM trial_fields WHERE trial_key = ?", dropped)
+        return len(dropped)
+
     def end_run(self, run_id: int, status: str) -> None:
+        if self.field_policy == "median":
+            self.keep_median_fields()
         with self.conn:
             self.conn.execute(
                 "UPDATE suite_runs SET ended_at = ?, status = ? WHERE run_id = ?",

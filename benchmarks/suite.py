@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from antbench.benchmarks.errors import SuiteError
+from antbench.benchmarks.fields import DEFAULT_POLICY, POLICIES
 from antbench.benchmarks.map_sources import MapSources, SuiteMap, short_text
 from antbench.benchmarks.suite_values import SuiteChecker
 from antbench.benchmarks.trials import Trial
@@ -43,9 +44,11 @@ TOP_KEYS = (
     "motion",
     "budget",
     "postprocess",
+    "report",
     "maps",
     "planners",
 )
+REPORT_KEYS = ("pheromone",)
 MOTION_KEYS = ("connectivity", "corner_cutting")
 BUDGET_KEYS = ("iterations", "seconds")
 PLANNER_KEYS = (
@@ -105,6 +108,8 @@ class Suite:
     motion: MotionModel
     maps: tuple[SuiteMap, ...]
     planners: tuple[PlannerEntry, ...]
+    # which trials keep their planner's fields, such as the ACO pheromone (`[report] pheromone`)
+    pheromone: str = DEFAULT_POLICY
 
     @property
     def problem_count(self) -> int:
@@ -294,6 +299,11 @@ class _Parser:
         motion = self.motion(data.get("motion", {}))
         budget = self.budget("budget", data.get("budget", {}), (None, None), sweep=True)
         postprocess = self.postprocess("postprocess", data.get("postprocess", False))
+        report = self.check.table("report", data.get("report", {}))
+        self.check.known_keys(report, REPORT_KEYS, "report.")
+        pheromone = self.check.choice(
+            "report.pheromone", report.get("pheromone", DEFAULT_POLICY), POLICIES
+        )
         maps_value = data.get("maps")
         if not isinstance(maps_value, list) or not maps_value:
             raise self.check.fail(
@@ -339,6 +349,7 @@ class _Parser:
             motion=motion,
             maps=tuple(maps),
             planners=tuple(planners),
+            pheromone=pheromone,
         )
 
     def memory(self, key: str, value: Any) -> float | None:

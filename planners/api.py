@@ -213,6 +213,13 @@ class Trace:
     __hash__ = None  # type: ignore[assignment]
 
 
+def _frozen(array: Any) -> np.ndarray:
+    """A read-only copy of an array, shape and dtype kept."""
+    out = np.array(array, copy=True)
+    out.setflags(write=False)
+    return out
+
+
 def _empty_path() -> np.ndarray:
     return _readonly_path(np.zeros((0, 2)))
 
@@ -235,6 +242,10 @@ class Result:
 
     Grid planners give cell centres (integers); continuous planners any points. The harness, not the
     planner, decides whether the path is valid and what it costs.
+
+    `extras` are named arrays a planner can show besides its path, kept read-only: the ACO
+    planners give their final pheromone per cell as "pheromone" (docs/aco.md). The harness
+    stores them compressed when the suite asks for it (docs/results-schema.md, `trial_fields`).
     """
 
     status: Status
@@ -242,12 +253,16 @@ class Result:
     trace: Trace = field(default_factory=Trace)
     stats: Mapping[str, float] = field(default_factory=lambda: MappingProxyType({}))
     message: str = ""
+    extras: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
 
     def __post_init__(self) -> None:
         if not isinstance(self.status, Status):
             raise TypeError(f"status must be a Status, got {self.status!r}")
         object.__setattr__(self, "path", _readonly_path(self.path))
         object.__setattr__(self, "stats", MappingProxyType(dict(self.stats)))
+        object.__setattr__(
+            self, "extras", MappingProxyType({str(k): _frozen(v) for k, v in self.extras.items()})
+        )
 
     @property
     def solved(self) -> bool:
@@ -255,7 +270,10 @@ class Result:
 
     def __reduce__(self) -> tuple:
         # MappingProxyType does not pickle; rebuild from plain values (workers ship results back).
-        return (Result, (self.status, self.path, self.trace, dict(self.stats), self.message))
+        return (
+            Result,
+            (self.status, self.path, self.trace, dict(self.stats), self.message, dict(self.extras)),
+        )
 
     __hash__ = None  # type: ignore[assignment]
 

@@ -23,6 +23,8 @@ from antbench.report.figures.distributions import distribution_figure
 from antbench.report.figures.gallery import gallery_figure
 from antbench.report.figures.overview import overview_figure
 from antbench.report.figures.paths import path_overlay_figure
+from antbench.report.figures.pheromone import FIELD as PHEROMONE
+from antbench.report.figures.pheromone import field_labels, pheromone_figure, stored_families
 from antbench.report.figures.style import FORMATS, Styles, save, slug
 from antbench.report.figures.success import success_figure
 from antbench.report.figures.turns import turn_histogram_figure
@@ -82,6 +84,7 @@ def _figure_builders(
                 lambda key=key: path_overlay_figure(results, key, styles),
             )
         )
+    builders += _pheromone_builders(results)
     for family in results.families:
         builders.append(
             (
@@ -136,6 +139,37 @@ def _figure_builders(
                 lambda group=group: ablation_figure(results, group, styles, seed=seed),
             )
         )
+    return builders
+
+
+PHEROMONE_CAPTION = (
+    "The final pheromone of {label}'s run on each {family} map's main problem, drawn over the "
+    "map (log colours over the top four decades; dimmer cells show the map) with the path that "
+    "run returned (white). Per cell: the sum of the pheromone on the legal moves into it. The run "
+    "is the label's median-length trial when its field is stored (the suite's "
+    '`[report] pheromone`, by default "median"), else the stored one with the lowest seed.'
+)
+
+
+def _pheromone_builders(results: Results) -> list[Builder]:
+    """One pheromone figure per label with stored fields and per map family."""
+    with_field = results.field_trials(PHEROMONE)
+    if not with_field:
+        return []
+    builders: list[Builder] = []
+    for label in field_labels(results, with_field):
+        for family in stored_families(results, label, with_field):
+            builders.append(
+                (
+                    "Pheromone",
+                    f"pheromone-{slug(label)}-{slug(family)}",
+                    f"Pheromone of {label} on {family} maps",
+                    PHEROMONE_CAPTION.format(label=label, family=family),
+                    lambda label=label, family=family: pheromone_figure(
+                        results, label, family, with_field
+                    ),
+                )
+            )
     return builders
 
 

@@ -12,11 +12,15 @@ import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
+import numpy as np
+
+from antbench.benchmarks.fields import PHEROMONE
 from antbench.maps.checks import did_you_mean, listing
 from antbench.report import rounding
 from antbench.report.errors import ReportError
-from antbench.report.store_reader import Results, TrialRecord
+from antbench.report.store_reader import ProblemRecord, Results, TrialRecord
 
 MIN_PREFIX = 4  # a shorter prefix of a 16-hex-digit key matches too much to mean anything
 
@@ -120,12 +124,46 @@ def plot_trial(results: Results, trial: TrialRecord, out: Path) -> Path:
         trial.planner_label)  # fmt: skip
     paths = {shown: path} if path is not None and len(path) else {}
     title = f"{record.name}: {trial.planner_label}, seed {trial.seed} ({trial.status})"
+    field = results.fields(trial.trial_key).get(PHEROMONE)
     try:
+        if field is not None and field.shape == record.blocked.shape:
+            return save_pheromone_figure(out, record.grid(), field, path, problem, title)
         return save_map_figure(
             out, record.grid(), paths=paths, start=problem.start, goal=problem.goal, title=title
         )
     except Exception as error:  # a MapError for a bad suffix, OSError for a bad folder
         raise ReportError(f"{out}: cannot draw the trial ({error})") from None
+
+
+def save_pheromone_figure(
+    out: Path,
+    grid: Any,
+    field: np.ndarray,
+    path: np.ndarray | None,
+    problem: ProblemRecord,
+    title: str,
+) -> Path:
+    """The trial's stored pheromone over its map with its path and a colour bar (by suffix)."""
+    from matplotlib.figure import Figure
+
+    from antbench.maps.errors import MapError
+    from antbench.report.figures.pheromone import draw_pheromone
+    from antbench.report.mapplot import FIGURE_TYPES
+
+    if out.suffix.lower() not in FIGURE_TYPES:
+        raise MapError(f"{out}: cannot save a figure as {out.suffix!r}; use .png, .svg or .pdf")
+    h, w = grid.shape
+    figure = Figure(figsize=(6.0 * min(1.0, w / h) + 2.2, 6.0 * min(1.0, h / w) + 0.8))
+    figure.set_layout_engine("constrained")
+    ax = figure.add_subplot()
+    image = draw_pheromone(
+        ax, grid, field, path=path, start=problem.start, goal=problem.goal, title=title
+    )
+    if image is not None:
+        figure.colorbar(image, ax=ax, label="pheromone into the cell (log)")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(out, dpi=120)
+    return out
 
 
 def _matches(

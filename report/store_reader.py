@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import math
 import sqlite3
+import zlib
 from collections.abc import Iterable, Sequence
 from contextlib import closing
 from dataclasses import dataclass, field
@@ -18,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from antbench.benchmarks.fields import decode
 from antbench.benchmarks.schema import (
     SCHEMA_VERSION,
     damaged,
@@ -230,6 +232,35 @@ class Results:
         """Trial key -> its LengthCurve, read on demand from the stored traces."""
         return _read_json_column(self.path, "trace_json", trial_keys, LengthCurve.from_json)
 
+    def field_trials(self, name: str) -> set[str]:
+        """The keys of the trials that have a stored field `name` (none in a store written before
+        `trial_fields` existed)."""
+        with closing(_connect(self.path, check=False)) as conn:
+            if not _has_table(conn, "trial_fields"):
+                return set()
+            query = "SELECT trial_key FROM trial_fields WHERE name = ?"
+            return {row[0] for row in conn.execute(query, (name,))}
+
+    def fields(self, trial_key: str) -> dict[str, np.ndarray]:
+        """A trial's stored fields (`Result.extras`, e.g. "pheromone"), decoded; {} when none."""
+        with closing(_connect(self.path, check=False)) as conn:
+            if not _has_table(conn, "trial_fields"):
+                return {}
+            rows = conn.execute(
+                "SELECT name, dtype, shape_json, data FROM trial_fields WHERE trial_key = ?",
+                (trial_key,),
+            ).fetchall()
+        out = {}
+        for name, dtype, shape, blob in rows:
+            try:
+                out[name] = decode(dtype, shape, blob)
+            except (ValueError, TypeError, zlib.error) as error:
+                raise ReportError(
+                    f"{self.path}: the stored field {name!r} of trial {trial_key[:12]} does not "
+                    f"decode ({error})"
+                ) from None
+        return out
+
     def details(self, trial_key: str) -> dict[str, Any]:
         """A trial's planner counters (`stats`), error message and timeout, read on demand."""
         with closing(_connect(self.path)) as conn:
@@ -239,6 +270,11 @@ class Results:
         if row is None:
             return {}
         return {"stats": _json(row[0], {}), "error": row[1], "timeout_s": row[2]}
+
+
+def _has_table(conn: sqlite3.Connection, name: str) -> bool:
+    found = conn.execute("SELECT 1 FROM sqlite_master WHERE type='table' AND name=?", (name,))
+    return found.fetchone() is not None
 
 
 def _as_path(text: str | None) -> np.ndarray:

@@ -16,6 +16,7 @@ import numpy as np
 from antbench.maps.grid import GridMap, step_cost
 from antbench.maps.turning import PAPER_TURNING_OPERATOR
 from antbench.planners.aco import kernel
+from antbench.planners.aco.fields import incoming_pheromone
 from antbench.planners.api import Budget, Problem, Result, Status, Trace
 
 if TYPE_CHECKING:
@@ -229,10 +230,13 @@ def _run(
     out_stats: dict[str, float] = {name: int(stats[i]) for name, i in STAT_NAMES.items()}
     out_stats["early_stage_end"] = early_end if params.staged else 0
     out_stats["late_stage_start"] = late_start if params.staged else 0
+    extras = {"pheromone": incoming_pheromone(tau, grid)}
     if best_len == 0:
         why = "time budget" if stats[kernel.STOPPED_BY_TIME] else f"{done} iterations"
         message = f"no ant reached the goal in {why}"
-        return Result(Status.EXHAUSTED, trace=trace, stats=out_stats, message=message), tau
+        return Result(
+            Status.EXHAUSTED, trace=trace, stats=out_stats, message=message, extras=extras
+        ), tau
     cells = best_path[:best_len]
     path = np.stack([cells // w, cells % w], axis=1).astype(np.float64)
-    return Result(Status.SOLVED, path=path, trace=trace, stats=out_stats), tau
+    return Result(Status.SOLVED, path=path, trace=trace, stats=out_stats, extras=extras), tau

@@ -1,0 +1,151 @@
+"""The colony's final pheromone drawn over its map, with the path that run returned.
+
+The field is the one the planner stored (`Result.extras["pheromone"]`; for the ACO planners the sum
+of the pheromone on the legal moves into each cell, `antbench.planners.aco.fields`). Pheromone
+spans orders of magnitude (evaporation leaves the unwalked cells at a tiny fraction of the trail),
+so the colours are on a log scale over the top four decades; cells below that, and blocked cells,
+show the map beneath.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.colors import LogNorm
+from matplotlib.figure import Figure
+from matplotlib.image import AxesImage
+
+from antbench.benchmarks.fields import PHEROMONE
+from antbench.maps.grid import GridMap
+from antbench.report.figures.paths import main_problem, representative_trials
+from antbench.report.figures.style import new_figure
+from antbench.report.mapplot import draw_map
+from antbench.report.store_reader import MapRecord, Results, TrialRecord
+
+FIELD = PHEROMONE
+DECADES = 4.0  # colour range below the field's maximum
+COLUMNS = 3
+CMAP = "viridis"
+
+
+def draw_pheromone(
+    ax: Axes,
+    grid: GridMap,
+    field: np.ndarray,
+    *,
+    path: np.ndarray | None = None,
+    start: tuple[int, int] | None = None,
+    goal: tuple[int, int] | None = None,
+    title: str | None = None,
+) -> AxesImage | None:
+    """The map, the field over its free cells (log colours), the path as a thin white line, start
+    and goal on top. Returns the field's image (for a colour bar), None for an all-zero field."""
+    draw_map(ax, grid, start=start, goal=goal, title=title)
+    values = np.asarray(field, dtype=np.float64)
+    top = float(np.nanmax(values)) if values.size else 0.0
+    image = None
+    if top > 0 and math.isfinite(top):
+        floor = top * 10.0**-DECADES
+        blocked = np.asarray(grid.blocked)
+        shown = np.ma.masked_where(blocked | ~(values > floor), values)
+        h, w = values.shape
+        image = ax.imshow(
+            shown,
+            cmap=CMAP,
+            norm=LogNorm(vmin=floor, vmax=top),
+            origin="upper",
+            extent=(-0.5, w - 0.5, h - 0.5, -0.5),
+            interpolation="nearest",
+            zorder=1,
+        )
+    if path is not None and len(path):
+        ax.plot(path[:, 1], path[:, 0], color="white", linewidth=1.2, zorder=4, label="path")
+    return image
+
+
+def shown_trial(
+    results: Results, label: str, problem_key: str, with_field: set[str]
+) -> TrialRecord | None:
+    """The trial whose field is drawn: the label's representative (median-length) trial on the
+    problem when its field is stored, else the stored one with the lowest seed."""
+    chosen = representative_trials(results, problem_key).get(label)
+    if chosen is not None and chosen.trial_key in with_field:
+        return chosen
+    stored = [
+        t
+        for t in results.trials
+        if t.planner_label == label and t.problem_key == problem_key and t.trial_key in with_field
+    ]
+    return min(stored, key=lambda t: t.seed) if stored else None
+
+
+def field_labels(results: Results, with_field: set[str]) -> list[str]:
+    """The labels (in report order) with at least one stored field."""
+    labels = {t.planner_label for t in results.trials if t.trial_key in with_field}
+    return [label for label in results.labels if label in labels]
+
+
+def pheromone_figure(
+    results: Results, label: str, family: str, with_field: set[str]
+) -> Figure | None:
+    """One panel per map of the family (its main problem) whose stored field `label` has."""
+    panels: list[tuple[MapRecord, TrialRecord]] = []
+    for key, record in sorted(results.maps.items(), key=lambda kv: kv[1].name):
+        if record.family != family:
+            continue
+        problem = main_problem(results, key)
+        trial = shown_trial(results, label, problem.problem_key, with_field) if problem else None
+        if trial is not None:
+            panels.append((record, trial))
+    if not panels:
+        return None
+    columns = min(COLUMNS, len(panels))
+    rows = math.ceil(len(panels) / columns)
+    figure = new_figure(4.2 * columns + 0.8, 4.0 * rows)
+    axes = figure.subplots(rows, columns, squeeze=False)
+    for ax in axes.flat[len(panels) :]:
+        ax.set_axis_off()
+    image: AxesImage | None = None
+    for ax, (record, trial) in zip(axes.flat, panels, strict=False):
+        image = _panel(ax, results, record, trial) or image
+    if image is not None:
+        figure.colorbar(
+            image, ax=list(axes.flat[: len(panels)]), label="pheromone into the cell (log)"
+        )
+    return figure
+
+
+def _panel(ax: Axes, results: Results, record: MapRecord, trial: TrialRecord) -> AxesImage | None:
+    field = results.fields(trial.trial_key).get(FIELD)
+    problem = results.problems[trial.problem_key]
+    path = results.paths([trial.trial_key]).get(trial.trial_key)
+    length = trial.value("length")
+    outcome = f"length {length:.1f}" if math.isfinite(length) else "no path"
+    title = f"{record.name}: seed {trial.seed}, {outcome}"
+    if field is None or field.shape != record.blocked.shape:
+        draw_map(ax, record.grid(), start=problem.start, goal=problem.goal, title=title)
+        return None
+    return draw_pheromone(
+        ax,
+        record.grid(),
+        field,
+        path=path,
+        start=problem.start,
+        goal=problem.goal,
+        title=title,
+    )
+
+
+def stored_families(results: Results, label: str, with_field: Iterable[str]) -> list[str]:
+    """The families in which the label has a stored field."""
+    keys = set(with_field)
+    return sorted(
+        {
+            results.family_of(t)
+            for t in results.trials
+            if t.planner_label == label and t.trial_key in keys
+        }
+    )
