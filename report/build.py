@@ -20,6 +20,7 @@ from antbench.report.figures.ablation import ablation_figure, ablation_groups
 from antbench.report.figures.anytime import anytime_figure, budget_axis, budget_figure
 from antbench.report.figures.convergence import convergence_figure
 from antbench.report.figures.distributions import distribution_figure
+from antbench.report.figures.frames import colony_labels, frame_strip_figure
 from antbench.report.figures.gallery import gallery_figure
 from antbench.report.figures.overview import overview_figure
 from antbench.report.figures.paths import path_overlay_figure
@@ -85,6 +86,20 @@ def _figure_builders(
             )
         )
     builders += _pheromone_builders(results)
+    for label in colony_labels(results):
+        builders.append(
+            (
+                "Colony over iterations",
+                f"frames-{slug(label)}",
+                f"{label}: the best path over the iterations",
+                "The best path so far of one run per map family (the label's median-length "
+                "success on the main problem of the family's largest map) after 1, 5, 10, 25 "
+                "and 50 iterations and at the end of the run. The frames come from replaying "
+                "the stored run's first iterations (same parameters and seed); a replay is "
+                "drawn only when its best length equals the stored trace's at that iteration.",
+                lambda label=label: frame_strip_figure(results, label, styles),
+            )
+        )
     for family in results.families:
         builders.append(
             (

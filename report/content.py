@@ -96,7 +96,9 @@ class ReportContent:
         seen: dict[str, tuple[str, str, str]] = {}
         for run in self.results.runs:
             seen.setdefault(
-                run.suite_hash or run.suite_text, (run.suite_name, run.suite_path, run.suite_text)
+                run.suite_hash or run.suite_text,
+                # a suite given as text (the Python API) has no file: NULL suite_path
+                (run.suite_name, run.suite_path or "(no file: given as text)", run.suite_text),
             )
         return list(seen.values())
 

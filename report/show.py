@@ -135,23 +135,14 @@ def plot_trial(results: Results, trial: TrialRecord, out: Path) -> Path:
         raise ReportError(f"{out}: cannot draw the trial ({error})") from None
 
 
-def save_pheromone_figure(
-    out: Path,
-    grid: Any,
-    field: np.ndarray,
-    path: np.ndarray | None,
-    problem: ProblemRecord,
-    title: str,
-) -> Path:
-    """The trial's stored pheromone over its map with its path and a colour bar (by suffix)."""
+def pheromone_trial_figure(
+    grid: Any, field: np.ndarray, path: np.ndarray | None, problem: ProblemRecord, title: str
+) -> Any:
+    """The trial's stored pheromone over its map with its path and a colour bar."""
     from matplotlib.figure import Figure
 
-    from antbench.maps.errors import MapError
     from antbench.report.figures.pheromone import draw_pheromone
-    from antbench.report.mapplot import FIGURE_TYPES
 
-    if out.suffix.lower() not in FIGURE_TYPES:
-        raise MapError(f"{out}: cannot save a figure as {out.suffix!r}; use .png, .svg or .pdf")
     h, w = grid.shape
     figure = Figure(figsize=(6.0 * min(1.0, w / h) + 2.2, 6.0 * min(1.0, h / w) + 0.8))
     figure.set_layout_engine("constrained")
@@ -161,6 +152,24 @@ def save_pheromone_figure(
     )
     if image is not None:
         figure.colorbar(image, ax=ax, label="pheromone into the cell (log)")
+    return figure
+
+
+def save_pheromone_figure(
+    out: Path,
+    grid: Any,
+    field: np.ndarray,
+    path: np.ndarray | None,
+    problem: ProblemRecord,
+    title: str,
+) -> Path:
+    """`pheromone_trial_figure` saved as PNG, SVG or PDF by the suffix of `out`."""
+    from antbench.maps.errors import MapError
+    from antbench.report.mapplot import FIGURE_TYPES
+
+    if out.suffix.lower() not in FIGURE_TYPES:
+        raise MapError(f"{out}: cannot save a figure as {out.suffix!r}; use .png, .svg or .pdf")
+    figure = pheromone_trial_figure(grid, field, path, problem, title)
     out.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(out, dpi=120)
     return out

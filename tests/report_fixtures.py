@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from antbench.benchmarks.fields import encode
 from antbench.benchmarks.schema import SCHEMA as STORE_SCHEMA
 from antbench.benchmarks.schema import SCHEMA_VERSION
 from antbench.maps.catalogue import BUILTIN
@@ -69,6 +70,7 @@ class FixtureTrial:
     seeds: Sequence[int] | None = None
     budget_iterations: int | None = 50
     budget_seconds: float | None = None  # set on every trial of a budget sweep
+    fields: Mapping[str, np.ndarray] | None = None  # stored arrays (trial_fields), e.g. pheromone
 
 
 def wall_map(name: str = "wall-12", family: str = "trap", size: int = 12) -> FixtureMap:
@@ -255,6 +257,10 @@ def write_store(
                 "fixture-host:1",
                 "2026-12-14T12:01:00Z",
             ),
+        )
+        conn.executemany(
+            "INSERT INTO trial_fields VALUES (?, ?, ?, ?, ?)",
+            [(key, name, *encode(array)) for name, array in (t.fields or {}).items()],
         )
         values = {
             "runtime_s": t.wall_s,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 import sqlite3
 
+import numpy as np
 import pytest
 from report_fixtures import open_map, paired_trials, wall_map, write_store
 
@@ -108,3 +109,38 @@ def test_an_ambiguous_prefix_and_a_bad_plot_suffix(store, capsys, tmp_path):
     assert main(["show", str(store), key, "--plot", str(tmp_path / "x.gif")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "cannot draw the trial" in err and ".gif" in err
+
+
+def test_show_plot_draws_the_stored_pheromone_field(tmp_path, capsys):
+    from matplotlib.colors import LogNorm
+
+    from antbench.report.show import pheromone_trial_figure
+
+    m = wall_map()
+    field = np.where(m.blocked, 0.0, np.linspace(1.0, 1e3, m.blocked.size).reshape(m.blocked.shape))
+    trials = paired_trials([m], range(3))
+    trials[0].fields = {"pheromone": field.astype(np.float32)}
+    db = write_store(tmp_path / "f.db", trials)
+    results = load_results(db)
+    with_field = results.trials[0]
+    assert results.fields(with_field.trial_key)["pheromone"].tolist() == field.astype(
+        np.float32
+    ).tolist()
+    out = tmp_path / "field.png"
+    assert main(["show", str(db), with_field.trial_key, "--plot", str(out)]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    record, problem = results.maps[with_field.map_key], results.problems[with_field.problem_key]
+    figure = pheromone_trial_figure(record.grid(), field, None, problem, "t")
+    ax, bar = figure.axes  # the map with the field, and its colour bar
+    logged = [im for im in ax.get_images() if isinstance(im.norm, LogNorm)]
+    assert len(logged) == 1 and logged[0].norm.vmax == pytest.approx(1e3)
+    shown = logged[0].get_array()
+    assert shown.mask[m.blocked].all() and not shown.mask[~m.blocked].any()
+    assert bar.get_ylabel() == "pheromone into the cell (log)"
+    # a trial without a field: the plain path picture (no colour bar)
+    plain = tmp_path / "plain.png"
+    assert main(["show", str(db), results.trials[1].trial_key, "--plot", str(plain)]) == 0
+    from PIL import Image
+
+    with Image.open(out) as a, Image.open(plain) as b:
+        assert a.size != b.size
