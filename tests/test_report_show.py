@@ -123,9 +123,10 @@ def test_show_plot_draws_the_stored_pheromone_field(tmp_path, capsys):
     db = write_store(tmp_path / "f.db", trials)
     results = load_results(db)
     with_field = results.trials[0]
-    assert results.fields(with_field.trial_key)["pheromone"].tolist() == field.astype(
-        np.float32
-    ).tolist()
+    assert (
+        results.fields(with_field.trial_key)["pheromone"].tolist()
+        == field.astype(np.float32).tolist()
+    )
     out = tmp_path / "field.png"
     assert main(["show", str(db), with_field.trial_key, "--plot", str(out)]) == 0
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
