@@ -177,3 +177,44 @@ def test_a_store_without_the_fields_table_still_reports_and_a_writer_adds_it(tmp
     with sqlite3.connect(db) as conn:
         tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master")}
     assert "trial_fields" in tables
+
+
+def test_the_frame_strip_replays_the_stored_run_and_refuses_a_trace_it_does_not_match(
+    all_fields, tmp_path
+):
+    import json
+    import shutil
+
+    from antbench.report.figures.frames import colony_labels, frame_strip_figure, strip_runs
+    from antbench.report.figures.style import Styles
+
+    path, _ = all_fields
+    results = load_results(path)
+    assert colony_labels(results) == ["aco-classic"]  # A* is not a colony
+    ((_, trial),) = strip_runs(results, "aco-classic")
+    curve = results.length_curves([trial.trial_key])[trial.trial_key]
+    figure = frame_strip_figure(results, "aco-classic", Styles(results.labels))
+    titles = [ax.get_title() for ax in figure.axes if ax.get_title()]
+    assert [t.split("\n")[0] for t in titles] == [
+        "iteration 1", "iteration 5", "iteration 10", "final: iteration 20"
+    ]  # fmt: skip
+    for title, k in zip(titles, (1, 5, 10, 20), strict=True):
+        expected = curve.best_length[k - 1]
+        assert title.endswith(f"length {expected:.1f}" if np.isfinite(expected) else "no path yet")
+    # a stored trace the replay does not reproduce: that frame is left out, and the figure says so
+    tampered = shutil.copy(path, tmp_path / "tampered.db")
+    with sqlite3.connect(tampered) as conn:
+        (text,) = conn.execute(
+            "SELECT trace_json FROM trials WHERE trial_key = ?", (trial.trial_key,)
+        ).fetchone()
+        trace = json.loads(text)
+        trace["best_length"][4] = 1.0
+        conn.execute(
+            "UPDATE trials SET trace_json = ? WHERE trial_key = ?",
+            (json.dumps(trace), trial.trial_key),
+        )
+    tampered_results = load_results(tampered)
+    figure = frame_strip_figure(tampered_results, "aco-classic", Styles(results.labels))
+    titles = [ax.get_title().split("\n")[0] for ax in figure.axes if ax.get_title()]
+    assert "iteration 5" not in titles and "iteration 10" in titles
+    assert "iteration(s) 5 differed from the stored trace" in figure.get_suptitle()

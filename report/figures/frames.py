@@ -76,7 +76,8 @@ def strip_runs(results: Results, label: str) -> list[tuple[MapRecord, TrialRecor
 def _frames(
     results: Results, record: MapRecord, trial: TrialRecord
 ) -> tuple[list[tuple[int, np.ndarray, float]], str]:
-    """(iteration, best path, best length) per frame, and a note ("" when all replays matched)."""
+    """(iteration, best path, best length) per frame, the stored end last, and a note ("" when
+    every replay matched the stored trace)."""
     from antbench.planners.aco.replay import replay
     from antbench.planners.api import Problem
 
@@ -105,8 +106,8 @@ def _frames(
         frames.append((k, np.asarray(result.path), length))
     frames.append((done, final_path, float(curve.best_length[-1])))
     note = (
-        f"replay of iteration(s) {', '.join(map(str, mismatched))} differed from the stored "
-        "trace: not drawn"
+        f"the replay of iteration(s) {', '.join(map(str, mismatched))} differed from the "
+        "stored trace: not drawn"
         if mismatched
         else ""
     )
@@ -117,14 +118,19 @@ def frame_strip_figure(results: Results, label: str, styles: Styles) -> Figure |
     runs = strip_runs(results, label)
     if not runs:
         return None
-    drawn = [(record, trial, *_frames(results, record, trial)) for record, trial in runs]
-    drawn = [d for d in drawn if d[2]]
+    drawn, notes = [], []
+    for record, trial in runs:
+        frames, note = _frames(results, record, trial)
+        if note:
+            notes.append(f"{record.name}: {note}")
+        if len(frames) > 1 or (frames and not note):  # more than the stored end, or all of it
+            drawn.append((record, trial, frames))
     if not drawn:
         return None
     columns = max(len(d[2]) for d in drawn)
     figure = new_figure(2.4 * columns, 2.7 * len(drawn))
     axes = figure.subplots(len(drawn), columns, squeeze=False)
-    for row, (record, trial, frames, note) in zip(axes, drawn, strict=True):
+    for row, (record, trial, frames) in zip(axes, drawn, strict=True):
         problem = results.problems[trial.problem_key]
         for ax in row[len(frames) :]:
             ax.set_axis_off()
@@ -143,7 +149,6 @@ def frame_strip_figure(results: Results, label: str, styles: Styles) -> Figure |
                 if line.get_marker() in ("o", "*"):
                     line.set_markersize(line.get_markersize() * 0.6)
         row[0].set_ylabel(f"{record.name}\nseed {trial.seed}", fontsize=8)
-        if note:
-            row[0].text(0.0, -0.12, note, transform=row[0].transAxes, fontsize=7, va="top")
-    figure.suptitle(f"{label}: best path so far over the iterations", fontsize=10)
+    title = f"{label}: best path so far over the iterations"
+    figure.suptitle("\n".join([title, *notes]), fontsize=10 if not notes else 8)
     return figure
