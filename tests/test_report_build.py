@@ -51,8 +51,15 @@ def test_report_files_exist(built):
     assert pngs == svgs  # every figure also as vector graphics
     expected = {"overview", "maps", "map-open-10", "map-wall-12", "convergence-random",
                 "convergence-trap", "distributions-random", "distributions-trap", "success",
-                "turn-angles", "ablation-aco-modified"}  # fmt: skip
-    assert set(pngs) == expected
+                "turn-angles", "ablation-aco-modified", "anytime-random",
+                "anytime-trap"}  # fmt: skip
+    # one anytime figure per problem; no budget figure (no sweep), no pheromone (none stored),
+    # no frame strip (the fixture's traces are not a colony's: every replay differs)
+    per_problem = {p for p in pngs if p.startswith("anytime-problem-")}
+    assert {p.rsplit("-", 1)[0] for p in per_problem} == {
+        "anytime-problem-open-10", "anytime-problem-wall-12"
+    }  # fmt: skip
+    assert set(pngs) - per_problem == expected
     for name in ("by_family.csv", "by_map.csv", "comparisons.csv"):
         assert (out / "tables" / name).is_file()
 
