@@ -25,7 +25,7 @@ from antbench.report.figures.gallery import gallery_figure
 from antbench.report.figures.overview import overview_figure
 from antbench.report.figures.paths import path_overlay_figure
 from antbench.report.figures.pheromone import FIELD as PHEROMONE
-from antbench.report.figures.pheromone import field_labels, pheromone_figure, stored_families
+from antbench.report.figures.pheromone import field_labels, pheromone_figure
 from antbench.report.figures.style import FORMATS, Styles, save, slug
 from antbench.report.figures.success import success_figure
 from antbench.report.figures.turns import turn_histogram_figure
@@ -158,34 +158,28 @@ def _figure_builders(
 
 
 PHEROMONE_CAPTION = (
-    "The final pheromone of {label}'s run on each {family} map's main problem, drawn over the "
-    "map (log colours over the top four decades; dimmer cells show the map) with the path that "
-    "run returned (white). Per cell: the sum of the pheromone on the legal moves into it. The run "
-    "is the label's median-length trial when its field is stored (the suite's "
-    '`[report] pheromone`, by default "median"), else the stored one with the lowest seed.'
+    "The final pheromone of one run of {label} per map family, on the main problem of the "
+    "family's largest map, drawn over the map (log colours over the top four decades; dimmer "
+    "cells show the map) with the path that run returned (white). Per cell: the sum of the "
+    "pheromone on the legal moves into it. The run is the label's median-length trial when its "
+    'field is stored (the suite\'s `[report] pheromone`, by default "median"), else the stored '
+    "one with the lowest seed."
 )
 
 
 def _pheromone_builders(results: Results) -> list[Builder]:
-    """One pheromone figure per label with stored fields and per map family."""
+    """One pheromone figure per label with stored fields."""
     with_field = results.field_trials(PHEROMONE)
-    if not with_field:
-        return []
-    builders: list[Builder] = []
-    for label in field_labels(results, with_field):
-        for family in stored_families(results, label, with_field):
-            builders.append(
-                (
-                    "Pheromone",
-                    f"pheromone-{slug(label)}-{slug(family)}",
-                    f"Pheromone of {label} on {family} maps",
-                    PHEROMONE_CAPTION.format(label=label, family=family),
-                    lambda label=label, family=family: pheromone_figure(
-                        results, label, family, with_field
-                    ),
-                )
-            )
-    return builders
+    return [
+        (
+            "Pheromone",
+            f"pheromone-{slug(label)}",
+            f"Pheromone of {label}",
+            PHEROMONE_CAPTION.format(label=label),
+            lambda label=label: pheromone_figure(results, label, with_field),
+        )
+        for label in (field_labels(results, with_field) if with_field else [])
+    ]
 
 
 ANYTIME_CAPTION = (
@@ -251,7 +245,7 @@ def _anytime_builders(results: Results, styles: Styles) -> list[Builder]:
                     f"{kind.lower()}-problem-{slug(where)}-{key[:8]}",
                     f"{kind} on {where}",
                     caption.format(relative=_relative(results, chosen)),
-                    lambda f=figure, c=chosen, w=where: f(results, c, styles, w),
+                    lambda f=figure, c=chosen, w=where: f(results, c, styles, w, small=True),
                 )
             )
     return builders

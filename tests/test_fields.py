@@ -158,7 +158,7 @@ def test_none_stores_no_field(tmp_path):
 def test_the_report_draws_the_pheromone_of_each_colony_label(all_fields, tmp_path):
     path, _ = all_fields
     names = {p.name for p in build_report(path, tmp_path / "out")}
-    assert "pheromone-aco-classic-trap.png" in names
+    assert "pheromone-aco-classic.png" in names
     assert not any(n.startswith("pheromone-astar") for n in names)
     assert "### Pheromone" in (tmp_path / "out" / "report.md").read_text()
 

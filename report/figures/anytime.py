@@ -22,7 +22,7 @@ from collections.abc import Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.ticker import NullFormatter
+from matplotlib.ticker import NullLocator
 
 from antbench.report.figures.convergence import step_values
 from antbench.report.figures.style import Styles, new_figure
@@ -30,6 +30,8 @@ from antbench.report.stats import wilson_interval
 from antbench.report.store_reader import LengthCurve, Results, TrialRecord
 
 TIME_POINTS = 200
+# inches: a family's figure spans the page; a problem's is shown two to a row (and costs less)
+LARGE, SMALL = (11.0, 4.0), (7.5, 2.9)
 
 
 def _budget_key(trial: TrialRecord) -> tuple[float, float]:
@@ -94,7 +96,12 @@ def solved_quartiles(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
 
 
 def anytime_figure(
-    results: Results, trials: Sequence[TrialRecord], styles: Styles, where: str
+    results: Results,
+    trials: Sequence[TrialRecord],
+    styles: Styles,
+    where: str,
+    *,
+    small: bool = False,
 ) -> Figure | None:
     """Best length against time beside the solved share against time, for `trials` (one problem or
     one family); None when no trace has a positive time."""
@@ -105,7 +112,7 @@ def anytime_figure(
     if positive.size == 0:
         return None
     grid = np.geomspace(positive.min(), positive.max() * 1.0001, TIME_POINTS)
-    figure = new_figure(11.0, 4.0)
+    figure = new_figure(*(SMALL if small else LARGE))
     cost_ax, share_ax = figure.subplots(1, 2, sharex=True)
     for label in [lb for lb in results.labels if lb in by_label]:
         curves = np.array([step_values(c.seconds, c.best_length, grid) for c in by_label[label]])
@@ -121,7 +128,7 @@ def anytime_figure(
     share_ax.set_title(f"{where}: solved fraction")
     for ax in (cost_ax, share_ax):
         ax.set_xscale("log")
-        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.xaxis.set_minor_locator(NullLocator())  # minor log ticks: most of the drawing
         ax.set_xlabel("time, s (log scale)")
         ax.grid(True, alpha=0.3)
     if cost_ax.get_lines():
@@ -144,14 +151,19 @@ def budget_axis(trials: Sequence[TrialRecord]) -> str | None:
 
 
 def budget_figure(
-    results: Results, trials: Sequence[TrialRecord], styles: Styles, where: str
+    results: Results,
+    trials: Sequence[TrialRecord],
+    styles: Styles,
+    where: str,
+    *,
+    small: bool = False,
 ) -> Figure | None:
     """Solved fraction and median length against budget; None unless the trials hold a sweep."""
     axis = budget_axis(trials)
     if axis is None:
         return None
     optima = _optimum_scale(results, trials)
-    figure = new_figure(11.0, 4.0)
+    figure = new_figure(*(SMALL if small else LARGE))
     share_ax, cost_ax = figure.subplots(1, 2)
     labels = [lb for lb in results.labels if any(t.planner_label == lb for t in trials)]
     for label in labels:
@@ -193,7 +205,7 @@ def budget_figure(
     unit = "s" if axis == "seconds" else "iterations"
     for ax in (share_ax, cost_ax):
         ax.set_xscale("log")
-        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.xaxis.set_minor_locator(NullLocator())  # minor log ticks: most of the drawing
         ax.set_xlabel(f"budget, {unit} (log scale)")
         ax.grid(True, alpha=0.3)
     share_ax.set_ylim(-0.02, 1.05)

@@ -10,7 +10,6 @@ show the map beneath.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -88,23 +87,37 @@ def field_labels(results: Results, with_field: set[str]) -> list[str]:
     return [label for label in results.labels if label in labels]
 
 
-def pheromone_figure(
-    results: Results, label: str, family: str, with_field: set[str]
-) -> Figure | None:
-    """One panel per map of the family (its main problem) whose stored field `label` has."""
-    panels: list[tuple[MapRecord, TrialRecord]] = []
-    for key, record in sorted(results.maps.items(), key=lambda kv: kv[1].name):
-        if record.family != family:
-            continue
-        problem = main_problem(results, key)
-        trial = shown_trial(results, label, problem.problem_key, with_field) if problem else None
-        if trial is not None:
-            panels.append((record, trial))
+def pheromone_runs(
+    results: Results, label: str, with_field: set[str]
+) -> list[tuple[MapRecord, TrialRecord]]:
+    """Per map family (sorted): its largest map on whose main problem `label` has a stored field,
+    and the trial drawn there (`shown_trial`)."""
+    out = []
+    for family in results.families:
+        candidates = []
+        for key, record in results.maps.items():
+            if record.family != family:
+                continue
+            problem = main_problem(results, key)
+            trial = (
+                shown_trial(results, label, problem.problem_key, with_field) if problem else None
+            )
+            if trial is not None:
+                candidates.append((record.height * record.width, record.name, record, trial))
+        if candidates:
+            _, _, record, trial = max(candidates, key=lambda c: (c[0], c[1]))
+            out.append((record, trial))
+    return out
+
+
+def pheromone_figure(results: Results, label: str, with_field: set[str]) -> Figure | None:
+    """One panel per map family: the field of `label`'s run on the family's largest map."""
+    panels = pheromone_runs(results, label, with_field)
     if not panels:
         return None
     columns = min(COLUMNS, len(panels))
     rows = math.ceil(len(panels) / columns)
-    figure = new_figure(4.2 * columns + 0.8, 4.0 * rows)
+    figure = new_figure(3.6 * columns + 0.8, 3.6 * rows)
     axes = figure.subplots(rows, columns, squeeze=False)
     for ax in axes.flat[len(panels) :]:
         ax.set_axis_off()
@@ -124,7 +137,7 @@ def _panel(ax: Axes, results: Results, record: MapRecord, trial: TrialRecord) ->
     path = results.paths([trial.trial_key]).get(trial.trial_key)
     length = trial.value("length")
     outcome = f"length {length:.1f}" if math.isfinite(length) else "no path"
-    title = f"{record.name}: seed {trial.seed}, {outcome}"
+    title = f"{record.family}: {record.name}\nseed {trial.seed}, {outcome}"
     if field is None or field.shape != record.blocked.shape:
         draw_map(ax, record.grid(), start=problem.start, goal=problem.goal, title=title)
         return None
@@ -136,16 +149,4 @@ def _panel(ax: Axes, results: Results, record: MapRecord, trial: TrialRecord) ->
         start=problem.start,
         goal=problem.goal,
         title=title,
-    )
-
-
-def stored_families(results: Results, label: str, with_field: Iterable[str]) -> list[str]:
-    """The families in which the label has a stored field."""
-    keys = set(with_field)
-    return sorted(
-        {
-            results.family_of(t)
-            for t in results.trials
-            if t.planner_label == label and t.trial_key in keys
-        }
     )
