@@ -137,16 +137,12 @@ def _panel(ax: Axes, results: Results, record: MapRecord, trial: TrialRecord) ->
     path = results.paths([trial.trial_key]).get(trial.trial_key)
     length = trial.value("length")
     outcome = f"length {length:.1f}" if math.isfinite(length) else "no path"
-    title = f"{record.family}: {record.name}\nseed {trial.seed}, {outcome}"
+    title = f"{record.name} ({record.family}), seed {trial.seed}: {outcome}"
     if field is None or field.shape != record.blocked.shape:
         draw_map(ax, record.grid(), start=problem.start, goal=problem.goal, title=title)
         return None
-    return draw_pheromone(
-        ax,
-        record.grid(),
-        field,
-        path=path,
-        start=problem.start,
-        goal=problem.goal,
-        title=title,
+    image = draw_pheromone(
+        ax, record.grid(), field, path=path, start=problem.start, goal=problem.goal, title=title
     )
+    ax.title.set_fontsize(9)
+    return image
