@@ -102,7 +102,8 @@ def test_default_query_free_connected_and_scenario_zero(name, seed):
 
 def test_families():
     expected = {"random": "random", "concave-traps": "trap", "nested-traps": "trap",
-                "dead-end-maze": "maze", "rooms": "rooms"}  # fmt: skip
+                "dead-end-maze": "maze", "rooms": "rooms", "u-trap": "trap", "comb-trap": "trap",
+                "spiral-trap": "trap"}  # fmt: skip
     assert {name: make(name, 0).family for name in GENERATORS} == expected
 
 

@@ -12,10 +12,13 @@ from typing import Any
 
 from antbench.maps.checks import Checker, unknown_name
 from antbench.maps.errors import MapError
+from antbench.maps.generators.comb_trap import comb_trap
 from antbench.maps.generators.maze import dead_end_maze
 from antbench.maps.generators.random_obstacles import random_obstacles
 from antbench.maps.generators.rooms import rooms
+from antbench.maps.generators.spiral_trap import spiral_trap
 from antbench.maps.generators.traps import concave_traps, nested_traps
+from antbench.maps.generators.u_trap import u_trap
 from antbench.maps.loaded import LoadedMap
 
 Generator = Callable[..., LoadedMap]
@@ -24,6 +27,9 @@ GENERATORS: dict[str, Generator] = {
     "random": random_obstacles,
     "concave-traps": concave_traps,
     "nested-traps": nested_traps,
+    "u-trap": u_trap,
+    "comb-trap": comb_trap,
+    "spiral-trap": spiral_trap,
     "dead-end-maze": dead_end_maze,
     "rooms": rooms,
 }
@@ -71,6 +77,7 @@ def generate(name: str, **params: Any) -> LoadedMap:
 
 __all__ = [
     "GENERATORS",
+    "comb_trap",
     "concave_traps",
     "dead_end_maze",
     "describe",
@@ -79,4 +86,6 @@ __all__ = [
     "parameters",
     "random_obstacles",
     "rooms",
+    "spiral_trap",
+    "u_trap",
 ]
