@@ -29,7 +29,7 @@ from antbench.planners.aco.configs import ClassicACO, ColonyPlanner, ModifiedACO
 from antbench.planners.api import Budget, Problem
 
 PLANNERS = {"aco-classic": ClassicACO, "aco-modified": ModifiedACO}
-DEFAULT_MAPS = ("paper-20a", "paper-20b", "trap-20")
+DEFAULT_MAPS = ("paper-style-20a", "paper-style-20b", "trap-20")
 
 
 @dataclass(frozen=True)

@@ -136,6 +136,7 @@ class MapSources:
             loaded = presets.load(name)
         except (MapError, KeyError, LookupError) as error:
             raise self.check.fail(f"{where}.preset", name, _message(error)) from None
+        name = presets.canonical(name)  # an old alias runs under the preset's current name
         return [self.one_query_map(loaded, entry, where, motion, name, {"preset": name})]
 
     def generator(self, entry: dict[str, Any], where: str, motion: MotionModel) -> list[SuiteMap]:

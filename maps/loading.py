@@ -59,9 +59,9 @@ def _unknown(spec: str, reason: str) -> MapError:
 
 def load(spec: str | os.PathLike[str], *, motion: MotionModel | None = None) -> LoadedMap:
     """Load a preset by name or a map file by extension; `motion` overrides the motion model."""
-    if isinstance(spec, str) and spec in _preset_names():
-        from antbench.maps import presets
+    from antbench.maps import presets
 
+    if isinstance(spec, str) and (spec in _preset_names() or spec in presets.ALIASES):
         return presets.load(spec).with_motion(motion)
     path = Path(spec)
     suffix = path.suffix.lower()

@@ -81,7 +81,14 @@ def test_random_maps_match_the_brute_force() -> None:
     assert solved > 100
 
 
-SMALL_PRESETS = ["paper-20a", "paper-20b", "trap-20", "random-50", "trap-50", "maze-100"]
+SMALL_PRESETS = [
+    "paper-style-20a",
+    "paper-style-20b",
+    "trap-20",
+    "random-50",
+    "trap-50",
+    "maze-100",
+]
 
 
 @pytest.mark.parametrize("motion", RULES, ids=RULE_IDS)

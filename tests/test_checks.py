@@ -86,8 +86,8 @@ def test_the_error_keeps_its_parts_and_pickles():
 def test_did_you_mean_has_one_wording():
     assert did_you_mean("astr", ["astar", "rrtstar", "bitstar"]) == "; did you mean 'astar'?"
     assert did_you_mean("zzz", ["astar"]) == ""
-    assert unknown_name("preset", "maze100", ["maze-100", "paper-20a"]) == (
-        "unknown preset 'maze100'; did you mean 'maze-100'? (presets: maze-100, paper-20a)"
+    assert unknown_name("preset", "maze100", ["maze-100", "paper-style-20a"]) == (
+        "unknown preset 'maze100'; did you mean 'maze-100'? (presets: maze-100, paper-style-20a)"
     )
 
 

@@ -247,7 +247,7 @@ def test_the_shipped_regression_suite_is_small_and_pairs_the_two_colonies():
     ]  # fmt: skip
     assert all(p.params == {} for p in suite.planners)  # the paper's defaults
     assert len(suite.seeds) >= 20
-    assert {m.name for m in suite.maps} >= {"paper-20a", "paper-20b", "trap-20"}
+    assert {m.name for m in suite.maps} >= {"paper-style-20a", "paper-style-20b", "trap-20"}
     assert all(m.grid.shape == (20, 20) for m in suite.maps)
     assert all(p.optimal_cost is not None for m in suite.maps for p in m.problems)
 

@@ -298,7 +298,7 @@ def test_generators_and_presets_do_not_import_the_loader():
         "import antbench.maps.generators as g, antbench.maps.presets as p\n"
         "assert 'antbench.maps.loaded' in sys.modules\n"
         "print('after import:', 'antbench.maps.loading' in sys.modules)\n"
-        "p.load('paper-20a'); p.load('maze-100')\n"
+        "p.load('paper-style-20a'); p.load('maze-100')\n"
         "g.generate('rooms', height=30, width=30, seed=1)\n"
         "print('after use:', 'antbench.maps.loading' in sys.modules)\n"
     )

@@ -283,7 +283,7 @@ def test_load_text_and_image_files(tmp_path):
         ("absent.map", "no such map file"),
         ("x.bmp", "unknown map file type '.bmp'; supported: .map"),
         ("x.map.scen", "is a scenario file"),
-        ("paper20a", "did you mean 'paper-20a'"),
+        ("paper20a", "did you mean 'paper-style-20a'"),
     ],
 )
 def test_load_errors_name_the_path_and_list_the_presets(tmp_path, monkeypatch, name, phrase):
@@ -294,7 +294,7 @@ def test_load_errors_name_the_path_and_list_the_presets(tmp_path, monkeypatch, n
         load(name)
     assert phrase in str(caught.value)
     if name in ("absent.map", "paper20a"):
-        assert "(presets: paper-20a" in str(caught.value)
+        assert "(presets: paper-style-20a" in str(caught.value)
 
 
 # -- the data in ../shared -------------------------------------------------------------------------

@@ -42,10 +42,11 @@ def test_list_names_every_preset_and_generator(capsys):
         assert f"{loaded.map.height}x{loaded.map.width}" in line and loaded.family in line
     for name in GENERATORS:
         assert f"  {name}: " in out
+    assert "paper-20a -> paper-style-20a" in out and "paper-20b -> paper-style-20b" in out
 
 
 def test_show_draws_a_preset_and_a_scenario_of_a_file(capsys, tmp_path):
-    out = run_ok(capsys, "maps", "show", "paper-20a", "-o", str(tmp_path / "a.png"))
+    out = run_ok(capsys, "maps", "show", "paper-style-20a", "-o", str(tmp_path / "a.png"))
     assert "start (0, 0), goal (19, 19)" in out
     with Image.open(tmp_path / "a.png") as image:
         assert image.format == "PNG" and min(image.size) > 200
@@ -139,10 +140,10 @@ GEN = ["maps", "generate", "random", "--height", "9", "--width", "9", "--seed", 
 @pytest.mark.parametrize(
     ("argv", "phrase"),
     [
-        (["maps", "show", "paper-2Oa", "-o", "x.png"], "did you mean 'paper-20a'"),
+        (["maps", "show", "paper-2Oa", "-o", "x.png"], "did you mean 'paper-style-20a'"),
         (["maps", "show", "missing.map", "-o", "x.png"], "no such map file: missing.map"),
-        (["maps", "show", "paper-20a", "-o", "x.gif"], "must be .png, .svg or .pdf"),
-        (["maps", "show", "paper-20a", "--scenario", "5", "-o", "x.png"], "scenarios 0..0"),
+        (["maps", "show", "paper-style-20a", "-o", "x.gif"], "must be .png, .svg or .pdf"),
+        (["maps", "show", "paper-style-20a", "--scenario", "5", "-o", "x.png"], "scenarios 0..0"),
         ([*GEN[:2], "roms", *GEN[3:], "-o", "x.map"], "did you mean 'rooms'"),
         ([*GEN, "--set", "density", "-o", "x.map"], "--set expects KEY=VALUE"),
         (

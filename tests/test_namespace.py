@@ -82,7 +82,7 @@ def test_a_users_own_planners_maps_and_report_do_not_clash(tmp_path: Path) -> No
     )
     assert _run([sys.executable, "-c", script], tmp_path).stdout.strip() == "ok"
     out = _run(
-        [_antbench_command(), "plan", "paper-20a", "--planner", "astar", "--json"], tmp_path
+        [_antbench_command(), "plan", "paper-style-20a", "--planner", "astar", "--json"], tmp_path
     ).stdout
     assert json.loads(out)["success"] is True
 
@@ -151,7 +151,7 @@ def test_built_wheel_runs_in_a_fresh_environment(tmp_path: Path) -> None:
     assert Path(where).is_relative_to(purelib), where
     script = (
         "import sys; from antbench.benchmarks.cli import main; "
-        "sys.exit(main(['plan', 'paper-20a', '--planner', 'astar', '--json']))"
+        "sys.exit(main(['plan', 'paper-style-20a', '--planner', 'astar', '--json']))"
     )
     report = json.loads(_run([str(python), "-c", script], work).stdout)
     assert report["success"] is True and report["valid"] is True

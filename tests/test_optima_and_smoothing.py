@@ -60,9 +60,9 @@ def trap_query():
 
 
 def test_suite_problems_carry_both_optima() -> None:
-    suite = parse_suite('seeds = 1\n[[maps]]\npreset = "paper-20a"\n' + PLANNERS)
+    suite = parse_suite('seeds = 1\n[[maps]]\npreset = "paper-style-20a"\n' + PLANNERS)
     (problem,) = suite.maps[0].problems
-    loaded = presets.load("paper-20a")
+    loaded = presets.load("paper-style-20a")
     grid_cost = optimal_cost(loaded.map, loaded.default_start, loaded.default_goal)
     expected = anyangle_optimum(
         loaded.map, loaded.default_start, loaded.default_goal, grid_optimum=grid_cost
@@ -140,7 +140,7 @@ def test_rrtstar_is_never_shorter_than_the_anyangle_optimum() -> None:
     from antbench.planners.ompl_planners import RRTStar
 
     gaps, grid_gaps = [], []
-    for name in ("paper-20a", "trap-20", "random-50"):
+    for name in ("paper-style-20a", "trap-20", "random-50"):
         loaded = presets.load(name)
         for motion in (MotionModel(8, False), MotionModel(8, True)):
             grid = loaded.map.with_motion(motion)

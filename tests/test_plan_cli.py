@@ -130,11 +130,11 @@ def wall_map(tmp_path: Path) -> Path:
 
 # -- successful runs -------------------------------------------------------------------------------
 def test_json_on_a_preset_has_every_field_and_the_harness_measures(capsys):
-    data = plan_json(capsys, "paper-20a", "--planner", "astar", "--seed", "3")
+    data = plan_json(capsys, "paper-style-20a", "--planner", "astar", "--seed", "3")
     assert set(data) >= REQUIRED
     assert data["planner"] == "astar" and data["status"] == "solved"
     assert data["success"] is True and data["valid"] is True
-    assert data["map"] == "paper-20a" and data["seed"] == 3 and data["params"] == {}
+    assert data["map"] == "paper-style-20a" and data["seed"] == 3 and data["params"] == {}
     assert data["optimal_source"] == "dijkstra"
     metrics = data["metrics"]
     assert set(metrics) <= set(catalogue())  # every number is a declared metric
@@ -187,7 +187,7 @@ def test_exhausted_budget_is_an_ordinary_outcome(capsys, wall_map):
 
 
 def test_readable_summary(capsys):
-    code, out, err = plan(capsys, "paper-20a", "--planner", "astar")
+    code, out, err = plan(capsys, "paper-style-20a", "--planner", "astar")
     assert code == 0 and err == ""
     for label in ("map", "planner", "status", "valid", "  Length", "  Turns", "  Runtime"):
         assert any(line.startswith(label) for line in out.splitlines()), label
@@ -207,18 +207,20 @@ def test_set_values_are_toml_values_and_bare_words_are_text(capsys):
         "a": 1, "b": 2.5, "c": [1, 2], "d": True, "e": "hello", "f": "", "g": "a=b",
     }  # fmt: skip
     argv = ["--planner", "test_plan_cli:Liar", "--set", "label=7", "--set", "scale=0.5"]
-    code, out, _ = plan(capsys, "paper-20a", *argv, "--json")
+    code, out, _ = plan(capsys, "paper-style-20a", *argv, "--json")
     assert code == 1  # the liar's path is invalid; what matters here is what it was given
     assert json.loads(out)["params"] == {"label": 7, "scale": 0.5}
 
 
 def test_none_sets_a_parameter_to_none(capsys):
     argv = ["--planner", "aco-modified", "--none", "turning_operator", "--set", "iterations=3"]
-    code, out, _ = plan(capsys, "paper-20a", *argv, "--json")
+    code, out, _ = plan(capsys, "paper-style-20a", *argv, "--json")
     assert code == 0
     params = json.loads(out)["params"]
     assert params["turning_operator"] is None and params["iterations"] == 3
-    code, out, err = plan(capsys, "paper-20a", "--planner", "aco-modified", "--set", "ants=None")
+    code, out, err = plan(
+        capsys, "paper-style-20a", "--planner", "aco-modified", "--set", "ants=None"
+    )
     assert_one_line_error(code, out, err, "--set ants = 'None'", "TOML has no null", "--none KEY")
 
 
@@ -230,7 +232,7 @@ def test_set_without_a_key_is_rejected(item):
 
 # -- failures of the planner -----------------------------------------------------------------------
 def test_a_planner_that_raises_is_reported_failed_with_exit_1(capsys):
-    code, out, err = plan(capsys, "paper-20a", "--planner", "test_plan_cli:Raising", "--json")
+    code, out, err = plan(capsys, "paper-style-20a", "--planner", "test_plan_cli:Raising", "--json")
     assert code == 1
     assert "Traceback" not in out + err
     data = json.loads(out)
@@ -251,7 +253,7 @@ def test_a_claimed_path_through_walls_is_judged_invalid(capsys, wall_map):
 
 
 # -- bad input: one line on stderr, exit 2 ---------------------------------------------------------
-P20 = ["paper-20a", "--planner", "astar"]
+P20 = ["paper-style-20a", "--planner", "astar"]
 
 
 @pytest.mark.parametrize(
@@ -259,7 +261,7 @@ P20 = ["paper-20a", "--planner", "astar"]
     [
         (["no-such-map", "--planner", "astar"], ["no-such-map", "presets"]),
         (["missing.map", "--planner", "astar"], ["missing.map"]),
-        (["paper-20a", "--planner", "astr"], ["astr", "astar"]),
+        (["paper-style-20a", "--planner", "astr"], ["astr", "astar"]),
         ([*P20, "--start", "1;2", "--goal", "3,3"], ["--start", "R,C"]),
         ([*P20, "--start", "0,0", "--goal", "x,3"], ["--goal"]),
         ([*P20, "--start", "0,0"], ["--goal"]),
@@ -277,7 +279,7 @@ P20 = ["paper-20a", "--planner", "astar"]
         ([*P20, "--seed", "-1"], ["--seed", "'-1'", "[0, 4294967294]"]),
         ([*P20, "--seed", "4294967295"], ["--seed", "'4294967295'", "[0, 4294967294]"]),
         ([*P20, "--plot", "out.jpg"], [".jpg"]),
-        (["paper-20a"], ["--planner"]),
+        (["paper-style-20a"], ["--planner"]),
         ([*P20, "--frobnicate"], ["--frobnicate"]),
     ],
 )  # fmt: skip
@@ -355,7 +357,7 @@ def test_the_planner_is_warmed_before_solve_is_timed(capsys, wall_map):
 def test_the_budget_clock_starts_with_solve(capsys):
     """A planner's deadline counts from the start of solve, not from its first look at it."""
     data = plan_json(
-        capsys, "paper-20a", "--planner", "test_plan_cli:LateClock", "--budget-seconds", "0.2"
+        capsys, "paper-style-20a", "--planner", "test_plan_cli:LateClock", "--budget-seconds", "0.2"
     )
     assert data["stats"]["expired_at_first_look"] == 1 and data["stats"]["elapsed"] >= 0.3
 
@@ -373,7 +375,7 @@ def test_a_planner_that_changes_its_map_is_judged_invalid(capsys, wall_map, host
 
 def test_json_stays_one_object_when_the_planner_prints(tmp_path):
     """Planner output (Python's print, a raw write to fd 1) goes to stderr, never into the JSON."""
-    command = [sys.executable, "-m", "antbench.benchmarks.cli", "plan", "paper-20a"]
+    command = [sys.executable, "-m", "antbench.benchmarks.cli", "plan", "paper-style-20a"]
     command += ["--planner", "hostile:Floods", "--set", "megabytes=1", "--json"]
     env = {**os.environ, "PYTHONPATH": str(PLUGINS)}
     done = subprocess.run(command, capture_output=True, text=True, timeout=300, env=env)

@@ -19,7 +19,7 @@ from antbench.maps.loaded import FAMILIES
 from antbench.maps.loading import load
 from antbench.maps.shortest import optimal_cost
 
-REQUIRED = ["paper-20a", "paper-20b", "trap-20", "random-50", "trap-50", "random-100",
+REQUIRED = ["paper-style-20a", "paper-style-20b", "trap-20", "random-50", "trap-50", "random-100",
             "maze-100", "rooms-100", "random-256", "maze-256"]  # fmt: skip
 
 
@@ -48,7 +48,7 @@ def test_preset_loads_with_a_free_connected_default_query(name):
     assert presets.describe(name)
 
 
-@pytest.mark.parametrize("name", ["paper-20a", "paper-20b"])
+@pytest.mark.parametrize("name", ["paper-style-20a", "paper-style-20b"])
 def test_paper_style_maps_are_rectangular_blocks_corner_to_corner(name):
     loaded = load(name)
     assert (loaded.default_start, loaded.default_goal) == ((0, 0), (19, 19))
@@ -104,5 +104,18 @@ def test_rebuild_writes_the_shipped_files(tmp_path):
 def test_unknown_preset_suggests_a_name():
     with pytest.raises(MapError, match="did you mean 'maze-100'"):
         presets.load("maze100")
-    with pytest.raises(MapError, match=r"\(presets: paper-20a"):
+    with pytest.raises(MapError, match=r"\(presets: paper-style-20a"):
         presets.describe("nothing-like-it")
+
+
+@pytest.mark.parametrize(
+    ("old", "new"), [("paper-20a", "paper-style-20a"), ("paper-20b", "paper-style-20b")]
+)
+def test_old_paper_names_still_load_as_the_paper_style_presets(old, new):
+    from antbench.maps import loading, presets
+
+    assert old not in presets.names() and new in presets.names()
+    for loaded in (presets.load(old), loading.load(old)):
+        assert loaded.map.name == new and loaded.source == f"preset:{new}"
+        assert np.array_equal(loaded.map.blocked, presets.load(new).map.blocked)
+        assert loaded.scenarios == presets.load(new).scenarios

@@ -157,7 +157,7 @@ name = "report-smoke"
 seeds = 2
 
 [[maps]]
-preset = "paper-20a"
+preset = "paper-style-20a"
 
 [[planners]]
 planner = "astar"
@@ -193,7 +193,7 @@ def test_report_and_compare_on_a_real_run(tmp_path, capsys):
     out = tmp_path / "out"
     written = build_report(db, out)
     stems = {p.stem for p in written if p.suffix == ".png"}
-    assert {"map-paper-20a", "convergence-paper", "success", "ablation-aco-modified"} <= stems
+    assert {"map-paper-style-20a", "convergence-paper", "success", "ablation-aco-modified"} <= stems
     assert not any(s.startswith("ablation-") and s != "ablation-aco-modified" for s in stems)
     # the suite's first label is the baseline; the reference of the ablation has the defaults
     comparisons = read_csv(out / "tables" / "comparisons.csv")

@@ -99,7 +99,7 @@ def test_a_repeated_key_is_an_error_naming_it():
 
 
 def test_plan_receives_the_values(capsys):
-    argv = ["plan", "paper-20a", "--planner", "test_settings:Echo", "--json"]
+    argv = ["plan", "paper-style-20a", "--planner", "test_settings:Echo", "--json"]
     code, out, err = _run(capsys, *argv, *_sets(RANDOM_SETTINGS + TRAP_SETTINGS))
     assert code == 0, err
     assert json.loads(out)["params"] == EXPECTED
@@ -127,7 +127,7 @@ def test_maps_generate_receives_the_same_values(capsys, tmp_path, generator, set
 @pytest.mark.parametrize(
     "verb",
     [
-        ["plan", "paper-20a", "--planner", "test_settings:Echo"],
+        ["plan", "paper-style-20a", "--planner", "test_settings:Echo"],
         [
             "maps",
             "generate",

@@ -170,13 +170,13 @@ def test_motion_model_applies_and_optimum_is_exact(tmp_path):
 
 def test_presets_and_generators_expand(tmp_path):
     text = (
-        'seeds = 1\n[[maps]]\npreset = "paper-20a"\n'
+        'seeds = 1\n[[maps]]\npreset = "paper-style-20a"\n'
         '[[maps]]\ngenerator = "random"\nheight = 12\nwidth = 15\nseeds = [1, 2]\n'
         "params = { density = [0.1, 0.25] }\n" + GOOD
     )
     suite = load_trusted(write_suite(tmp_path, text))
     names = [m.name for m in suite.maps]
-    assert names[0] == "paper-20a"
+    assert names[0] == "paper-style-20a"
     assert names[1:] == [
         "random-12x15[density=0.1]-s1",
         "random-12x15[density=0.1]-s2",
@@ -331,7 +331,12 @@ def _error(tmp_path: Path, text: str) -> SuiteError:
             "1",
             "must be a whole number >= 2",
         ),
-        ('[[maps]]\npreset = "paper-20z"\n' + GOOD, "maps[0].preset", "'paper-20z'", "paper-20a"),
+        (
+            '[[maps]]\npreset = "paper-20z"\n' + GOOD,
+            "maps[0].preset",
+            "'paper-20z'",
+            "paper-style-20a",
+        ),
         (
             '[[maps]]\ngenerator = "randum"\nheight = 9\nwidth = 9\n' + GOOD,
             "maps[0].generator",
@@ -346,12 +351,17 @@ def _error(tmp_path: Path, text: str) -> SuiteError:
         ),
         ('[[maps]]\nfile = "none*.map"\n' + GOOD, "maps[0].file", "'none*.map'", "no file"),
         (
-            '[[maps]]\npreset = "paper-20a"\nstart = [0, 1.5]\n' + GOOD,
+            '[[maps]]\npreset = "paper-style-20a"\nstart = [0, 1.5]\n' + GOOD,
             "maps[0].start",
             "[0, 1.5]",
             "[row, col]",
         ),
-        ('[[maps]]\npreset = "paper-20a"\nfile = "x.map"\n' + GOOD, "maps[0]", "", "exactly one"),
+        (
+            '[[maps]]\npreset = "paper-style-20a"\nfile = "x.map"\n' + GOOD,
+            "maps[0]",
+            "",
+            "exactly one",
+        ),
         (WALL_MAP.replace("[0, 0]", "[1, 1]") + GOOD, "maps[0].start", "[1, 1]", "blocked"),
         (WALL_MAP + GOOD + GOOD, "planners", "'good'", "twice"),
         (WALL_MAP, "planners", "None", "[[planners]]"),
@@ -430,7 +440,7 @@ def test_each_optimum_is_computed_once(tmp_path, monkeypatch):
     monkeypatch.setattr(antbench.maps.shortest, "optimal_cost", counting)
     text = (
         "seeds = 5\n"
-        + '[[maps]]\npreset = "paper-20a"\n'
+        + '[[maps]]\npreset = "paper-style-20a"\n'
         + SEEDED
         + '[[planners]]\nplanner = "misbehaving:SeededGood"\nlabel = "other"\n'
     )
@@ -440,9 +450,10 @@ def test_each_optimum_is_computed_once(tmp_path, monkeypatch):
 
 
 def test_the_same_query_twice_is_refused(tmp_path):
-    text = '[[maps]]\npreset = "paper-20a"\n[[maps]]\npreset = "paper-20a"\nname = "again"\n'
+    one = '[[maps]]\npreset = "paper-style-20a"\n'
+    text = one + one + 'name = "again"\n'
     error = _error(tmp_path, text + GOOD)
-    assert error.key == "maps" and "same map and query as 'paper-20a'" in str(error)
+    assert error.key == "maps" and "same map and query as 'paper-style-20a'" in str(error)
 
 
 # -- what a suite may make antbench do (issue 10) ------------------------------------------------

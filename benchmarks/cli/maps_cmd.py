@@ -93,6 +93,8 @@ def _list(args: argparse.Namespace) -> int:
     for row, name in zip(rows, presets.names(), strict=True):
         cells = "  ".join(value.ljust(width) for value, width in zip(row, widths, strict=True))
         print(f"  {cells}  {presets.describe(name)}")
+    old = ", ".join(f"{alias} -> {name}" for alias, name in presets.ALIASES.items())
+    print(f"old names that still load (renamed: paper-style, not the paper's own maps): {old}")
     print("\ngenerators (antbench maps generate NAME --height H --width W --seed S --set k=v):")
     for name in generators.GENERATORS:
         print(f"  {name}: {generators.describe(name)}")

@@ -1,7 +1,7 @@
 """`antbench show`: one trial's metrics and its path over its map; or the keys of some trials.
 
 antbench show results.db 3f2a9c1e --plot trial.png
-antbench show results.db --list --planner aco-modified --map paper-20a
+antbench show results.db --list --planner aco-modified --map paper-style-20a
 """
 
 from __future__ import annotations

@@ -29,8 +29,8 @@ DEFAULT = Budget()  # the planners' own 25 ants x 200 iterations
 def paper20a() -> Problem:
     from antbench.maps.presets import load
 
-    loaded = load("paper-20a")
-    return Problem(loaded.map, loaded.default_start, loaded.default_goal, name="paper-20a")
+    loaded = load("paper-style-20a")
+    return Problem(loaded.map, loaded.default_start, loaded.default_goal, name="paper-style-20a")
 
 
 @pytest.fixture(scope="module")
@@ -122,7 +122,7 @@ import time
 from antbench.maps.presets import load
 from antbench.planners.aco import ModifiedACO
 from antbench.planners.api import Budget, Problem
-loaded = load("paper-20a")
+loaded = load("paper-style-20a")
 problem = Problem(loaded.map, loaded.default_start, loaded.default_goal)
 began = time.perf_counter()
 ModifiedACO().solve(problem, Budget(), 0)

@@ -21,7 +21,15 @@ from antbench.maps.anyangle import anyangle_optimum
 from antbench.maps.grid import GridMap, MotionModel
 from antbench.maps.shortest import optimal_cost
 
-PRESETS = ["paper-20a", "random-50", "trap-50", "random-100", "maze-100", "random-256", "maze-256"]
+PRESETS = [
+    "paper-style-20a",
+    "random-50",
+    "trap-50",
+    "random-100",
+    "maze-100",
+    "random-256",
+    "maze-256",
+]
 RULES = {"no-cut": MotionModel(8, False), "cut": MotionModel(8, True)}
 
 

@@ -37,8 +37,8 @@ CASES = {
 
 @pytest.fixture(scope="module")
 def problem() -> Problem:
-    loaded = load("paper-20a")
-    return Problem(loaded.map, loaded.default_start, loaded.default_goal, name="paper-20a")
+    loaded = load("paper-style-20a")
+    return Problem(loaded.map, loaded.default_start, loaded.default_goal, name="paper-style-20a")
 
 
 @pytest.mark.parametrize("name", CASES)

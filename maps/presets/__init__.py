@@ -55,8 +55,8 @@ def _made(generator: str, size: int, seed: int, description: str, family: str, *
 PRESETS: dict[str, Preset] = {
     preset.name: preset
     for preset in (
-        Preset("paper-20a", "paper"),
-        Preset("paper-20b", "paper"),
+        Preset("paper-style-20a", "paper"),
+        Preset("paper-style-20b", "paper"),
         Preset("trap-20", "trap"),
         _made(
             "random",
@@ -132,14 +132,24 @@ PRESETS: dict[str, Preset] = {
 }
 
 
+# Old names that still load, kept for one release: the 20x20 hand-made maps are in the style of the
+# paper's simulations, not its figures' maps, and were renamed to say so.
+ALIASES: dict[str, str] = {"paper-20a": "paper-style-20a", "paper-20b": "paper-style-20b"}
+
+
 def names() -> list[str]:
-    """Preset names, smallest maps first."""
+    """Preset names, smallest maps first (aliases not included: see `ALIASES`)."""
     return list(PRESETS)
+
+
+def canonical(name: str) -> str:
+    """The preset's current name: `name` itself, or what an old alias now stands for."""
+    return ALIASES.get(name, name)
 
 
 def _preset(name: str) -> Preset:
     try:
-        return PRESETS[name]
+        return PRESETS[canonical(name)]
     except KeyError:
         raise MapError(unknown_name("preset", name, list(PRESETS))) from None
 
@@ -165,7 +175,10 @@ def describe(name: str) -> str:
 
 
 def load(name: str) -> LoadedMap:
-    """The preset as a LoadedMap: map named after the preset, default query, scenarios."""
+    """The preset as a LoadedMap: map named after the preset, default query, scenarios.
+
+    An alias loads its preset under the preset's current name.
+    """
     from antbench.maps.formats.movingai import read_map, read_scen
     from antbench.maps.formats.textgrid import read_text_grid
 
