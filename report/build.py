@@ -29,6 +29,7 @@ from antbench.report.findings import Evidence, findings
 from antbench.report.html import write_html
 from antbench.report.markdown import write_markdown
 from antbench.report.owned import clear_owned, record_owned
+from antbench.report.paper_claims import BASELINE, CANDIDATE, NOT_TESTED, evaluate_claims
 from antbench.report.progress import Steps, quiet
 from antbench.report.selection import select
 from antbench.report.store_reader import Results, load_results
@@ -199,6 +200,12 @@ def _tables(content: ReportContent, baseline: str, seed: int, progress: Steps) -
         csv = tables.write_csv(comparison_rows, folder / "comparisons.csv", columns)
         content.csv_files.append(csv)
         content.tables += views.comparison_tables(comparisons, results.metrics, baseline, csv)
+    same = [c for c in comparisons if (c.baseline, c.candidate) == (BASELINE, CANDIDATE)]
+    claims = evaluate_claims(results, comparison=same[0] if same else None, seed=seed)
+    if any(claim.verdict != NOT_TESTED for claim in claims):
+        content.tables.append(views.claims_table(claims, results.metrics))
+    else:
+        claims = []
     evidence = Evidence(
         results=results,
         family_rows=family_rows,
@@ -206,6 +213,8 @@ def _tables(content: ReportContent, baseline: str, seed: int, progress: Steps) -
         baseline=baseline,
         family_anchor=content.tables[0].anchor,
         comparisons_anchor=views.COMPARISONS_ANCHOR,
+        claims=claims,
+        claims_anchor=views.CLAIMS_ANCHOR,
     )
     content.findings = findings(evidence)
 

@@ -17,8 +17,9 @@ from antbench.maps.catalogue import Metric
 from antbench.report import rounding
 from antbench.report.compare import ALL_MAPS, SUCCESS, Comparison, Row
 from antbench.report.content import Finding
+from antbench.report.paper_claims import ClaimResult
 from antbench.report.store_reader import Results
-from antbench.report.views import difference_text, difference_unit
+from antbench.report.views import claim_numbers, difference_text, difference_unit
 
 TIE = 1e-9  # relative: medians this close count as a tie
 
@@ -33,6 +34,8 @@ class Evidence:
     baseline: str
     family_anchor: str
     comparisons_anchor: str
+    claims: Sequence[ClaimResult] = ()
+    claims_anchor: str = ""
 
 
 Question = Callable[[Evidence], list[Finding]]
@@ -151,7 +154,32 @@ def candidates_against_baseline(evidence: Evidence) -> list[Finding]:
     return findings
 
 
-QUESTIONS: tuple[Question, ...] = (best_per_family, candidates_against_baseline)
+def paper_claims(evidence: Evidence) -> list[Finding]:
+    """Each claim of the paper with its verdict and the pooled test behind it."""
+    findings = []
+    for result in evidence.claims:
+        shown = claim_numbers(result, evidence.results.metrics)
+        if shown:
+            where = "all its maps pooled" if shown["where"] == ALL_MAPS else shown["where"]
+            interval = f" {shown['interval']}" if shown["interval"] else ""
+            numbers = (
+                f"; {shown['label']} {shown['baseline']} (aco-classic) against "
+                f"{shown['candidate']} (aco-modified), difference {shown['difference']}{interval}, "
+                f"Holm p {shown['p']}, {where}, {shown['pairs']} pairs"
+            )
+        else:
+            numbers = ""
+        findings.append(
+            Finding(
+                question=f"The paper's claim: {result.claim.name}",
+                text=f"{result.verdict}: {result.reason}{numbers}.",
+                evidence=evidence.claims_anchor,
+            )
+        )
+    return findings
+
+
+QUESTIONS: tuple[Question, ...] = (best_per_family, candidates_against_baseline, paper_claims)
 
 
 def findings(evidence: Evidence, questions: Sequence[Question] = QUESTIONS) -> list[Finding]:

@@ -13,6 +13,7 @@ from antbench.maps.catalogue import Catalogue, Metric
 from antbench.report import rounding
 from antbench.report.compare import SUCCESS, Comparison, verdict
 from antbench.report.content import Cell, TableItem
+from antbench.report.paper_claims import ClaimResult
 
 
 def anchor(title: str) -> str:
@@ -175,3 +176,69 @@ def comparison_tables(
             )
         )
     return tables
+
+
+CLAIMS_TITLE = "The paper's claims"
+CLAIMS_ANCHOR = anchor(CLAIMS_TITLE)
+
+
+def claim_numbers(result: ClaimResult, metrics: Catalogue) -> dict[str, str]:
+    """The shown numbers of a claim's pooled test, rounded as the comparison tables round them
+    (the claims table and the summary sentence both print these)."""
+    row = result.pooled
+    if row is None:
+        return {}
+    metric = SUCCESS if row.metric == SUCCESS.name else metrics[row.metric]
+    spread = row.ci_high - row.ci_low
+    diff, interval = difference_text(row, metric)
+    return {
+        "label": "success" if metric.name == SUCCESS.name else metric.label.lower(),
+        "where": row.map,
+        "pairs": str(row.n_pairs),
+        "baseline": _value(row.baseline, metric, spread).text,
+        "candidate": _value(row.candidate, metric, spread).text,
+        "difference": f"{diff}{difference_unit(metric)}",
+        "interval": f"({interval})" if metric.name == SUCCESS.name and interval else interval,
+        "p": rounding.pvalue(row.p_holm),
+    }
+
+
+def claims_table(claims: Sequence[ClaimResult], metrics: Catalogue) -> TableItem:
+    """One row per claim: the maps that test it, the pooled test, the verdict."""
+    rows, classes = [], []
+    for result in claims:
+        shown = claim_numbers(result, metrics)
+        maps = ", ".join(result.maps) or "none"
+        rows.append(
+            (
+                _text(result.claim.name),
+                _text(result.claim.metric),
+                _text(maps),
+                _text(shown.get("where", "–")),
+                Cell(
+                    shown.get("pairs", "–"), sort=result.pooled.n_pairs if result.pooled else None
+                ),
+                _text(shown.get("baseline", "–")),
+                _text(shown.get("candidate", "–")),
+                _text(f"{shown.get('difference', '–')} {shown.get('interval', '')}".strip()),
+                _text(shown.get("p", "–")),
+                _text(result.verdict),
+                _text(result.reason),
+            )
+        )
+        classes.append({"supported": "better", "not supported": "worse"}.get(result.verdict, ""))
+    return TableItem(
+        title=CLAIMS_TITLE,
+        anchor=CLAIMS_ANCHOR,
+        caption=(
+            "each claim of Zhang, Chen and Liu tested as aco-modified against aco-classic on the "
+            "maps that test it (report/paper_claims.py); the pooled test over those maps (the one "
+            "map's test when there is one); supported: better in some test and worse in none"
+        ),
+        columns=(
+            "Claim", "Metric", "Maps that test it", "Test", "Pairs", "aco-classic",
+            "aco-modified", "Difference [95% CI]", "Holm p", "Verdict", "Why",
+        ),
+        rows=rows,
+        row_classes=tuple(classes),
+    )  # fmt: skip
