@@ -112,6 +112,11 @@ def _verdict(
     return NOT_SUPPORTED, better, worse
 
 
+def _named(maps: Sequence[str], most: int = 2) -> str:
+    """The maps in brackets when they are few enough to read in a sentence."""
+    return f" ({', '.join(maps)})" if 0 < len(maps) <= most else ""
+
+
 def _judge(claim: Claim, comparison: Comparison) -> ClaimResult:
     rows = [r for r in comparison.rows if r.metric == claim.metric]
     per_map = [r for r in rows if r.map != ALL_MAPS]
@@ -119,11 +124,14 @@ def _judge(claim: Claim, comparison: Comparison) -> ClaimResult:
     verdict, better, worse = _verdict(rows, pooled)
     maps = tuple(r.map for r in per_map)
     if verdict == SUPPORTED:
-        reason = f"better on {len(better)} of {len(maps)} map(s), worse on none"
+        reason = f"better on {len(better)}{_named(better)} of {len(maps)} map(s), worse on none"
     elif verdict == MIXED:
-        reason = f"better on {len(better)} map(s), worse on {len(worse)} of {len(maps)}"
+        reason = (
+            f"better on {len(better)} map(s){_named(better)}, worse on {len(worse)}"
+            f"{_named(worse)} of {len(maps)}"
+        )
     elif worse or (pooled and pooled.worse):
-        reason = f"worse on {len(worse)} of {len(maps)} map(s), better on none"
+        reason = f"worse on {len(worse)}{_named(worse)} of {len(maps)} map(s), better on none"
     else:
         reason = f"no significant difference on any of {len(maps)} map(s) or pooled"
     return ClaimResult(claim, verdict, maps, pooled, better, worse, reason)
