@@ -78,7 +78,8 @@ def test_traps_the_classic_planner_always_escapes_do_not_test_the_escape_claim(t
     (escape,) = [r for r in evaluate_claims(results) if r.claim.name == "escape from concave traps"]
     assert escape.verdict == NOT_TESTED and escape.pooled is None
     assert escape.reason == "aco-classic succeeded in every trial on the 6 trap map(s)"
-    no_traps = _store(tmp_path / "..", paired_trials(MAPS[6:], SEEDS))
+    (tmp_path / "no-traps").mkdir()
+    no_traps = _store(tmp_path / "no-traps", paired_trials(MAPS[6:], SEEDS))
     assert _verdicts(no_traps)["escape from concave traps"] == NOT_TESTED
 
 
