@@ -2,7 +2,7 @@
 
 Shaped after OMPL's Planner/ProblemDefinition/PlannerTerminationCondition: the world (GridMap) apart
 from the query (Problem), one method to write (`solve`), and a status that keeps "ran out of budget"
-apart from "no path exists". Only numpy is imported here.
+apart from "no path exists". Importing it is light: numpy and the grid load on first use.
 """
 
 from __future__ import annotations
@@ -15,13 +15,15 @@ from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, ClassVar
-
-import numpy as np
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from antbench.maps.checks import Checker
-from antbench.maps.grid import Cell, GridMap
 from antbench.planners.errors import InvalidProblemError
+
+if TYPE_CHECKING:  # numpy and the grid load when a problem or result is made, not on import
+    import numpy as np
+
+    from antbench.maps.grid import Cell, GridMap
 
 
 class Status(enum.Enum):
@@ -67,6 +69,8 @@ class Problem:
     name: str = ""
 
     def __post_init__(self) -> None:
+        from antbench.maps.grid import GridMap
+
         if not isinstance(self.map, GridMap):
             raise InvalidProblemError(f"map must be a GridMap, got {type(self.map).__name__}")
         for which in ("start", "goal"):
@@ -152,6 +156,8 @@ class Budget:
 
 
 def _readonly(array: Any, dtype: Any) -> np.ndarray:
+    import numpy as np
+
     out = np.array(array, dtype=dtype, copy=True).reshape(-1)
     out.setflags(write=False)
     return out
@@ -165,19 +171,19 @@ class Trace:
     (for example an ACO's mean ant cost or the share of ants that reached the goal).
     """
 
-    iteration: np.ndarray = field(default_factory=lambda: _readonly([], np.int64))
-    seconds: np.ndarray = field(default_factory=lambda: _readonly([], np.float64))
-    best_cost: np.ndarray = field(default_factory=lambda: _readonly([], np.float64))
+    iteration: np.ndarray = field(default_factory=lambda: _readonly([], "int64"))
+    seconds: np.ndarray = field(default_factory=lambda: _readonly([], "float64"))
+    best_cost: np.ndarray = field(default_factory=lambda: _readonly([], "float64"))
     extra: Mapping[str, np.ndarray] = field(default_factory=lambda: MappingProxyType({}))
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "iteration", _readonly(self.iteration, np.int64))
-        object.__setattr__(self, "seconds", _readonly(self.seconds, np.float64))
-        object.__setattr__(self, "best_cost", _readonly(self.best_cost, np.float64))
+        object.__setattr__(self, "iteration", _readonly(self.iteration, "int64"))
+        object.__setattr__(self, "seconds", _readonly(self.seconds, "float64"))
+        object.__setattr__(self, "best_cost", _readonly(self.best_cost, "float64"))
         object.__setattr__(
             self,
             "extra",
-            MappingProxyType({str(k): _readonly(v, np.float64) for k, v in self.extra.items()}),
+            MappingProxyType({str(k): _readonly(v, "float64") for k, v in self.extra.items()}),
         )
 
     def __len__(self) -> int:
@@ -201,6 +207,8 @@ class Trace:
         """Same iterations, costs and extras; wall-clock `seconds` never repeat: not compared."""
         if not isinstance(other, Trace):
             return NotImplemented
+        import numpy as np
+
         return (
             np.array_equal(self.iteration, other.iteration)
             and np.array_equal(self.best_cost, other.best_cost)
@@ -214,10 +222,12 @@ class Trace:
 
 
 def _empty_path() -> np.ndarray:
-    return _readonly_path(np.zeros((0, 2)))
+    return _readonly_path(())
 
 
 def _readonly_path(path: Any) -> np.ndarray:
+    import numpy as np
+
     arr = np.array(path, dtype=np.float64, copy=True)
     if arr.size == 0:
         arr = arr.reshape(0, 2)

@@ -10,14 +10,15 @@ how faithful the trace is and what is reproducible.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar, Literal
-
-import numpy as np
+from typing import TYPE_CHECKING, Any, ClassVar, Literal
 
 from antbench.maps.checks import SEED_MAX, Checker, is_whole
 from antbench.planners._ompl_runtime import OMPLUnavailableError, load_ompl, seed_ompl
 from antbench.planners.api import Budget, Capabilities, Planner, Problem, Result, Status, Trace
 from antbench.planners.errors import InvalidParameterError
+
+if TYPE_CHECKING:  # `antbench planners` reads the classes without numpy
+    import numpy as np
 
 OMPL_CAPABILITIES = Capabilities(complete=False, optimal=False, continuous=True, stochastic=True)
 
@@ -85,7 +86,7 @@ class OMPLPlanner(Planner):
         if problem.start == problem.goal:
             return Result(
                 Status.SOLVED,
-                path=np.array([problem.start], dtype=np.float64),
+                path=[problem.start],
                 trace=Trace(iteration=[0], seconds=[deadline.elapsed()], best_cost=[0.0]),
                 stats={"iterations": 0.0, "samples": 0.0, "motion_checks": 0.0, "raw_length": 0.0},
             )

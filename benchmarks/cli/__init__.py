@@ -109,6 +109,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         # The reader (e.g. `| head`) went away: stop quietly, as Unix tools do.
         sys.stderr.close()
         return 141
+    except SystemExit:  # --help, a usage error: before the clause below imports anything
+        raise
     except _user_errors() as error:
         print(f"antbench: error: {error}", file=sys.stderr)
         return 2

@@ -26,10 +26,10 @@ from antbench.benchmarks.cli.options import (
 from antbench.benchmarks.errors import HarnessError, SettingError
 from antbench.benchmarks.settings import parse_settings
 from antbench.maps.checks import BadValue, unknown_name
-from antbench.maps.grid import Cell, MotionModel
 from antbench.planners.api import Budget, Problem, Result, Status
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # `antbench plan --help` stays without numpy
+    from antbench.maps.grid import Cell, MotionModel
     from antbench.maps.loaded import LoadedMap
 
 
@@ -153,6 +153,8 @@ def parse_motion(
     """The motion model asked for, filling what is not given from the map's own."""
     if connectivity is None and corner_cutting is None:
         return None
+    from antbench.maps.grid import MotionModel
+
     conn = own.connectivity if connectivity is None else connectivity
     cut = own.corner_cutting if corner_cutting is None else corner_cutting
     return MotionModel(connectivity=conn, corner_cutting=cut)
@@ -217,6 +219,8 @@ def build_query(args: argparse.Namespace) -> tuple[LoadedMap, Query]:
 
     exact = optimal_cost(loaded.map, problem.start, problem.goal)
     # a .scen optimum is MovingAI's motion model's, and is used only when it is the exact one
+    from antbench.maps.grid import MotionModel
+
     movingai = loaded.map.motion == MotionModel(8, False)
     if optimal is not None and movingai and disagrees(optimal, exact):
         shown = "unreachable" if exact is None else f"{exact:.6g}"
@@ -387,6 +391,7 @@ def _stat(value: Any) -> str:
 
 def _summary(r: dict[str, Any]) -> str:
     from antbench.maps.catalogue import catalogue
+    from antbench.maps.grid import MotionModel
 
     motion = MotionModel(r["motion"]["connectivity"], r["motion"]["corner_cutting"]).describe()
     scen = f" (scenario {r['scenario']})" if r["scenario"] is not None else ""

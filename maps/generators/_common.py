@@ -6,7 +6,6 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-from scipy import ndimage
 
 from antbench.maps.checks import Checker
 from antbench.maps.errors import MapError
@@ -64,6 +63,8 @@ def components(blocked: np.ndarray) -> np.ndarray:
     already 4-connected: 4-connected regions are exactly the regions of the default motion model,
     and regions connected this way are connected under every motion model.
     """
+    from scipy import ndimage  # 0.3-0.8 s to import: only when a map is generated
+
     labels, _count = ndimage.label(~blocked)
     return labels
 
