@@ -1,26 +1,25 @@
 """A* on the map's grid graph with networkx: the complete, optimal baseline for every other planner.
 
-The graph is built once per map (vectorised, from `GridMap.edges()`) and kept in a small
-module-level LRU cache keyed by `GridMap.key`, so repeated queries on one map pay the build once per
-process. One iteration is one node expansion; both budgets are checked before every expansion,
-from inside networkx's search, through the edge-weight callable. See docs/astar.md.
+The graph is an undirected `nx.Graph` (every motion model of a `GridMap` is symmetric: a legal
+move's reverse is legal at the same cost) with the step cost as the plain edge attribute
+"weight", built once per map (vectorised, from `GridMap.edges()`, the garbage collector paused)
+and kept in a per-process LRU bounded by count and bytes, keyed by `GridMap.key`. The heuristic
+looks each node up in a table made once per query. One iteration is one node expansion, counted
+(and both budgets checked) where networkx reads the expanded node's adjacency. Weighted A*
+(`weight` > 1) multiplies the heuristic: cost <= weight x optimum. See docs/astar.md.
 """
 
 from __future__ import annotations
 
+import array
+import gc
 import math
-import threading
 import time
-from collections import OrderedDict
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
-import networkx as nx
-import numpy as np
-
-from antbench.maps.grid import GridMap
-from antbench.maps.metrics import path_length
+from antbench.maps.checks import Checker
 from antbench.planners.api import (
     Budget,
     Capabilities,
@@ -31,182 +30,241 @@ from antbench.planners.api import (
     Status,
     Trace,
 )
-from antbench.planners.errors import InvalidProblemError
+from antbench.planners.bounded_cache import BoundedCache
+from antbench.planners.errors import InvalidParameterError, InvalidProblemError
 
-GRAPH_CACHE_SIZE = 4  # maps; a 512x512 maze is about 0.3-0.4 GB of networkx graph, so keep it small
+if TYPE_CHECKING:  # networkx and numpy load on the first solve, not when the class is listed
+    import networkx as nx
 
-_cache: OrderedDict[str, nx.DiGraph] = OrderedDict()
-_cache_lock = threading.Lock()
+    from antbench.maps.grid import GridMap
+
+GRAPH_CACHE_SIZE = 4  # maps
+GRAPH_CACHE_BYTES = 512 * 2**20  # about three 512x512 mazes' graphs
+# Measured (tracemalloc, networkx 3.6) 250-280 bytes per node plus edge of an undirected graph on
+# MovingAI and random 512x512 maps; 300 leaves room for the allocator's own overhead.
+GRAPH_BYTES_PER_ITEM = 300
+
+_graphs: BoundedCache[nx.Graph] = BoundedCache(GRAPH_CACHE_SIZE, GRAPH_CACHE_BYTES)
 
 
-def build_graph(grid: GridMap) -> nx.DiGraph:
-    """The directed graph of legal moves: node r * width + c per free cell, edge weight = step cost.
+def graph_bytes(graph: nx.Graph) -> int:
+    """Estimated memory of a graph, for the cache's byte bound."""
+    return GRAPH_BYTES_PER_ITEM * (graph.number_of_nodes() + graph.number_of_edges())
 
-    Edges come from the whole-array `GridMap.edges()`; networkx then takes them in one
-    `add_weighted_edges_from` call. Free cells without moves are still nodes.
+
+def build_graph(grid: GridMap) -> nx.Graph:
+    """The undirected graph of legal moves: node r * width + c per free cell, "weight" = step cost.
+
+    Each move appears once (source < target) and is handed to networkx in one
+    `add_weighted_edges_from` call with the garbage collector paused: networkx allocates a dict
+    per node and edge, and without the pause the collector's full passes over those dicts are up
+    to half of the build. Free cells without moves are still nodes. The graph is frozen.
     """
+    import networkx as nx
+    import numpy as np
+
     sources, targets, costs = grid.edges()
-    graph = nx.DiGraph()
-    graph.add_nodes_from(np.flatnonzero(~grid.blocked.ravel()).tolist())
-    graph.add_weighted_edges_from(
-        zip(sources.tolist(), targets.tolist(), costs.tolist(), strict=True)
-    )
-    return graph
+    once = sources < targets
+    nodes = np.flatnonzero(~grid.blocked.ravel()).tolist()
+    edges = zip(sources[once].tolist(), targets[once].tolist(), costs[once].tolist(), strict=True)
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        graph = nx.Graph()
+        graph.add_nodes_from(nodes)
+        graph.add_weighted_edges_from(edges)
+    finally:
+        if collecting:
+            gc.enable()
+    return nx.freeze(graph)
 
 
-def cached_graph(grid: GridMap) -> tuple[nx.DiGraph, bool, float]:
+def cached_graph(grid: GridMap) -> tuple[nx.Graph, bool, float]:
     """(graph, came from the cache, seconds spent building it now) for this map."""
-    key = grid.key
-    with _cache_lock:
-        graph = _cache.get(key)
-        if graph is not None:
-            _cache.move_to_end(key)
-            return graph, True, 0.0
     started = time.perf_counter()
-    graph = build_graph(grid)
-    seconds = time.perf_counter() - started
-    with _cache_lock:
-        _cache[key] = graph
-        _cache.move_to_end(key)
-        while len(_cache) > GRAPH_CACHE_SIZE:
-            _cache.popitem(last=False)
-    return graph, False, seconds
+    graph, cached = _graphs.get_or_build(grid.key, lambda: build_graph(grid), graph_bytes)
+    return graph, cached, 0.0 if cached else time.perf_counter() - started
 
 
 def clear_graph_cache() -> None:
     """Forget every cached graph (tests, or to free memory between map families)."""
-    with _cache_lock:
-        _cache.clear()
+    _graphs.clear()
 
 
 def graph_cache_keys() -> list[str]:
     """Map keys held in the cache, least recently used first."""
-    with _cache_lock:
-        return list(_cache)
+    return [str(key) for key in _graphs.held()]
 
 
-def grid_heuristic(grid: GridMap, goal: int) -> Callable[[int, int], float]:
-    """Octile distance to `goal` (8-connected) or Manhattan distance (4-connected).
+def heuristic_table(grid: GridMap, goal: int, weight: float = 1.0) -> array.array:
+    """weight x octile distance to `goal` (8-connected) or Manhattan (4-connected), per node index.
 
-    Both are the exact cost on the empty grid of the same connectivity, hence consistent on any map,
-    with or without corner cutting (blocked cells and forbidden corners only remove edges).
+    Both distances are the exact cost on the empty grid of the same connectivity, hence consistent
+    on any map, with or without corner cutting (blocked cells and forbidden corners only remove
+    edges). Computed for every cell at once into an `array.array` of doubles (a copy of numpy's
+    buffer, 0.3 ms for 512x512 where `tolist` takes 7 ms), so networkx's calls are look-ups.
     """
-    width = grid.width
-    goal_row, goal_col = divmod(goal, width)
+    import numpy as np
+
+    goal_row, goal_col = divmod(goal, grid.width)
+    dr = np.abs(np.arange(grid.height, dtype=np.float64) - goal_row)[:, None]
+    dc = np.abs(np.arange(grid.width, dtype=np.float64) - goal_col)[None, :]
     if grid.motion.connectivity == 4:
+        distance = dr + dc
+    else:
+        distance = dr + dc - (2.0 - math.sqrt(2.0)) * np.minimum(dr, dc)
+    if weight != 1.0:
+        distance = distance * weight
+    table = array.array("d")
+    table.frombytes(np.ascontiguousarray(distance, dtype=np.float64).tobytes())
+    return table
 
-        def manhattan(node: int, _target: int) -> float:
-            row, col = divmod(node, width)
-            return float(abs(row - goal_row) + abs(col - goal_col))
 
-        return manhattan
-    diagonal_saving = 2.0 - math.sqrt(2.0)
+def grid_heuristic(grid: GridMap, goal: int, weight: float = 1.0) -> Callable[[int, int], float]:
+    """The heuristic as networkx calls it, h(node, target), from `heuristic_table`."""
+    table = heuristic_table(grid, goal, weight)
 
-    def octile(node: int, _target: int) -> float:
-        row, col = divmod(node, width)
-        dr, dc = abs(row - goal_row), abs(col - goal_col)
-        return dr + dc - diagonal_saving * min(dr, dc)
+    def look_up(node: int, _target: int) -> float:
+        return table[node]
 
-    return octile
+    return look_up
 
 
 class _BudgetSpent(Exception):
-    """Raised inside the weight callable to leave networkx's search once the budget is spent."""
+    """Raised where networkx reads an adjacency, to leave its search once the budget is spent."""
 
 
-class _Counter:
-    """Expansions so far (the budget's unit, re-expansions included) and the distinct nodes."""
+class _CountingAdjacency:
+    """The graph's adjacency as networkx's A* reads it, counting expansions.
 
-    __slots__ = ("current", "expanded", "expansions")
+    `astar_path` reads `G._adj[node]` exactly once per expansion (to scan the node's edges), so
+    this lookup is where an expansion is counted and the budget asked; everything else is the
+    graph's own dicts, untouched.
+    """
 
-    def __init__(self) -> None:
+    __slots__ = ("_adj", "_max_expansions", "_stop_at", "expanded", "expansions")
+
+    def __init__(self, adjacency: Any, deadline: Deadline) -> None:
+        self._adj = adjacency
+        left = deadline.remaining_iterations(0)
+        self._max_expansions = math.inf if left is None else left
+        self._stop_at = time.perf_counter() + deadline.remaining_seconds()
         self.expansions = 0
-        self.current = -1
         self.expanded: set[int] = set()
+
+    def __getitem__(self, node: int) -> Any:
+        if self.expansions >= self._max_expansions or time.perf_counter() >= self._stop_at:
+            raise _BudgetSpent
+        self.expansions += 1
+        self.expanded.add(node)
+        return self._adj[node]
+
+    def __contains__(self, node: object) -> bool:
+        return node in self._adj
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(self._adj)
+
+    def __len__(self) -> int:
+        return len(self._adj)
 
     @property
     def reexpansions(self) -> int:
         return self.expansions - len(self.expanded)
 
 
-def _counting_weight(deadline: Deadline) -> tuple[Callable[[int, int, dict], float], _Counter]:
-    """An edge-weight callable that counts expansions and stops the search when the budget says so.
+def _counting_view(graph: nx.Graph, deadline: Deadline) -> tuple[nx.Graph, _CountingAdjacency]:
+    """A graph sharing `graph`'s nodes and edges whose adjacency counts expansions (the way
+    networkx's own graph views wrap `_adj`); the cached graph itself is never changed."""
+    import networkx as nx
 
-    networkx calls the weight for every out-edge of the node it is expanding, one node at a time, so
-    a change of `u` marks a new expansion; the deadline is asked before each one.
-    """
-    counter = _Counter()
-
-    def weight(u: int, _v: int, data: dict) -> float:
-        if u != counter.current:
-            if deadline(counter.expansions):
-                raise _BudgetSpent
-            counter.expansions += 1
-            counter.current = u
-            counter.expanded.add(u)
-        return data["weight"]
-
-    return weight, counter
+    counting = _CountingAdjacency(graph._adj, deadline)
+    view = nx.Graph()
+    view._node = graph._node
+    view._adj = counting  # type: ignore[assignment]
+    return view, counting
 
 
 @dataclass(frozen=True)
 class AStar(Planner):
-    """networkx A* with the octile (Manhattan when 4-connected) heuristic; no hyperparameters."""
+    """networkx A* with the octile (Manhattan when 4-connected) heuristic.
+
+    `weight` >= 1 multiplies the heuristic (weighted A*): at 1 (the default) the path is optimal;
+    above 1 it costs at most `weight` times the optimum and the search usually expands fewer nodes.
+    The `optimal` capability holds at weight 1 only.
+    """
 
     name: ClassVar[str] = "astar"
     capabilities: ClassVar[Capabilities] = Capabilities(
         complete=True, optimal=True, continuous=False, stochastic=False
     )
 
+    weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        check = Checker("planner 'astar'", InvalidParameterError)
+        object.__setattr__(self, "weight", check.number("weight", self.weight, minimum=1.0))
+
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
-        """Shortest cell-centre path; `seed` is unused (A* is deterministic)."""
+        """Shortest (or, weighted, bounded) cell-centre path; `seed` is unused (deterministic)."""
         if not isinstance(problem, Problem):
             raise InvalidProblemError(f"problem must be a Problem, got {type(problem).__name__}")
+        import networkx as nx
+
         deadline = budget.start()
         grid = problem.map
         if problem.start == problem.goal:
-            cached = grid.key in graph_cache_keys()
-            return _result(Status.SOLVED, [problem.start], _Counter(), deadline, cached, 0.0)
+            cached = grid.key in _graphs
+            return _result(Status.SOLVED, [problem.start], 0, 0, deadline, cached, 0.0)
         graph, cached, build_s = cached_graph(grid)
         if deadline(0):
             message = "time budget spent building the graph"
-            return _result(Status.EXHAUSTED, [], _Counter(), deadline, cached, build_s, message)
+            return _result(Status.EXHAUSTED, [], 0, 0, deadline, cached, build_s, message)
         width = grid.width
         source = problem.start[0] * width + problem.start[1]
         target = problem.goal[0] * width + problem.goal[1]
-        weight, counter = _counting_weight(deadline)
-        heuristic = grid_heuristic(grid, target)
+        heuristic = grid_heuristic(grid, target, self.weight)
+        view, counter = _counting_view(graph, deadline)
+        counted = (deadline, cached, build_s)
         try:
-            nodes = nx.astar_path(graph, source, target, heuristic=heuristic, weight=weight)
+            nodes = nx.astar_path(view, source, target, heuristic=heuristic, weight="weight")
         except _BudgetSpent:
             message = f"budget spent after {counter.expansions} expansions"
-            return _result(Status.EXHAUSTED, [], counter, deadline, cached, build_s, message)
+            return _result(Status.EXHAUSTED, [], *_counts(counter), *counted, message)
         except nx.NetworkXNoPath:
             message = f"goal unreachable: search closed after {counter.expansions} expansions"
-            return _result(Status.INFEASIBLE, [], counter, deadline, cached, build_s, message)
+            return _result(Status.INFEASIBLE, [], *_counts(counter), *counted, message)
         cells = [divmod(node, width) for node in nodes]
-        return _result(Status.SOLVED, cells, counter, deadline, cached, build_s)
+        return _result(Status.SOLVED, cells, *_counts(counter), *counted)
+
+
+def _counts(counter: _CountingAdjacency) -> tuple[int, int]:
+    return counter.expansions, counter.reexpansions
 
 
 def _result(
     status: Status,
     cells: list,
-    counter: _Counter,
+    expansions: int,
+    reexpansions: int,
     deadline: Deadline,
     cached: bool,
     build_s: float,
     message: str = "",
 ) -> Result:
     """The Result with its one trace row (at the end) and the counters."""
+    import numpy as np
+
+    from antbench.maps.metrics import path_length
+
     path = np.asarray(cells, dtype=np.float64).reshape(-1, 2)
     cost = path_length(path) if len(path) else math.inf
-    expansions = counter.expansions
     if status is Status.SOLVED:
         message = f"cost {cost:.6f} after {expansions} expansions"
     trace = Trace(iteration=[expansions], seconds=[deadline.elapsed()], best_cost=[cost])
     stats = {
         "expansions": expansions,
-        "reexpansions": counter.reexpansions,
+        "reexpansions": reexpansions,
         "graph_cached": int(cached),
         "graph_build_s": build_s,
     }

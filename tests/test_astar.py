@@ -7,6 +7,7 @@ import os
 import pickle
 from pathlib import Path
 
+import networkx as nx
 import numpy as np
 import pytest
 
@@ -23,6 +24,7 @@ from antbench.planners.astar import (
     graph_cache_keys,
     grid_heuristic,
 )
+from antbench.planners.errors import InvalidParameterError
 
 MOTIONS = [MotionModel(4, False), MotionModel(8, False), MotionModel(8, True)]
 MOTION_IDS = ["4-conn", "8-conn", "8-conn-cutting"]
@@ -187,10 +189,12 @@ def test_graph_holds_exactly_the_maps_moves(motion):
     grid = random_map(4, motion=motion)
     graph = build_graph(grid)
     assert graph.number_of_nodes() == grid.free_count
+    assert not graph.is_directed()  # every move's reverse is a move at the same cost
     sources, targets, costs = grid.edges()
-    assert graph.number_of_edges() == len(sources)
+    assert 2 * graph.number_of_edges() == len(sources)
     for u, v, w in zip(sources[::7], targets[::7], costs[::7], strict=True):
         assert graph[int(u)][int(v)]["weight"] == w
+        assert graph[int(v)][int(u)]["weight"] == w
 
 
 def test_graph_is_cached_per_map_content_and_motion():
@@ -230,7 +234,7 @@ def test_planner_promises_and_plain_values():
         False,
         False,
     )
-    assert planner.params() == {}
+    assert planner.params() == {"weight": 1.0}
     assert pickle.loads(pickle.dumps(planner)) == planner
 
 
@@ -284,3 +288,68 @@ def test_cost_matches_every_sampled_movingai_scenario(shared, map_name):
         assert error <= 1e-6, f"scenario {index}: {metrics.length} vs {scen.optimal_cost}"
     buckets = {scenarios[i].bucket for i in picked}
     assert len(buckets) >= min(30, last_bucket + 1)  # the sample spans short and long queries
+
+
+def test_cached_graph_is_frozen_and_survives_a_read_only_handover():
+    from antbench.benchmarks.handover import Handover
+
+    grid = random_map(12, density=0.2)
+    start, goal = free_pair(grid, np.random.default_rng(12))
+    first = AStar().solve(Problem(grid, start, goal), Budget(), seed=0)
+    handed = Handover.of(grid, start, goal, optimal_cost=None).problem  # the harness's fresh copy
+    assert handed.map is not grid
+    again = AStar().solve(handed, Budget(), seed=0)
+    assert again.stats["graph_cached"] == 1  # keyed on content, not on the object
+    assert np.array_equal(again.path, first.path)
+    graph = cached_graph(grid)[0]
+    with pytest.raises(nx.NetworkXError):
+        graph.add_edge(0, 1)
+
+
+@pytest.mark.parametrize("weight", [0.5, math.inf, math.nan, "2"])
+def test_weight_below_one_or_not_a_number_is_refused(weight):
+    with pytest.raises(InvalidParameterError, match="weight"):
+        AStar(weight=weight)
+
+
+def test_weighted_search_stays_within_its_bound_on_random_maps():
+    rng = np.random.default_rng(5)
+    for seed in range(6):
+        grid = random_map(200 + seed, shape=(40, 40), density=0.3)
+        start, goal = free_pair(grid, rng)
+        best = optimal_cost(grid, start, goal)
+        if best is None:
+            continue
+        for weight in (1.0, 1.5, 3.0):
+            result = AStar(weight=weight).solve(Problem(grid, start, goal), Budget(), seed=0)
+            assert result.status is Status.SOLVED
+            cost = result.trace.best_cost[-1]
+            assert best - 1e-9 <= cost <= weight * best + 1e-9
+            if weight == 1.0:
+                assert cost == pytest.approx(best, abs=1e-9)
+
+
+@pytest.mark.parametrize("map_name", movingai_maps())
+def test_weighted_astar_bound_holds_on_movingai_scenarios(shared, map_name):
+    """w = 1 gives the MovingAI optimum; w = 2 at most twice it. (Fewer expansions is not a
+    property: on arena2's open rooms the inflated heuristic re-opens nodes, and w = 2 expanded more
+    in total than w = 1.)"""
+    from antbench.maps.formats.movingai import read_map, read_scen
+
+    folder = shared / "maps" / "movingai"
+    grid = read_map(folder / map_name)
+    scenarios = read_scen(folder / f"{map_name}.scen", grid=grid)
+    rng = np.random.default_rng(7)
+    picked = rng.choice(len(scenarios), size=min(15, len(scenarios)), replace=False)
+    for index in picked:
+        scen = scenarios[int(index)]
+        problem = Problem(grid, scen.start, scen.goal)
+        for weight in (1.0, 2.0):
+            result = AStar(weight=weight).solve(problem, Budget(), seed=0)
+            assert result.status is Status.SOLVED, f"scenario {index}: {result.message}"
+            metrics = measure(grid, result.path, scen.start, scen.goal, grid_moves=True)
+            assert metrics.valid, f"scenario {index}: {metrics.invalid_reason}"
+            if weight == 1.0:
+                assert abs(metrics.length - scen.optimal_cost) <= 1e-6
+            else:
+                assert metrics.length <= weight * scen.optimal_cost + 1e-6

@@ -134,7 +134,7 @@ def test_json_on_a_preset_has_every_field_and_the_harness_measures(capsys):
     assert set(data) >= REQUIRED
     assert data["planner"] == "astar" and data["status"] == "solved"
     assert data["success"] is True and data["valid"] is True
-    assert data["map"] == "paper-20a" and data["seed"] == 3 and data["params"] == {}
+    assert data["map"] == "paper-20a" and data["seed"] == 3 and data["params"] == {"weight": 1.0}
     assert data["optimal_source"] == "dijkstra"
     metrics = data["metrics"]
     assert set(metrics) <= set(catalogue())  # every number is a declared metric
