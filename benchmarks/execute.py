@@ -238,7 +238,7 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
             error=result.message or None,
             peak_rss_since="trial" if peak_reset else "process",
             stats_json=json.dumps(_plain(dict(result.stats)), sort_keys=True),
-            trace_json=json.dumps(_plain(result.trace.to_dict())),
+            trace_json=json.dumps(_trace_plain(result.trace)),
         )
         if len(result.path) > MAX_PATH_POINTS:
             reason = (
@@ -281,10 +281,33 @@ def _address_space_mb() -> float:
 
 def _path_json(path: np.ndarray) -> str:
     """The path as JSON; non-finite coordinates become null (JSON has no NaN)."""
-    points = np.asarray(path, dtype=np.float64)
-    if np.all(np.isfinite(points)):
-        return json.dumps(points.tolist())
-    return json.dumps(_plain(points.tolist()))
+    return json.dumps(_plain_array(np.asarray(path, dtype=np.float64)))
+
+
+def _plain_array(array: np.ndarray) -> list:
+    """`tolist()` of the whole array, non-finite floats as None: one pass in numpy per array, not
+    a Python call per element (a 200-iteration ACO trace has about 3,000 numbers)."""
+    if array.dtype.kind == "f":
+        finite = np.isfinite(array)
+        if finite.all():
+            return array.tolist()
+        marked = array.astype(object)
+        marked[~finite] = None
+        return marked.tolist()
+    if array.dtype.kind in "iub":
+        return array.tolist()
+    return _plain(array.tolist())
+
+
+def _trace_plain(trace: Any) -> dict[str, list]:
+    """`Trace.to_dict()`'s columns, each converted as one array."""
+    columns = {
+        "iteration": trace.iteration,
+        "seconds": trace.seconds,
+        "best_cost": trace.best_cost,
+        **trace.extra,
+    }
+    return {str(name): _plain_array(np.asarray(values)) for name, values in columns.items()}
 
 
 def _judge(
@@ -334,7 +357,7 @@ def _plain(value: Any) -> Any:
     if isinstance(value, (list, tuple)):
         return [_plain(v) for v in value]
     if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
+        return _plain_array(value)
     if isinstance(value, np.generic):
         return _plain(value.item())
     if isinstance(value, float):
