@@ -15,7 +15,7 @@ import numpy as np
 
 from antbench.maps.grid import GridMap, step_cost
 from antbench.maps.turning import PAPER_TURNING_OPERATOR
-from antbench.planners.aco import kernel
+from antbench.planners.aco import kernel, setup_cache
 from antbench.planners.api import Budget, Problem, Result, Status, Trace
 
 if TYPE_CHECKING:
@@ -154,18 +154,14 @@ def _run(
     offsets = grid.motion.offsets
     n_moves = len(offsets)
 
-    legal = np.ascontiguousarray(np.moveaxis(grid.move_mask, 0, -1)).reshape(-1).astype(np.uint8)
-    move_delta = np.array([dr * w + dc for dr, dc in offsets], dtype=np.int64)
-    step_len = np.array([step_cost(dr, dc) for dr, dc in offsets], dtype=np.float64)
-    eta_beta = heuristic_weight(grid, problem.goal, params.heuristic, float(params.beta))
+    # whole-map tables: built once per map (and goal) in this process, read-only (setup_cache)
+    moves = setup_cache.move_tables(grid)
+    legal, move_delta, step_len = moves.legal, moves.move_delta, moves.step_len
+    eta_beta = setup_cache.heuristic_weight(grid, problem.goal, params.heuristic, params.beta)
     use_turn = params.turning_operator is not None
-    turn_beta = (
-        operator_table(offsets, params.turning_operator) ** params.beta
-        if use_turn
-        else np.ones((n_moves + 1, n_moves))
+    turn_beta, turn_cost = setup_cache.turn_tables(
+        offsets, params.turning_operator, params.beta, PAPER_TURNING_OPERATOR
     )
-    turn_cost = 1.0 - operator_table(offsets, PAPER_TURNING_OPERATOR)
-    turn_cost[n_moves, :] = 0.0
     tau = np.full(h * w * n_moves, float(params.tau0), dtype=np.float64)
     keep = params.rho if params.rho_form == "residue" else 1.0 - params.rho
     early_end, late_start = _stage_bounds(params, iterations)

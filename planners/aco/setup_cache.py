@@ -1,0 +1,115 @@
+"""The colony's per-map setup, built once per map and reused by every solve in a worker.
+
+A classic solve on maze512-1-0 spent 122 of its 146 ms building whole-map arrays that depend only
+on the map (the legal-move table) or on the map, the goal and the heuristic's parameters (eta^beta),
+plus two small turning tables that depend only on the motion model and the operator. They are
+kept here in one LRU bounded by count and bytes (`antbench.planners.bounded_cache`), keyed by the
+map's content hash `GridMap.key` (the harness hands each trial a fresh copy of the map, so object
+identity would never hit). Every array is read-only: the kernel only reads them, and a write by
+anyone raises instead of corrupting the next solve.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from antbench.maps.grid import step_cost
+from antbench.planners.bounded_cache import BoundedCache, CacheInfo
+
+if TYPE_CHECKING:
+    from antbench.maps.grid import GridMap
+
+SETUP_CACHE_SIZE = 32  # entries: a map's move table and one heuristic per (goal, kind, beta)
+SETUP_CACHE_BYTES = 256 * 2**20  # a 512x512 8-connected map: 2 MB of moves, 16 MB per heuristic
+
+
+@dataclass(frozen=True)
+class MoveTables:
+    """What the kernel needs of a map's moves, flat over (cell, move) like the pheromone."""
+
+    legal: np.ndarray  # uint8 (cells * moves): move k legal from cell c
+    move_delta: np.ndarray  # int64 (moves,): flat index offset of move k
+    step_len: np.ndarray  # float64 (moves,): length of move k
+
+    @property
+    def nbytes(self) -> int:
+        return self.legal.nbytes + self.move_delta.nbytes + self.step_len.nbytes
+
+
+_cache: BoundedCache[object] = BoundedCache(SETUP_CACHE_SIZE, SETUP_CACHE_BYTES)
+
+
+def _read_only(array: np.ndarray) -> np.ndarray:
+    array.setflags(write=False)
+    return array
+
+
+def _nbytes(value: object) -> int:
+    return int(getattr(value, "nbytes", 0))
+
+
+def move_tables(grid: GridMap) -> MoveTables:
+    """The legal-move table and the move offsets and lengths of this map (cached)."""
+
+    def build() -> MoveTables:
+        width = grid.width
+        offsets = grid.motion.offsets
+        legal = np.moveaxis(grid.move_mask, 0, -1).reshape(-1).astype(np.uint8)
+        return MoveTables(
+            legal=_read_only(legal),
+            move_delta=_read_only(np.array([dr * width + dc for dr, dc in offsets], np.int64)),
+            step_len=_read_only(np.array([step_cost(dr, dc) for dr, dc in offsets], np.float64)),
+        )
+
+    tables, _cached = _cache.get_or_build(("moves", grid.key), build, _nbytes)
+    return tables  # type: ignore[return-value]
+
+
+def heuristic_weight(grid: GridMap, goal: tuple[int, int], kind: str, beta: float) -> np.ndarray:
+    """`engine.heuristic_weight(grid, goal, kind, beta)`, read-only and cached. The "step" kind
+    does not depend on the goal, so all goals share one entry."""
+    from antbench.planners.aco.engine import heuristic_weight as build
+
+    key = ("eta", grid.key, None if kind == "step" else tuple(goal), kind, float(beta))
+    eta, _cached = _cache.get_or_build(
+        key, lambda: _read_only(build(grid, goal, kind, float(beta))), _nbytes
+    )
+    return eta  # type: ignore[return-value]
+
+
+def turn_tables(
+    offsets: tuple[tuple[int, int], ...],
+    operator: tuple[float, ...] | None,
+    beta: float,
+    cost_operator: tuple[float, ...],
+) -> tuple[np.ndarray, np.ndarray]:
+    """(h(theta)^beta, or ones without a turning operator; the turn cost 1 - h(theta) of
+    `cost_operator`, 0 before the first move), read-only and cached per motion and operator."""
+    from antbench.planners.aco.engine import operator_table
+
+    def build() -> tuple[np.ndarray, np.ndarray]:
+        n_moves = len(offsets)
+        if operator is None:
+            turn_beta = np.ones((n_moves + 1, n_moves))
+        else:
+            turn_beta = operator_table(offsets, operator) ** beta
+        turn_cost = 1.0 - operator_table(offsets, cost_operator)
+        turn_cost[n_moves, :] = 0.0
+        return _read_only(turn_beta), _read_only(turn_cost)
+
+    key = ("turn", offsets, None if operator is None else tuple(operator), float(beta))
+    key += (tuple(cost_operator),)
+    tables, _cached = _cache.get_or_build(key, build, lambda pair: pair[0].nbytes + pair[1].nbytes)
+    return tables  # type: ignore[return-value]
+
+
+def clear() -> None:
+    """Forget every cached table (tests, the speed suite)."""
+    _cache.clear()
+
+
+def info() -> CacheInfo:
+    return _cache.info()
