@@ -127,3 +127,79 @@ def test_default_suite_throughput(benchmark, tmp_path, workers):
     benchmark.extra_info.update(
         trials=len(trials), seconds=seconds, trials_per_s=len(trials) / seconds
     )
+
+
+# -- an 80-trial suite of A* and the classic colony (issue 14) ------------------------------------
+MIXED = """
+name = "mixed"
+seeds = 19
+timeout = 60
+[[maps]]
+preset = "paper-20a"
+[[maps]]
+preset = "paper-20b"
+[[maps]]
+preset = "trap-20"
+[[maps]]
+preset = "random-50"
+[[planners]]
+planner = "aco-classic"
+[[planners]]
+planner = "astar"
+"""
+
+
+def mixed_trials() -> list:
+    """76 ACO trials (4 maps x 19 seeds) and 4 A* trials (deterministic: once per problem)."""
+    trials = parse_trusted(MIXED).trials()
+    assert len(trials) == 80
+    return trials
+
+
+def test_mixed_suite_cost_per_trial_beyond_runtime(benchmark):
+    """Each trial through one warm worker: the call's wall time minus the trial's `runtime_s`
+    (and `setup_s`, 0 for these planners: the fork server warmed them). Target: under 2 ms."""
+    import statistics
+
+    trials = mixed_trials()
+    if benchmark.disabled:
+        trials = trials[::8]
+    runner = IsolatedRunner()
+    costs: list[float] = []
+    try:
+        runner.run(trials[0])  # the worker's start is not a trial's cost
+
+        def all_trials() -> None:
+            costs.clear()
+            for trial in trials:
+                started = time.perf_counter()
+                row = runner.run(trial)
+                wall = time.perf_counter() - started
+                metrics = row["metrics"]
+                costs.append(wall - metrics["runtime_s"] - (metrics.get("setup_s") or 0.0))
+
+        benchmark.pedantic(all_trials, rounds=1 if benchmark.disabled else 3, iterations=1)
+    finally:
+        runner.close()
+    benchmark.extra_info.update(
+        trials=len(trials),
+        median_cost_ms=1e3 * statistics.median(costs),
+        mean_cost_ms=1e3 * statistics.mean(costs),
+    )
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_mixed_suite_through_workers(benchmark, tmp_path, workers):
+    """The 80 trials into a results file, worker start-up included (1 against 2 workers; the
+    target is 1.7x on a quiet machine)."""
+    suite = parse_trusted(MIXED)
+    trials = mixed_trials()
+    if benchmark.disabled:
+        trials = trials[::8]
+    paths = iter(tmp_path / f"m{i}.db" for i in range(1000))
+    seconds = benchmark.pedantic(
+        lambda: _run_into_store(suite, trials, next(paths), workers),
+        rounds=1 if benchmark.disabled else 3,
+        iterations=1,
+    )
+    benchmark.extra_info.update(trials=len(trials), seconds=seconds)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import shutil
 import sqlite3
+import time
 import warnings
 from pathlib import Path
 
@@ -111,8 +112,13 @@ def test_report(benchmark, default_store, tmp_path, factor):
     """The default report (PNG figures) of 520, 2,600 and 5,200 trials."""
     db = default_store if factor == 1 else scaled_store(default_store, tmp_path / "x.db", factor)
     trials = len(load_results(db).trials)
+    started = time.perf_counter()
     written = benchmark.pedantic(build_report, (db, tmp_path / "out"), rounds=1, iterations=1)
-    benchmark.extra_info.update(trials=trials, files=len(written))
+    seconds = time.perf_counter() - started
+    # the report's time per 100 trials (what a user waits for, as the store grows)
+    benchmark.extra_info.update(
+        trials=trials, files=len(written), seconds_per_100_trials=100 * seconds / trials
+    )
     assert (tmp_path / "out" / "index.html").is_file()
 
 
