@@ -11,9 +11,8 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
-from scipy import ndimage
 
-from antbench.maps.generators._common import Params
+from antbench.maps.generators._common import Params, components
 from antbench.maps.generators.trap_layout import ORIENTATIONS, lay_out, orient
 from antbench.maps.loaded import LoadedMap
 
@@ -49,7 +48,7 @@ def spiral_mask(turns: int, corridor: int, wall: int) -> tuple[np.ndarray, int]:
         left, right = sorted(((c0 - leftmost) * pitch, (c1 - leftmost) * pitch))
         mask[top : bottom + wall, left : right + wall] = True
     mask[:wall, :pitch] = True  # the top coil reaches the west side: the mouth faces west only
-    labels, _n = ndimage.label(~mask)
+    labels = components(mask)
     centre = labels[(0 - lowest) * pitch + wall, (0 - leftmost) * pitch + wall]
     mouth_rows = np.flatnonzero(labels[:, 0] == centre)
     return mask, int(mouth_rows.mean())
