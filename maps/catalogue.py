@@ -415,6 +415,40 @@ BUILTIN: tuple[Metric, ...] = (
         integer=True, over="all", paired=True, ompl_property="ant steps",
         aliases=("ant-steps",), compute=_counter("ant_steps"),
     ),
+    # Mechanism diagnostics of the ant colonies (docs/metrics.md, "Mechanism diagnostics"): what
+    # the dead-end, marking and convergence mechanisms did in one run, from the planner's stats.
+    Metric(
+        "ants_died", "Ants died", "", "walks that ended with no move left and no step back (ACO)",
+        better="neither", integer=True, over="all", compute=_counter("ants_died"),
+    ),
+    Metric(
+        "death_rate", "Death rate", "fraction", "ants that died / ants walked, whole run (ACO)",
+        better="neither", over="all", compute=_counter("death_rate"),
+    ),
+    Metric(
+        "first_death_rate", "First-iteration death rate", "fraction",
+        "ants that died / ants walked in the first iteration (ACO)",
+        better="neither", over="all", compute=_counter("first_death_rate"),
+    ),
+    Metric(
+        "backtracks", "Steps back", "", "steps back out of dead ends over the whole run (ACO)",
+        better="neither", integer=True, over="all", compute=_counter("backtracks"),
+    ),
+    Metric(
+        "marks_placed", "Marks placed", "", "\"not to go\" marks placed over the run (ACO)",
+        better="neither", integer=True, over="all", compute=_counter("marks_placed"),
+    ),
+    Metric(
+        "cells_marked", "Cells marked at end", "",
+        "cells still marked \"not to go\" at the end of the run (ACO)",
+        better="neither", integer=True, over="all", compute=_counter("cells_marked"),
+    ),
+    Metric(
+        "stagnation_iteration", "Stagnation iteration", "",
+        "first iteration in which every ant that reached the goal (two or more) took one path; "
+        "absent if never (ACO)",
+        better="neither", integer=True, over="all", compute=_counter("stagnation_iteration"),
+    ),
     Metric(
         "samples", "Samples", "",
         "states sampled (RRT*-family iterations, PRM* milestones, BIT* batches x batch size)",

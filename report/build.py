@@ -37,9 +37,24 @@ from antbench.report.suite_labels import SuiteLabels, suite_labels
 REPORT_METRICS = "success,length,turns,runtime"
 
 
+# The standard ACO variants: each one present is also a baseline for the modified colony.
+STANDARD_COLONIES = ("aco-classic", "aco-mmas", "aco-acs")
+MODIFIED_COLONY = "aco-modified"
+
+
 def comparison_pairs(results: Results, baseline: str) -> list[tuple[str, str]]:
-    """The baseline against every other label (labels in the report's alphabetical order)."""
-    return [(baseline, label) for label in results.labels if label != baseline]
+    """The baseline against every other label (labels in the report's alphabetical order), then
+    every other standard ACO label (Ant System, MAX-MIN, ACS) against each aco-modified label, so
+    that the modified planner is measured against all three classic variants in one report."""
+    pairs = [(baseline, label) for label in results.labels if label != baseline]
+    names = results.planner_names()
+    for base in results.labels:
+        if base == baseline or names.get(base) not in STANDARD_COLONIES:
+            continue
+        for label in results.labels:
+            if names.get(label) == MODIFIED_COLONY and (base, label) not in pairs:
+                pairs.append((base, label))
+    return pairs
 
 
 Builder = tuple[str, str, str, str, Callable[[], Figure | None]]
@@ -160,6 +175,16 @@ SUMMARY_CAPTION = (
 )
 
 
+MECHANISM_CAPTION = (
+    "What the ant colonies' mechanisms did, per map family: median [first quartile, third "
+    "quartile] over all trials of the share of ants that died in the first iteration and over "
+    'the run, the ants that died, the steps back out of dead ends, the "not to go" marks '
+    "placed and still standing at the end, the first iteration in which every ant that reached "
+    "the goal took one path (trials that never stagnated have none) and, over successful "
+    'trials, the iteration of the best path (docs/metrics.md, "Mechanism diagnostics").'
+)
+
+
 def _comparisons(
     results: Results, baseline: str, seed: int, content: ReportContent, progress: Steps
 ) -> list[Comparison]:
@@ -190,6 +215,17 @@ def _tables(content: ReportContent, baseline: str, seed: int, progress: Steps) -
             views.summary_table(
                 rows, summarised, group_column=column, group_header=header, title=title,
                 caption=SUMMARY_CAPTION, csv=csv, collapsed=collapsed,
+            )
+        )  # fmt: skip
+    mechanism_rows = tables.mechanism_table(results)
+    if mechanism_rows:
+        csv = tables.write_csv(mechanism_rows, folder / "mechanisms.csv", tuple(mechanism_rows[0]))
+        content.csv_files.append(csv)
+        shown = [results.metrics[n] for n in tables.MECHANISM_METRICS if n in results.metrics]
+        content.tables.append(
+            views.summary_table(
+                mechanism_rows, shown, group_column="family", group_header="Family",
+                title="Mechanisms", caption=MECHANISM_CAPTION, csv=csv, collapsed=False,
             )
         )  # fmt: skip
     comparisons = _comparisons(results, baseline, seed, content, progress)

@@ -82,6 +82,36 @@ def map_table(results: Results) -> list[dict[str, Any]]:
     return _grouped(results, map_name, "map")
 
 
+# The colonies' mechanism diagnostics (docs/metrics.md, "Mechanism diagnostics"), with the
+# iteration of the best path: the "Mechanisms" table, per map family and ACO label.
+MECHANISM_METRICS = (
+    "first_death_rate", "death_rate", "ants_died", "backtracks", "marks_placed", "cells_marked",
+    "stagnation_iteration", "iter_best",
+)  # fmt: skip
+
+
+def mechanism_table(results: Results) -> list[dict[str, Any]]:
+    """One row per (map family, label) of the labels whose trials report ant deaths (the ACO
+    planners): the mechanism diagnostics' medians and quartiles. Empty for a store without them."""
+    metrics = [results.metrics[n] for n in MECHANISM_METRICS if n in results.metrics]
+    if "ants_died" not in {m.name for m in metrics}:
+        return []
+    colonies = {t.planner_label for t in results.trials if "ants_died" in t.metrics}
+    names = results.planner_names()
+    order = {label: i for i, label in enumerate(results.labels)}
+    buckets: dict[tuple[str, str], list[TrialRecord]] = {}
+    for trial in results.trials:
+        if trial.planner_label in colonies:
+            buckets.setdefault((results.family_of(trial), trial.planner_label), []).append(trial)
+    return [
+        {"family": family, "planner_label": label, "planner_name": names[label]}
+        | summary_row(trials, metrics)
+        for (family, label), trials in sorted(
+            buckets.items(), key=lambda kv: (kv[0][0], order[kv[0][1]])
+        )
+    ]
+
+
 # Below this magnitude a length, gap or difference is rounding noise (a gap of -2e-16 is 0).
 # Never applied to p-values (columns named in P_COLUMNS), which are legitimately tiny.
 NOISE = 1e-12

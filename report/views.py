@@ -120,6 +120,8 @@ def comparison_tables(
 ) -> list[TableItem]:
     """One table per metric: every (candidate, map) row; the rows with a verdict shown first."""
     order = list(dict.fromkeys(r.metric for c in comparisons for r in c.rows))
+    # extra baselines (the other standard colonies against the modified one): name each pair
+    several = len({c.baseline for c in comparisons}) > 1
     tables = []
     for name in order:
         metric = SUCCESS if name == SUCCESS.name else metrics[name]
@@ -131,7 +133,11 @@ def comparison_tables(
                 spread = row.ci_high - row.ci_low
                 rows.append(
                     (
-                        _text(comparison.candidate),
+                        _text(
+                            f"{comparison.candidate} vs {comparison.baseline}"
+                            if several
+                            else comparison.candidate
+                        ),
                         _text(row.map),
                         Cell(str(row.n_pairs), sort=row.n_pairs),
                         _value(row.baseline, metric, spread),
@@ -158,7 +164,7 @@ def comparison_tables(
                     "Planner",
                     "Map",
                     "Pairs",
-                    f"Baseline {baseline}",
+                    "Baseline" if several else f"Baseline {baseline}",
                     "This planner",
                     "Difference, points [b, c]"
                     if metric.name == SUCCESS.name

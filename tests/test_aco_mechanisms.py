@@ -76,7 +76,9 @@ def _dead_ends_and_marks(planner, problem: Problem) -> tuple[list[int], list[int
         result = planner.solve(problem, Budget(iterations=5), seed)
         assert result.solved
         dead.append(int(result.stats["dead_ends"]))
-        marks.append(int(result.stats["cells_marked"]))
+        marks.append(int(result.stats["marks_placed"]))
+        if planner.mark_lifetime is None:  # permanent marks: every mark still stands at the end
+            assert result.stats["cells_marked"] == result.stats["marks_placed"]
     return dead, marks
 
 
@@ -109,8 +111,8 @@ def test_stuck_rule_marks_self_made_traps_the_dead_end_rule_leaves_alone(open_di
     """On an open map there is no dead end; "stuck" still marks where ants boxed themselves in."""
     stuck = ModifiedACO(iterations=30, mark_rule="stuck", staged=True)
     safe = ModifiedACO(iterations=30, mark_rule="dead_end", staged=True)
-    stuck_marks = [stuck.solve(open_diagonal, Budget(), s).stats["cells_marked"] for s in SEEDS]
-    safe_marks = [safe.solve(open_diagonal, Budget(), s).stats["cells_marked"] for s in SEEDS]
+    stuck_marks = [stuck.solve(open_diagonal, Budget(), s).stats["marks_placed"] for s in SEEDS]
+    safe_marks = [safe.solve(open_diagonal, Budget(), s).stats["marks_placed"] for s in SEEDS]
     assert set(safe_marks) == {0}
     assert min(stuck_marks) > 0
 

@@ -1,4 +1,4 @@
-"""The two ACO planners as planners: contract, motion models, budgets, traces, determinism."""
+"""The ACO planners as planners: contract, motion models, budgets, traces, determinism."""
 
 from __future__ import annotations
 
@@ -12,12 +12,12 @@ import pytest
 from antbench.maps.grid import GridMap, MotionModel
 from antbench.maps.metrics import heading_changes, path_length, weighted_turn_cost
 from antbench.maps.validation import invalid_reason
-from antbench.planners.aco import ClassicACO, ModifiedACO
+from antbench.planners.aco import AntColonySystem, ClassicACO, MaxMinACO, ModifiedACO
 from antbench.planners.aco.configs import ColonyPlanner
 from antbench.planners.api import Budget, Problem, Status
 from antbench.planners.errors import InvalidParameterError
 
-PLANNERS = [ClassicACO(), ModifiedACO()]
+PLANNERS = [ClassicACO(), ModifiedACO(), MaxMinACO(), AntColonySystem()]
 MOTIONS = [
     MotionModel(4),
     MotionModel(8, corner_cutting=False),
@@ -123,15 +123,17 @@ def test_trace_series_agree_with_the_path_and_each_other(planner):
     result = planner.solve(problem, Budget(iterations=40), 3)
     trace, extra = result.trace, result.trace.extra
     assert set(extra) >= {
-        "iteration_best", "mean_ant_cost", "goal_share", "dead_ends", "backtracks",
-        "cells_marked", "stagnation", "best_length",
+        "iteration_best", "mean_ant_cost", "goal_share", "dead_ends", "ants_died", "backtracks",
+        "marks_placed", "stagnation", "best_length",
     }  # fmt: skip
     assert np.all(np.diff(trace.best_cost) <= 0)
     assert trace.best_cost[-1] == pytest.approx(np.nanmin(extra["iteration_best"]))
     reached = extra["goal_share"] > 0
     assert np.all(extra["iteration_best"][reached] <= extra["mean_ant_cost"][reached] + 1e-9)
     assert np.all((extra["goal_share"] >= 0) & (extra["goal_share"] <= 1))
-    assert np.all(np.diff(extra["cells_marked"]) >= 0)
+    assert np.all(np.diff(extra["marks_placed"]) >= 0)
+    assert extra["ants_died"].sum() == result.stats["ants_died"]
+    assert np.all(extra["ants_died"] <= extra["dead_ends"])
     stagnation = extra["stagnation"][np.isfinite(extra["stagnation"])]
     assert np.all((stagnation >= 0) & (stagnation <= 1 + 1e-12))
     assert extra["backtracks"].sum() == result.stats["backtracks"]

@@ -26,7 +26,16 @@ from antbench.planners.errors import (
 
 PLUGIN_SOURCE = Path(__file__).parent / "plugins" / "antbench_example_plugin"
 BFS = "antbench_example_plugin.bfs:BreadthFirst"
-BUILT_IN = {"astar", "aco-classic", "aco-modified", "rrtstar", "rrtconnect", "informed-rrtstar"}
+BUILT_IN = {
+    "astar",
+    "aco-classic",
+    "aco-modified",
+    "aco-mmas",
+    "aco-acs",
+    "rrtstar",
+    "rrtconnect",
+    "informed-rrtstar",
+}
 
 
 class FakeDistribution(importlib.metadata.Distribution):

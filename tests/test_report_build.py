@@ -197,8 +197,21 @@ def test_report_and_compare_on_a_real_run(tmp_path, capsys):
     assert not any(s.startswith("ablation-") and s != "ablation-aco-modified" for s in stems)
     # the suite's first label is the baseline; the reference of the ablation has the defaults
     comparisons = read_csv(out / "tables" / "comparisons.csv")
-    assert {r["baseline_label"] for r in comparisons} == {"astar"}
+    assert {r["baseline_label"] for r in comparisons} == {"astar", "aco-classic"}
+    # a standard colony in the suite is also a baseline for every aco-modified label
+    extra = {r["candidate_label"] for r in comparisons if r["baseline_label"] == "aco-classic"}
+    assert extra == {"aco-modified", "aco-modified-unstaged"}
+    # the mechanism diagnostics per family, for the colonies only
+    mechanisms = read_csv(out / "tables" / "mechanisms.csv")
+    assert {r["planner_label"] for r in mechanisms} == {
+        "aco-classic", "aco-modified", "aco-modified-unstaged",
+    }  # fmt: skip
+    by_label = {r["planner_label"]: r for r in mechanisms}
+    assert float(by_label["aco-classic"]["backtracks_median"]) == 0
+    assert float(by_label["aco-modified"]["backtracks_median"]) > 0
+    assert 0 <= float(by_label["aco-classic"]["death_rate_median"]) <= 1
     report_md = (out / "report.md").read_text()
+    assert "Mechanisms" in report_md and "First-iteration death rate" in report_md
     assert "Reference: aco-modified, the label with aco-modified's default parameters" in report_md
     # by iteration: the colonies (one trace row per iteration), not A* (one row at the end)
     from antbench.report.figures.convergence import convergence_figure

@@ -68,6 +68,17 @@ def test_modified_compiled(benchmark, paper20a, warm):
     _steps_per_second(benchmark, result.stats["ant_steps"])
 
 
+@pytest.mark.benchmark(group="ant-system-20x20")
+@pytest.mark.parametrize("name", ["aco-mmas", "aco-acs"])
+def test_standard_variants_compiled(benchmark, paper20a, warm, name):
+    """MAX-MIN and ACS on the same colony: their speed per ant step against Ant System's."""
+    from antbench.planners.registry import make
+
+    result = benchmark(make(name).solve, paper20a, DEFAULT, 0)
+    assert result.solved
+    _steps_per_second(benchmark, result.stats["ant_steps"])
+
+
 def _boxed(size: int) -> Problem:
     """A size x size map, all blocked but a 20x20 open room: the ants' walks do not grow with it."""
     blocked = np.ones((size, size), dtype=bool)

@@ -80,6 +80,18 @@ class ColonyPlanner(Planner):
     late_greedy: float = 0.7
     turn_weight: float = 0.0
     max_steps: int | None = None
+    stage_draw: Literal["move", "ant"] = "move"
+    pheromone: Literal["directed", "symmetric"] = "directed"
+    turn_cost_in: Literal["both", "best", "deposit"] = "both"
+    deposit: Literal["all", "iteration_best", "global_best"] = "all"
+    global_best_every: int | None = None
+    evaporation_on: Literal["all", "deposited"] = "all"
+    pheromone_bounds: Literal["none", "mmas"] = "none"
+    p_best: float = 0.05
+    reinit_after: int | None = None
+    q0: float = 0.0
+    local_update: float = 0.0
+    tau0_rule: Literal["fixed", "nearest_neighbour"] = "fixed"
 
     def __post_init__(self) -> None:
         check = Checker(f"planner {type(self).name!r}", InvalidParameterError)
@@ -94,9 +106,19 @@ class ColonyPlanner(Planner):
         check.choice("heuristic", self.heuristic, ("goal", "step"))
         check.choice("mark_rule", self.mark_rule, ("stuck", "dead_end"))
         check.choice("dead_end", self.dead_end, ("die", "backtrack"))
+        check.choice("stage_draw", self.stage_draw, ("move", "ant"))
+        check.choice("pheromone", self.pheromone, ("directed", "symmetric"))
+        check.choice("turn_cost_in", self.turn_cost_in, ("both", "best", "deposit"))
+        check.choice("deposit", self.deposit, ("all", "iteration_best", "global_best"))
+        check.choice("evaporation_on", self.evaporation_on, ("all", "deposited"))
+        check.choice("pheromone_bounds", self.pheromone_bounds, ("none", "mmas"))
+        check.choice("tau0_rule", self.tau0_rule, ("fixed", "nearest_neighbour"))
+        check.number("p_best", self.p_best, above=0, below=1)
+        check.number("q0", self.q0, minimum=0, below=1)
+        check.number("local_update", self.local_update, minimum=0, below=1)
         for field in ("mark_dead_ends", "staged"):
             check.flag(field, getattr(self, field))
-        for field in ("max_backtrack", "mark_lifetime", "max_steps"):
+        for field in ("max_backtrack", "mark_lifetime", "max_steps", "global_best_every"):
             if getattr(self, field) is not None:
                 check.integer(field, getattr(self, field), minimum=1)
         if self.turning_operator is not None:
@@ -111,6 +133,17 @@ class ColonyPlanner(Planner):
         object.__setattr__(self, "stage_bounds", bounds)
         for field in ("early_random", "late_greedy"):
             check.number(field, getattr(self, field), minimum=0, maximum=1)
+        if self.reinit_after is not None:
+            check.integer("reinit_after", self.reinit_after, minimum=1)
+            if self.pheromone_bounds != "mmas":
+                rule = 'needs pheromone_bounds="mmas" (it resets to tau_max)'
+                raise check.fail("reinit_after", self.reinit_after, rule)
+        if self.pheromone_bounds == "mmas" and self.evaporation_on != "all":
+            rule = 'needs evaporation_on="all" (the bounds follow every edge)'
+            raise check.fail("pheromone_bounds", self.pheromone_bounds, rule)
+        if self.global_best_every is not None and self.deposit != "iteration_best":
+            rule = 'applies to deposit="iteration_best" only'
+            raise check.fail("global_best_every", self.global_best_every, rule)
 
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
         from antbench.planners.aco.engine import solve_colony
@@ -137,3 +170,42 @@ class ModifiedACO(ColonyPlanner):
     mark_rule: Literal["stuck", "dead_end"] = "dead_end"
     staged: bool = True
     turn_weight: float = 1.0
+
+
+@dataclass(frozen=True)
+class MaxMinACO(ColonyPlanner):
+    """MAX-MIN Ant System (Stutzle and Hoos 2000) on the same colony: only the iteration's best
+    ant deposits (the best so far every 5th iteration), pheromone held in [tau_min, tau_max]
+    with tau_max = Q / ((1 - keep) L_best) and tau_min from p_best = 0.05, started at tau_max and
+    reset to it after 50 iterations without a better path. Evaporation 0.02, the paper's value;
+    ants, iterations, alpha, beta and the heuristic are the shared ones (docs/aco.md)."""
+
+    name: ClassVar[str] = "aco-mmas"
+
+    rho: float = 0.02
+    rho_form: Literal["residue", "evaporation"] = "evaporation"
+    q: float = 1.0
+    deposit: Literal["all", "iteration_best", "global_best"] = "iteration_best"
+    global_best_every: int | None = 5
+    pheromone_bounds: Literal["none", "mmas"] = "mmas"
+    reinit_after: int | None = 50
+
+
+@dataclass(frozen=True)
+class AntColonySystem(ColonyPlanner):
+    """Ant Colony System (Dorigo and Gambardella 1997) on the same colony: with q0 = 0.9 an ant
+    takes the most attractive move, else the roulette; every move pulls its edge back towards
+    tau0 = 1 / (n L_nn) (local update, xi = 0.1); after each iteration only the best path so far
+    evaporates and is reinforced, tau <- 0.9 tau + 0.1 / L_best (rho = 0.1, Q = rho). Ants,
+    iterations, alpha, beta and the heuristic are the shared ones (docs/aco.md)."""
+
+    name: ClassVar[str] = "aco-acs"
+
+    rho: float = 0.1
+    rho_form: Literal["residue", "evaporation"] = "evaporation"
+    q: float = 0.1
+    deposit: Literal["all", "iteration_best", "global_best"] = "global_best"
+    evaporation_on: Literal["all", "deposited"] = "deposited"
+    q0: float = 0.9
+    local_update: float = 0.1
+    tau0_rule: Literal["fixed", "nearest_neighbour"] = "nearest_neighbour"

@@ -31,8 +31,9 @@ EXTRA_SERIES = {
     "mean_ant_cost": kernel.S_MEAN_ANT_COST,
     "goal_share": kernel.S_GOAL_SHARE,
     "dead_ends": kernel.S_DEAD_ENDS,
+    "ants_died": kernel.S_ANTS_DIED,
     "backtracks": kernel.S_BACKTRACKS,
-    "cells_marked": kernel.S_CELLS_MARKED,
+    "marks_placed": kernel.S_MARKS_PLACED,
     "stagnation": kernel.S_STAGNATION,
     "random_moves": kernel.S_RANDOM_MOVES,
     "roulette_moves": kernel.S_ROULETTE_MOVES,
@@ -44,7 +45,9 @@ STAT_NAMES = {
     "iterations_run": kernel.ITERATIONS_RUN,
     "iteration_of_best": kernel.ITERATION_OF_BEST,
     "dead_ends": kernel.DEAD_ENDS,
+    "ants_died": kernel.ANTS_DIED,
     "backtracks": kernel.BACKTRACKS,
+    "marks_placed": kernel.MARKS_PLACED,
     "cells_marked": kernel.CELLS_MARKED,
     "random_moves": kernel.RANDOM_MOVES,
     "roulette_moves": kernel.ROULETTE_MOVES,
@@ -53,6 +56,13 @@ STAT_NAMES = {
     "walks_cut": kernel.WALKS_CUT,
     "renormalisations": kernel.RENORMALISATIONS,
     "stopped_by_time": kernel.STOPPED_BY_TIME,
+    "reinitialisations": kernel.REINITIALISATIONS,
+}
+
+DEPOSIT_MODES = {
+    "all": kernel.DEPOSIT_ALL,
+    "iteration_best": kernel.DEPOSIT_ITERATION_BEST,
+    "global_best": kernel.DEPOSIT_GLOBAL_BEST,
 }
 
 _UNLIMITED = 1 << 62
@@ -133,6 +143,17 @@ def _load_kernel(params: ColonyPlanner) -> None:
         _run(params, tiny, Budget(iterations=1), 0)
 
 
+def _death_rates(stats: np.ndarray, series: np.ndarray, ants: int) -> dict[str, float]:
+    """Share of all walks, and of the first iteration's walks, that ended in a dead end."""
+    done = int(stats[kernel.ITERATIONS_RUN])
+    if done == 0:
+        return {}
+    return {
+        "death_rate": float(stats[kernel.ANTS_DIED]) / (done * ants),
+        "first_death_rate": float(series[kernel.S_ANTS_DIED, 0]) / ants,
+    }
+
+
 def _run(
     params: ColonyPlanner, problem: Problem, budget: Budget, seed: int
 ) -> tuple[Result, np.ndarray]:
@@ -157,6 +178,7 @@ def _run(
     legal = np.ascontiguousarray(np.moveaxis(grid.move_mask, 0, -1)).reshape(-1).astype(np.uint8)
     move_delta = np.array([dr * w + dc for dr, dc in offsets], dtype=np.int64)
     step_len = np.array([step_cost(dr, dc) for dr, dc in offsets], dtype=np.float64)
+    reverse_move = np.array([offsets.index((-dr, -dc)) for dr, dc in offsets], dtype=np.int64)
     eta_beta = heuristic_weight(grid, problem.goal, params.heuristic, float(params.beta))
     use_turn = params.turning_operator is not None
     turn_beta = (
@@ -168,6 +190,7 @@ def _run(
     turn_cost[n_moves, :] = 0.0
     tau = np.full(h * w * n_moves, float(params.tau0), dtype=np.float64)
     keep = params.rho if params.rho_form == "residue" else 1.0 - params.rho
+    turn_weight = float(params.turn_weight)
     early_end, late_start = _stage_bounds(params, iterations)
 
     # every row is written for each iteration run, and only those are read: np.empty touches no
@@ -183,6 +206,7 @@ def _run(
     run = kernel.ColonyRun(
         legal=legal,
         move_delta=move_delta,
+        reverse_move=reverse_move,
         step_len=step_len,
         eta_beta=eta_beta,
         turn_beta=turn_beta,
@@ -195,7 +219,10 @@ def _run(
         alpha=float(params.alpha),
         keep=float(keep),
         q=float(params.q),
-        turn_weight=float(params.turn_weight),
+        tau0=float(params.tau0),
+        tau0_nearest_neighbour=params.tau0_rule == "nearest_neighbour",
+        turn_weight_deposit=turn_weight if params.turn_cost_in != "best" else 0.0,
+        turn_weight_best=turn_weight if params.turn_cost_in != "deposit" else 0.0,
         use_turn=use_turn,
         backtrack=params.dead_end == "backtrack",
         max_backtrack=_UNLIMITED if params.max_backtrack is None else int(params.max_backtrack),
@@ -203,10 +230,20 @@ def _run(
         mark_only_dead_ends=params.mark_rule == "dead_end",
         mark_lifetime=0 if params.mark_lifetime is None else int(params.mark_lifetime),
         staged=bool(params.staged),
+        stage_per_ant=params.stage_draw == "ant",
         early_end=early_end,
         late_start=late_start,
         early_random=float(params.early_random),
         late_greedy=float(params.late_greedy),
+        symmetric=params.pheromone == "symmetric",
+        deposit=DEPOSIT_MODES[params.deposit],
+        global_best_every=0 if params.global_best_every is None else int(params.global_best_every),
+        evaporate_all=params.evaporation_on == "all",
+        bounded=params.pheromone_bounds == "mmas",
+        p_best=float(params.p_best),
+        reinit_after=0 if params.reinit_after is None else int(params.reinit_after),
+        q0=float(params.q0),
+        xi=float(params.local_update),
         max_steps=_UNLIMITED if params.max_steps is None else int(params.max_steps),
         scale_floor=10.0 ** (-100.0 / max(1.0, float(params.alpha))),
         rng=_seed_state(seed),
@@ -229,6 +266,9 @@ def _run(
     out_stats: dict[str, float] = {name: int(stats[i]) for name, i in STAT_NAMES.items()}
     out_stats["early_stage_end"] = early_end if params.staged else 0
     out_stats["late_stage_start"] = late_start if params.staged else 0
+    out_stats.update(_death_rates(stats, series, int(params.ants)))
+    if stats[kernel.STAGNATION_ITERATION] > 0:  # absent when the colony never stagnated
+        out_stats["stagnation_iteration"] = int(stats[kernel.STAGNATION_ITERATION])
     if best_len == 0:
         why = "time budget" if stats[kernel.STOPPED_BY_TIME] else f"{done} iterations"
         message = f"no ant reached the goal in {why}"

@@ -33,7 +33,7 @@ ITERATIONS_RUN = 1
 ITERATION_OF_BEST = 2
 DEAD_ENDS = 3
 BACKTRACKS = 4
-CELLS_MARKED = 5
+MARKS_PLACED = 5
 RANDOM_MOVES = 6
 ROULETTE_MOVES = 7
 GREEDY_MOVES = 8
@@ -41,7 +41,11 @@ ANTS_AT_GOAL = 9
 WALKS_CUT = 10
 RENORMALISATIONS = 11
 STOPPED_BY_TIME = 12
-N_STATS = 13
+CELLS_MARKED = 13  # cells marked at the end of the run
+ANTS_DIED = 14  # walks that ended with no move and no step back left
+STAGNATION_ITERATION = 15  # 1-based; 0 = the colony never stagnated
+REINITIALISATIONS = 16  # pheromone resets (MAX-MIN reinitialisation)
+N_STATS = 17
 
 # Rows of the float64 `series` output, one column per iteration.
 S_SECONDS = 0
@@ -52,17 +56,23 @@ S_MEAN_ANT_COST = 4
 S_GOAL_SHARE = 5
 S_DEAD_ENDS = 6
 S_BACKTRACKS = 7
-S_CELLS_MARKED = 8
+S_MARKS_PLACED = 8
 S_STAGNATION = 9
 S_RANDOM_MOVES = 10
 S_ROULETTE_MOVES = 11
 S_GREEDY_MOVES = 12
-N_SERIES = 13
+S_ANTS_DIED = 13
+N_SERIES = 14
 
 # Choice modes of the staged rule.
 MODE_ROULETTE = 0
 MODE_RANDOM = 1
 MODE_GREEDY = 2
+
+# Which ants deposit (ColonyRun.deposit).
+DEPOSIT_ALL = 0  # every ant that reached the goal (Ant System)
+DEPOSIT_ITERATION_BEST = 1  # the iteration's best ant, or the best so far every k-th (MAX-MIN)
+DEPOSIT_GLOBAL_BEST = 2  # the best ant so far (Ant Colony System)
 
 # Pheromone kept at or above this after a renormalisation, so that weights never underflow to 0.
 TAU_FLOOR = 1e-250
@@ -182,10 +192,13 @@ def _stagnation(
     weight: np.ndarray,
     turn_beta: np.ndarray,
     use_turn: bool,
+    floor_w: float,
+    eta_beta: np.ndarray,
 ) -> float:
     """Mean normalised entropy of the choice at each cell of the best path (1 uniform, 0 settled).
 
     A move counts when it is legal and its target is not marked (closed[target] < open_below).
+    floor_w > 0: the MAX-MIN lower bound on tau^alpha (read lazily, see `bounded_update`).
     """
     n_moves = move_delta.size
     total = 0.0
@@ -198,7 +211,8 @@ def _stagnation(
         for k in range(n_moves):
             edge = cell * n_moves + k
             if legal[edge] and closed[cell + move_delta[k]] < open_below:
-                s += weight[edge] * (turn_beta[heading, k] if use_turn else 1.0)
+                w = max(weight[edge], floor_w * eta_beta[edge])
+                s += w * (turn_beta[heading, k] if use_turn else 1.0)
                 count += 1
         if count < 2 or s <= 0.0:
             continue
@@ -206,12 +220,151 @@ def _stagnation(
         for k in range(n_moves):
             edge = cell * n_moves + k
             if legal[edge] and closed[cell + move_delta[k]] < open_below:
-                p = weight[edge] * (turn_beta[heading, k] if use_turn else 1.0) / s
+                w = max(weight[edge], floor_w * eta_beta[edge])
+                p = w * (turn_beta[heading, k] if use_turn else 1.0) / s
                 if p > 0.0:
                     h -= p * math.log(p)
         total += h / math.log(count)
         counted += 1
     return total / counted if counted > 0 else math.nan
+
+
+@njit(cache=True)
+def _deposit_path(
+    path: np.ndarray,
+    path_dir: np.ndarray,
+    plen: int,
+    amount: float,
+    n_moves: int,
+    reverse_move: np.ndarray,
+    symmetric: bool,
+    delta: np.ndarray,
+    touched: np.ndarray,
+    n_touched: int,
+) -> int:
+    """Eq. 3: `amount` on every move of a path (and on its reverse when symmetric); returns the
+    new count of touched edges."""
+    for i in range(1, plen):
+        edge = path[i - 1] * n_moves + path_dir[i]
+        if delta[edge] == 0.0:
+            touched[n_touched] = edge
+            n_touched += 1
+        delta[edge] += amount
+        if symmetric:
+            back = path[i] * n_moves + reverse_move[path_dir[i]]
+            if delta[back] == 0.0:
+                touched[n_touched] = back
+                n_touched += 1
+            delta[back] += amount
+    return n_touched
+
+
+@njit(cache=True)
+def bounded_update(
+    tau_stored: np.ndarray,
+    scale: float,
+    delta: np.ndarray,
+    touched: np.ndarray,
+    n_touched: int,
+    keep: float,
+    scale_floor: float,
+    tau_min_old: float,
+    tau_min: float,
+    tau_max: float,
+) -> tuple[float, bool]:
+    """Eq. 2 with MAX-MIN bounds: tau <- min(max(keep * tau + deposit, tau_min), tau_max).
+
+    The lower bound is kept lazily: the true value of an edge is max(stored * scale, tau_min),
+    which stays exact for the edges nobody touched because tau_min never falls (it follows the
+    best cost, which never rises) and keep * tau_min_old < tau_min. Only the walked edges are
+    written here; the walk reads max(weight, floor) instead of a pass over every edge.
+    """
+    old_scale = scale
+    scale *= keep
+    for i in range(n_touched):
+        edge = touched[i]
+        old = max(tau_stored[edge] * old_scale, tau_min_old)
+        value = min(max(keep * old + delta[edge], tau_min), tau_max)
+        tau_stored[edge] = value / scale
+        delta[edge] = 0.0
+    if scale < scale_floor:
+        renormalise(tau_stored, scale)
+        return 1.0, True
+    return scale, False
+
+
+@njit(cache=True)
+def deposited_only_update(
+    tau_stored: np.ndarray,
+    scale: float,
+    delta: np.ndarray,
+    touched: np.ndarray,
+    n_touched: int,
+    keep: float,
+) -> None:
+    """ACS's global update: tau <- keep * tau + deposit on the deposited edges only; every other
+    edge keeps its value (the scale does not change)."""
+    for i in range(n_touched):
+        edge = touched[i]
+        tau_stored[edge] = keep * tau_stored[edge] + delta[edge] / scale
+        delta[edge] = 0.0
+
+
+@njit(cache=True)
+def nearest_neighbour_length(
+    legal: np.ndarray,
+    move_delta: np.ndarray,
+    step_len: np.ndarray,
+    eta_beta: np.ndarray,
+    start: int,
+    goal: int,
+) -> float:
+    """Length of one greedy walk by the heuristic alone (ACS's nearest-neighbour tour L_nn on a
+    grid): the most attractive unvisited cell each step, stepping back when stuck; 0 when the
+    walk never reaches the goal."""
+    n_moves = move_delta.size
+    n_cells = legal.size // n_moves
+    seen = np.zeros(n_cells, dtype=np.uint8)
+    path = np.empty(n_cells, dtype=np.int64)
+    path_dir = np.empty(n_cells, dtype=np.int64)
+    path[0] = start
+    plen = 1
+    seen[start] = 1
+    while plen > 0:
+        cur = path[plen - 1]
+        if cur == goal:
+            length = 0.0
+            for i in range(1, plen):
+                length += step_len[path_dir[i]]
+            return length
+        best = -1
+        best_w = -1.0
+        for k in range(n_moves):
+            edge = cur * n_moves + k
+            if legal[edge] and not seen[cur + move_delta[k]] and eta_beta[edge] > best_w:
+                best = k
+                best_w = eta_beta[edge]
+        if best < 0:
+            plen -= 1
+            continue
+        nxt = cur + move_delta[best]
+        seen[nxt] = 1
+        path[plen] = nxt
+        path_dir[plen] = best
+        plen += 1
+    return 0.0
+
+
+@njit(cache=True)
+def count_free(legal: np.ndarray, n_moves: int) -> int:
+    """Cells with at least one legal move (the graph's nodes, for ACS's tau0 = 1 / (n L_nn))."""
+    n = 0
+    for cell in range(legal.size // n_moves):
+        for k in range(n_moves):
+            if legal[cell * n_moves + k]:
+                n += 1
+                break
+    return n
 
 
 class ColonyRun(NamedTuple):
@@ -224,6 +377,7 @@ class ColonyRun(NamedTuple):
     # the map's moves, flat: move k from cell c is entry c * moves + k
     legal: np.ndarray  # uint8 (cells * moves): move k legal from cell c
     move_delta: np.ndarray  # int64 (moves): index offset of each move
+    reverse_move: np.ndarray  # int64 (moves): the move that undoes move k
     step_len: np.ndarray  # float64 (moves)
     eta_beta: np.ndarray  # float64 (cells * moves): static heuristic ** beta, 0 where illegal
     turn_beta: np.ndarray  # float64 (moves + 1, moves): turning operator ** beta by heading
@@ -237,7 +391,10 @@ class ColonyRun(NamedTuple):
     alpha: float
     keep: float  # the residue rho, or 1 - rho in the evaporation form
     q: float
-    turn_weight: float
+    tau0: float
+    tau0_nearest_neighbour: bool  # tau0 = 1 / (free cells * L_nn), ACS
+    turn_weight_deposit: float  # turn weight in the cost that sets the deposit
+    turn_weight_best: float  # turn weight in the cost that picks the best path
     use_turn: bool
     backtrack: bool
     max_backtrack: int
@@ -245,10 +402,20 @@ class ColonyRun(NamedTuple):
     mark_only_dead_ends: bool  # False: mark every cell an ant got stuck in (the paper's words)
     mark_lifetime: int  # iterations a mark lasts; <= 0: the rest of the run
     staged: bool
+    stage_per_ant: bool  # one stage draw per walk instead of per move
     early_end: int
     late_start: int
     early_random: float
     late_greedy: float
+    symmetric: bool  # deposits (and local updates) also go on the reverse edge
+    deposit: int  # DEPOSIT_ALL, DEPOSIT_ITERATION_BEST or DEPOSIT_GLOBAL_BEST
+    global_best_every: int  # with DEPOSIT_ITERATION_BEST: every k-th iteration the best so far
+    evaporate_all: bool  # False: only the deposited edges evaporate (ACS)
+    bounded: bool  # MAX-MIN pheromone bounds
+    p_best: float
+    reinit_after: int  # MAX-MIN: reset after this many iterations without a better path; 0 none
+    q0: float  # ACS: probability of taking the most attractive move
+    xi: float  # ACS local update tau <- (1 - xi) tau + xi tau0 after each move; 0 off
     max_steps: int
     scale_floor: float
     rng: np.ndarray  # uint64 (1): splitmix64 state, updated in place
@@ -262,6 +429,23 @@ class ColonyRun(NamedTuple):
 
 
 @njit(cache=True)
+def _mmas_bounds(q: float, keep: float, cost: float, decisions: int, n_moves: int, p_best: float):
+    """MAX-MIN's tau_max = Q / ((1 - keep) L_best) and tau_min from p_best (Stutzle and Hoos 2000,
+    eq. 11), with n = the best path's decisions and avg = half the moves per cell."""
+    tau_max = q / ((1.0 - keep) * cost)
+    root = p_best ** (1.0 / max(1, decisions))
+    avg = max(2.0, n_moves / 2.0)
+    tau_min = tau_max * (1.0 - root) / ((avg - 1.0) * root)
+    return tau_max, min(tau_min, tau_max)
+
+
+@njit(cache=True)
+def _fill(tau_stored: np.ndarray, value: float) -> None:
+    for edge in range(tau_stored.size):
+        tau_stored[edge] = value
+
+
+@njit(cache=True)
 def run_colony(run: ColonyRun) -> int:
     """Run the colony; returns the best path's length in cells (0 when no ant reached the goal).
 
@@ -272,13 +456,23 @@ def run_colony(run: ColonyRun) -> int:
     branch on legality.
     """
     legal, move_delta, step_len, eta_beta = run.legal, run.move_delta, run.step_len, run.eta_beta
+    reverse_move, symmetric = run.reverse_move, run.symmetric
     turn_beta, turn_cost, tau_stored = run.turn_beta, run.turn_cost, run.tau_stored
     start, goal, ants, iterations = run.start, run.goal, run.ants, run.iterations
-    alpha, keep, q, turn_weight = run.alpha, run.keep, run.q, run.turn_weight
+    alpha, keep, q, tau0 = run.alpha, run.keep, run.q, run.tau0
+    tw_deposit, tw_best = run.turn_weight_deposit, run.turn_weight_best
     use_turn, backtrack, max_backtrack = run.use_turn, run.backtrack, run.max_backtrack
     mark, mark_only_dead_ends, mark_lifetime = run.mark, run.mark_only_dead_ends, run.mark_lifetime
     staged, early_end, late_start = run.staged, run.early_end, run.late_start
+    stage_per_ant = run.stage_per_ant
     early_random, late_greedy, max_steps = run.early_random, run.late_greedy, run.max_steps
+    deposit_mode, global_best_every, evaporate_all = (
+        run.deposit,
+        run.global_best_every,
+        run.evaporate_all,
+    )
+    bounded, p_best, reinit_after = run.bounded, run.p_best, run.reinit_after
+    q0, xi = run.q0, run.xi
     scale_floor, rng, t0, deadline = run.scale_floor, run.rng, run.t0, run.deadline
     best_path, best_dir, series, stats = run.best_path, run.best_dir, run.series, run.stats
     n_moves = move_delta.size
@@ -286,10 +480,22 @@ def run_colony(run: ColonyRun) -> int:
     no_heading = n_moves
     timed = deadline < math.inf
     forever = 1 << 62
+    use_q0 = q0 > 0.0
+    local_update = xi > 0.0
+
+    if run.tau0_nearest_neighbour:
+        l_nn = nearest_neighbour_length(legal, move_delta, step_len, eta_beta, start, goal)
+        n_free = max(1, count_free(legal, n_moves))
+        if l_nn > 0.0:
+            tau0 = 1.0 / (n_free * l_nn)
+            _fill(tau_stored, tau0)
 
     closed = np.zeros(n_cells, dtype=np.int64)
     path = np.empty(n_cells, dtype=np.int64)
     path_dir = np.empty(n_cells, dtype=np.int64)
+    first_path = np.empty(n_cells, dtype=np.int64)  # the iteration's first path to the goal
+    ib_path = np.empty(n_cells if deposit_mode == DEPOSIT_ITERATION_BEST else 1, dtype=np.int64)
+    ib_dir = np.empty(ib_path.size, dtype=np.int64)
     delta = np.zeros(tau_stored.size, dtype=np.float64)
     touched = np.empty(tau_stored.size, dtype=np.int32)
     weight = np.empty(tau_stored.size, dtype=np.float64)
@@ -302,8 +508,16 @@ def run_colony(run: ColonyRun) -> int:
     walk = 0
     best_cost = math.inf
     best_length = math.inf
+    best_deposit_cost = math.inf
     best_len = 0
     marks_total = 0
+    died_total = 0
+    stagnation_it = 0
+    reinits = 0
+    last_change = 0  # iteration of the last better path or reset (MAX-MIN reinitialisation)
+    tau_min = 0.0
+    tau_max = math.inf
+    floor_w = 0.0  # tau_min ** alpha in stored units; 0 without bounds
     clock_countdown = STEPS_PER_CLOCK_READ
     stopped = False
     done = 0
@@ -317,9 +531,15 @@ def run_colony(run: ColonyRun) -> int:
         mark_until = (it + mark_lifetime) * ants if mark_lifetime > 0 else forever
         n_touched = 0
         it_best = math.inf
+        it_best_deposit = math.inf
+        ib_len = 0
         cost_sum = 0.0
         reached_count = 0
+        first_len = 0
+        one_path = True
+        had_best = best_len > 0
         it_dead = 0
+        it_died = 0
         it_back = 0
         it_marks = 0
         it_random = 0
@@ -337,6 +557,13 @@ def run_colony(run: ColonyRun) -> int:
             backs_left = max_backtrack
             steps = 0
             reached = False
+            ant_mode = MODE_ROULETTE
+            if stage_per_ant and (mode_early or mode_late):
+                state, u = next_uniform(state)
+                if mode_early and u < early_random:
+                    ant_mode = MODE_RANDOM
+                elif mode_late and u < late_greedy:
+                    ant_mode = MODE_GREEDY
             while True:
                 if cur == goal:
                     reached = True
@@ -359,7 +586,10 @@ def run_colony(run: ColonyRun) -> int:
                     edge = base + k
                     ok = closed[cur + move_delta[k] * legal[edge]] < walk
                     count += ok
-                    w = weight[edge] * turn_beta[heading, k] if use_turn else weight[edge]
+                    w = weight[edge]
+                    if bounded:
+                        w = max(w, floor_w * eta_beta[edge])
+                    w = w * turn_beta[heading, k] if use_turn else w
                     w = w if ok else 0.0
                     cand_w[k] = w
                     total += w
@@ -387,15 +617,22 @@ def run_colony(run: ColonyRun) -> int:
                         it_back += 1
                         steps += 1
                         continue
+                    it_died += 1
                     break
                 mode = MODE_ROULETTE
-                if mode_early:
+                if stage_per_ant:
+                    mode = ant_mode
+                elif mode_early:
                     state, u = next_uniform(state)
                     if u < early_random:
                         mode = MODE_RANDOM
                 elif mode_late:
                     state, u = next_uniform(state)
                     if u < late_greedy:
+                        mode = MODE_GREEDY
+                if use_q0 and mode == MODE_ROULETTE:
+                    state, u = next_uniform(state)
+                    if u < q0:
                         mode = MODE_GREEDY
                 if mode == MODE_RANDOM:
                     it_random += 1
@@ -439,6 +676,17 @@ def run_colony(run: ColonyRun) -> int:
                             state, u = next_uniform(state)
                             if u * ties < 1.0:
                                 k = j
+                if local_update:
+                    # ACS: tau <- (1 - xi) tau + xi tau0 on the edge just walked, at once
+                    edge = base + k
+                    tau = (1.0 - xi) * tau_stored[edge] + xi * tau0 / scale
+                    tau_stored[edge] = tau
+                    weight[edge] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[edge]
+                    if symmetric:
+                        back = (cur + move_delta[k]) * n_moves + reverse_move[k]
+                        tau = (1.0 - xi) * tau_stored[back] + xi * tau0 / scale
+                        tau_stored[back] = tau
+                        weight[back] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[back]
                 cur = cur + move_delta[k]
                 path[plen] = cur
                 path_dir[plen] = k
@@ -451,25 +699,43 @@ def run_colony(run: ColonyRun) -> int:
             if not reached:
                 continue
             length, turns = _path_cost(path_dir, plen, step_len, turn_cost)
-            cost = length + turn_weight * turns
+            cost = length + tw_best * turns
+            deposit_cost = length + tw_deposit * turns
             reached_count += 1
             cost_sum += cost
             if cost < it_best:
                 it_best = cost
+            if reached_count == 1:
+                first_len = plen
+                first_path[:plen] = path[:plen]
+            elif one_path:
+                if plen != first_len:
+                    one_path = False
+                else:
+                    for i in range(plen):
+                        if path[i] != first_path[i]:
+                            one_path = False
+                            break
             if cost < best_cost:
                 best_cost = cost
                 best_length = length
+                best_deposit_cost = deposit_cost
                 best_len = plen
                 best_path[:plen] = path[:plen]
                 best_dir[:plen] = path_dir[:plen]
                 stats[ITERATION_OF_BEST] = it
-            amount = q / cost if cost > 0.0 else q
-            for i in range(1, plen):  # eq. 3: Q / L_k on every move of the ant's path
-                edge = path[i - 1] * n_moves + path_dir[i]
-                if delta[edge] == 0.0:
-                    touched[n_touched] = edge
-                    n_touched += 1
-                delta[edge] += amount
+                last_change = it
+            if deposit_mode == DEPOSIT_ALL:
+                amount = q / deposit_cost if deposit_cost > 0.0 else q
+                n_touched = _deposit_path(
+                    path, path_dir, plen, amount, n_moves, reverse_move, symmetric, delta,
+                    touched, n_touched,
+                )  # fmt: skip
+            elif deposit_mode == DEPOSIT_ITERATION_BEST and deposit_cost < it_best_deposit:
+                it_best_deposit = deposit_cost
+                ib_len = plen
+                ib_path[:plen] = path[:plen]
+                ib_dir[:plen] = path_dir[:plen]
 
         if aborted:
             for i in range(n_touched):  # an unfinished iteration leaves no pheromone
@@ -477,15 +743,62 @@ def run_colony(run: ColonyRun) -> int:
             stopped = True
             break
 
-        scale, renormalised = pheromone_update(
-            tau_stored, scale, delta, touched, n_touched, keep, scale_floor
-        )
+        if deposit_mode != DEPOSIT_ALL and best_len > 0:
+            use_best = deposit_mode == DEPOSIT_GLOBAL_BEST or ib_len == 0
+            if global_best_every > 0 and (it + 1) % global_best_every == 0:
+                use_best = True
+            if use_best:
+                cost, src, src_dir, src_len = best_deposit_cost, best_path, best_dir, best_len
+            else:
+                cost, src, src_dir, src_len = it_best_deposit, ib_path, ib_dir, ib_len
+            amount = q / cost if cost > 0.0 else q
+            n_touched = _deposit_path(
+                src, src_dir, src_len, amount, n_moves, reverse_move, symmetric, delta,
+                touched, n_touched,
+            )  # fmt: skip
+
+        renormalised = False
+        if not evaporate_all:
+            deposited_only_update(tau_stored, scale, delta, touched, n_touched, keep)
+        elif bounded and best_len > 0:
+            tau_min_old = tau_min
+            tau_max, tau_min = _mmas_bounds(
+                q, keep, best_deposit_cost, best_len - 1, n_moves, p_best
+            )
+            if not had_best:
+                # MAX-MIN starts every edge at tau_max; here from the first path on
+                for i in range(n_touched):
+                    delta[touched[i]] = 0.0
+                _fill(tau_stored, tau_max)
+                scale = 1.0
+                renormalised = True
+            else:
+                scale, renormalised = bounded_update(
+                    tau_stored, scale, delta, touched, n_touched, keep, scale_floor,
+                    tau_min_old, tau_min, tau_max,
+                )  # fmt: skip
+            if reinit_after > 0 and (
+                it - last_change >= reinit_after or (one_path and reached_count >= 2)
+            ):
+                _fill(tau_stored, tau_max)
+                scale = 1.0
+                renormalised = True
+                reinits += 1
+                last_change = it
+            floor_w = (tau_min / scale) ** alpha
+        else:
+            scale, renormalised = pheromone_update(
+                tau_stored, scale, delta, touched, n_touched, keep, scale_floor
+            )
         if renormalised:
             stats[RENORMALISATIONS] += 1
             refresh_all_weights(weight, tau_stored, eta_beta, alpha)
         else:
             refresh_weights(weight, tau_stored, eta_beta, alpha, touched, n_touched)
+        if stagnation_it == 0 and one_path and reached_count >= 2:
+            stagnation_it = it + 1
         marks_total += it_marks
+        died_total += it_died
         stats[DEAD_ENDS] += it_dead
         stats[BACKTRACKS] += it_back
         stats[RANDOM_MOVES] += it_random
@@ -500,24 +813,17 @@ def run_colony(run: ColonyRun) -> int:
         series[S_MEAN_ANT_COST, it] = cost_sum / reached_count if reached_count > 0 else math.nan
         series[S_GOAL_SHARE, it] = reached_count / ants
         series[S_DEAD_ENDS, it] = it_dead
+        series[S_ANTS_DIED, it] = it_died
         series[S_BACKTRACKS, it] = it_back
-        series[S_CELLS_MARKED, it] = marks_total
+        series[S_MARKS_PLACED, it] = marks_total
         series[S_STAGNATION, it] = (
             _stagnation(
-                best_path,
-                best_dir,
-                best_len,
-                legal,
-                move_delta,
-                closed,
-                walk + 1,
-                weight,
-                turn_beta,
-                use_turn,
+                best_path, best_dir, best_len, legal, move_delta, closed, walk + 1, weight,
+                turn_beta, use_turn, floor_w, eta_beta,
             )
             if best_len > 0
             else math.nan
-        )
+        )  # fmt: skip
         series[S_RANDOM_MOVES, it] = it_random
         series[S_ROULETTE_MOVES, it] = it_roulette
         series[S_GREEDY_MOVES, it] = it_greedy
@@ -525,9 +831,22 @@ def run_colony(run: ColonyRun) -> int:
 
     rng[0] = state
     stats[ITERATIONS_RUN] = done
-    stats[CELLS_MARKED] = marks_total
+    stats[MARKS_PLACED] = marks_total
+    still_marked = 0
+    if marks_total > 0:
+        for cell in range(n_cells):
+            if closed[cell] > walk:
+                still_marked += 1
+    stats[CELLS_MARKED] = still_marked
+    stats[ANTS_DIED] = died_total
+    stats[STAGNATION_ITERATION] = stagnation_it
+    stats[REINITIALISATIONS] = reinits
     stats[STOPPED_BY_TIME] = 1 if stopped else 0
     # leave tau_stored holding true values, so a caller (or a test) can read them directly
     if scale != 1.0:
         renormalise(tau_stored, scale)
+    if bounded and tau_min > 0.0:
+        for edge in range(tau_stored.size):
+            if eta_beta[edge] > 0.0 and tau_stored[edge] < tau_min:
+                tau_stored[edge] = tau_min
     return best_len
