@@ -122,7 +122,7 @@ def test_stuck_rule_marks_self_made_traps_the_dead_end_rule_leaves_alone(open_di
 def test_staged_shares_follow_the_schedule(open_diagonal, early_random, late_greedy):
     planner = ModifiedACO(
         iterations=40, stage_bounds=(0.25, 0.75), early_random=early_random,
-        late_greedy=late_greedy,
+        late_greedy=late_greedy, stage_draw="move",
     )  # fmt: skip
     totals = np.zeros((3, 3))  # stage x (random, roulette, greedy)
     for seed in range(5):

@@ -208,7 +208,8 @@ def test_classic_and_modified_differ_only_in_defaults():
     assert classic.keys() == modified.keys()
     differ = {k for k in classic if classic[k] != modified[k]}
     assert differ == {
-        "turning_operator", "dead_end", "mark_dead_ends", "mark_rule", "staged", "turn_weight",
+        "turning_operator", "dead_end", "mark_dead_ends", "mark_rule", "staged", "stage_draw",
+        "turn_weight",
     }  # fmt: skip
     assert (ClassicACO.name, ModifiedACO.name) == ("aco-classic", "aco-modified")
     assert type(ModifiedACO(**classic).solve) is type(ClassicACO().solve)
@@ -219,6 +220,22 @@ def test_the_papers_defaults():
     assert (p.ants, p.iterations, p.alpha, p.beta, p.rho, p.q) == (25, 200, 1.0, 6.0, 0.2, 800.0)
     assert p.rho_form == "residue"
     assert ModifiedACO().turning_operator == (1.0, 0.9, 0.7, 0.5, 0.1)
+    assert ModifiedACO().stage_draw == "ant"  # "most of the artificial ants" (docs/aco.md)
+
+
+def test_the_standard_variants_papers_parameters():
+    mmas, acs = MaxMinACO(), AntColonySystem()
+    assert (mmas.rho, mmas.rho_form, mmas.p_best, mmas.deposit) == (
+        0.02, "evaporation", 0.05, "iteration_best",
+    )  # fmt: skip
+    assert mmas.pheromone_bounds == "mmas" and mmas.reinit_after is not None
+    assert (acs.q0, acs.local_update, acs.rho, acs.deposit) == (0.9, 0.1, 0.1, "global_best")
+    assert acs.evaporation_on == "deposited" and acs.tau0_rule == "nearest_neighbour"
+    # the shared budget, heuristic and motion handling: only the pheromone rules differ
+    for variant in (mmas, acs):
+        assert (variant.ants, variant.iterations, variant.beta, variant.heuristic) == (
+            25, 200, 6.0, "goal",
+        )  # fmt: skip
 
 
 @pytest.mark.parametrize(
@@ -231,11 +248,20 @@ def test_the_papers_defaults():
         ("mark_dead_ends", 1), ("mark_rule", "always"), ("mark_lifetime", 0),
         ("max_backtrack", -2), ("stage_bounds", (0.8, 0.2)), ("early_random", 1.5),
         ("late_greedy", -0.1), ("turn_weight", -1.0), ("max_steps", 0), ("staged", "yes"),
+        ("stage_draw", "walk"), ("pheromone", "both"), ("turn_cost_in", "neither"),
+        ("deposit", "best"), ("evaporation_on", "none"), ("pheromone_bounds", "acs"),
+        ("p_best", 1.0), ("q0", 1.0), ("q0", -0.1), ("local_update", 1.0), ("tau0_rule", "nn"),
+        ("global_best_every", 0), ("global_best_every", 5), ("reinit_after", 10),
     ],
 )  # fmt: skip
 def test_bad_parameters_name_the_field(field, value):
     with pytest.raises(InvalidParameterError, match=field):
         ModifiedACO(**{field: value})
+
+
+def test_bounds_need_evaporation_on_every_edge():
+    with pytest.raises(InvalidParameterError, match="pheromone_bounds"):
+        MaxMinACO(evaporation_on="deposited")
 
 
 def test_sequences_from_config_files_become_tuples():

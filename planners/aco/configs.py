@@ -1,8 +1,9 @@
-"""The two ACO planners as configurations of one colony (Zhang, Chen, Liu: sections 2 and 3).
+"""The ACO planners as configurations of one colony (Zhang, Chen, Liu: sections 2 and 3; MAX-MIN
+Ant System, Stutzle and Hoos 2000; Ant Colony System, Dorigo and Gambardella 1997).
 
-`ColonyPlanner` is the one colony planner, every parameter a field; `ClassicACO` and
-`ModifiedACO` are it with the defaults below, and each modified mechanism can be switched off on
-its own for ablations.
+`ColonyPlanner` is the one colony planner, every parameter a field; `ClassicACO`, `ModifiedACO`,
+`MaxMinACO` and `AntColonySystem` are it with the defaults below, and each modified mechanism can
+be switched off on its own for ablations.
 
     parameter          ClassicACO    ModifiedACO       mechanism (paper section 3)
     turning_operator   None          (1,.9,.7,.5,.1)   1. eta = h(theta) / d  (eq. 5)
@@ -10,10 +11,12 @@ its own for ablations.
     mark_dead_ends     False         True                 ... and mark it "not to go" for all ants
     mark_rule          ("stuck")     "dead_end"           (which cells; see below and docs/aco.md)
     staged             False         True              3. random / roulette / greedy stages
+    stage_draw         ("move")      "ant"                (one draw per ant: "most of the ants")
     turn_weight        0.0           1.0               4. path cost = length + w * turn cost
 
 Everything else (ants=25, iterations=200, alpha=1, beta=6, rho=0.2 as residue, Q=800, tau0=1,
-heuristic) is shared. See docs/aco.md for what each choice does and the measurements behind it.
+heuristic, directed pheromone, turn cost in both the deposit and the best-path choice) is shared.
+See docs/aco.md for what each choice does and the measurements behind it.
 """
 
 from __future__ import annotations
@@ -49,9 +52,24 @@ class ColonyPlanner(Planner):
     staged / stage_bounds / early_random / late_greedy: before stage_bounds[0] * iterations a move
     is uniform-random with probability early_random (else roulette); from stage_bounds[1] *
     iterations it takes the most probable cell with probability late_greedy (else roulette);
-    roulette in between. turn_weight: the path cost used for deposits and for the best path is
-    length + turn_weight * sum(1 - h_paper(theta)). max_steps: cap on one ant's walk (moves plus
-    steps back), None = no cap beyond the tabu list's natural bound of twice the free cells.
+    roulette in between; stage_draw="move" draws the mode for every move, "ant" once per walk (a
+    whole walk random, greedy or roulette). turn_weight: the path cost is length + turn_weight *
+    sum(1 - h_paper(theta)), used for the deposit and the best path (turn_cost_in="both"), or
+    only for choosing the best path ("best") or only for the deposit ("deposit").
+    pheromone="symmetric" deposits on both directions of every walked move (ants still read
+    the directed edge they would take). max_steps: cap on one ant's walk (moves plus steps
+    back), None = no cap beyond the tabu list's natural bound of twice the free cells.
+
+    The standard variants' fields: deposit ("all" ants that reached the goal, the
+    "iteration_best" one, or the "global_best" path so far; global_best_every=k: every k-th
+    iteration the best so far deposits instead of the iteration's best); evaporation_on="deposited"
+    evaporates only the deposited edges (ACS's global update); pheromone_bounds="mmas" holds tau in
+    [tau_min, tau_max], tau_max = Q / ((1 - keep) L_best), tau_min from p_best, every edge set to
+    tau_max at the first path and again after reinit_after iterations without a better path or
+    when all successful ants of an iteration took one path; q0: probability of taking the most
+    attractive move (ACS's pseudo-random proportional rule); local_update = xi: after every move
+    tau <- (1 - xi) tau + xi tau0 on that edge; tau0_rule="nearest_neighbour": tau0 = 1 / (n L_nn)
+    with n the free cells and L_nn the length of one greedy heuristic walk (ACS).
     """
 
     name: ClassVar[str] = "aco"
@@ -169,6 +187,7 @@ class ModifiedACO(ColonyPlanner):
     mark_dead_ends: bool = True
     mark_rule: Literal["stuck", "dead_end"] = "dead_end"
     staged: bool = True
+    stage_draw: Literal["move", "ant"] = "ant"
     turn_weight: float = 1.0
 
 
