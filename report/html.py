@@ -13,7 +13,12 @@ from pathlib import Path
 
 from antbench.benchmarks.atomic import write_text
 from antbench.report.content import Cell, FigureItem, ReportContent, TableItem
-from antbench.report.views import COMPARISONS_ANCHOR, COMPARISONS_TITLE
+from antbench.report.views import (
+    COMPARISONS_ANCHOR,
+    COMPARISONS_TITLE,
+    EXTRA_BASELINES,
+    several_baselines,
+)
 
 CSS = """
 body { font-family: system-ui, sans-serif; margin: 1.5rem auto; max-width: 1320px; color: #111;
@@ -176,7 +181,9 @@ def _comparisons(content: ReportContent, items: list[TableItem], baseline: str) 
         "signed-rank p (success: exact McNemar, with b = pairs only the baseline solved and "
         "c = pairs only the planner solved), Holm-adjusted across the maps and the pooled test, "
         "and the rank-biserial effect. Each metric shows the rows that differ; all rows are one "
-        "click away and in the CSV.</p>",
+        "click away and in the CSV."
+        + (f" {html.escape(EXTRA_BASELINES)}" if several_baselines(items) else "")
+        + "</p>",
         LEGEND,
     ]
     parts += [_table(content, item, level="h4") for item in items]

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from antbench.benchmarks.atomic import write_text
 from antbench.report.content import FigureItem, ReportContent, TableItem
-from antbench.report.views import COMPARISONS_TITLE
+from antbench.report.views import COMPARISONS_TITLE, EXTRA_BASELINES, several_baselines
 
 # The characters that make Markdown of text anywhere in a line: emphasis, code, links and images,
 # raw HTML and entities, table cells, strikethrough, and the backslash itself. Labels, names and
@@ -115,7 +115,8 @@ def write_markdown(content: ReportContent, path: Path) -> Path:
                 "minus baseline) with its 95% bootstrap interval (success: b = pairs only the "
                 "baseline solved, c = pairs only the planner solved), Holm-adjusted p, "
                 "rank-biserial effect. A verdict `better` or `worse` means significant after "
-                "Holm's correction (docs/statistics.md).",
+                "Holm's correction (docs/statistics.md)."
+                + (f" {EXTRA_BASELINES}" if several_baselines(grouped) else ""),
                 "",
             ]
             lines += [line for table in grouped for line in _table(content, table, "####")]

@@ -22,6 +22,17 @@ def anchor(title: str) -> str:
 
 
 COMPARISONS_TITLE = "Paired comparisons"
+EXTRA_BASELINES = (
+    "The other standard colonies in the store (Ant System, MAX-MIN, ACS) are baselines too, for "
+    'each aco-modified label: those rows read "planner vs baseline".'
+)
+
+
+def several_baselines(items: Sequence[TableItem]) -> bool:
+    """Whether the comparison tables hold more than one baseline (their header says so)."""
+    return any(item.columns[3] == "Baseline" for item in items)
+
+
 COMPARISONS_ANCHOR = anchor(COMPARISONS_TITLE)
 
 

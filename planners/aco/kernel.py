@@ -536,7 +536,9 @@ def run_colony(run: ColonyRun) -> int:
         cost_sum = 0.0
         reached_count = 0
         first_len = 0
-        one_path = True
+        # all successful ants on one path: needed until the first stagnation, and every
+        # iteration for MAX-MIN's reinitialisation
+        one_path = stagnation_it == 0 or reinit_after > 0
         had_best = best_len > 0
         it_dead = 0
         it_died = 0
@@ -705,10 +707,12 @@ def run_colony(run: ColonyRun) -> int:
             cost_sum += cost
             if cost < it_best:
                 it_best = cost
-            if reached_count == 1:
+            if not one_path:
+                pass
+            elif reached_count == 1:
                 first_len = plen
                 first_path[:plen] = path[:plen]
-            elif one_path:
+            else:
                 if plen != first_len:
                     one_path = False
                 else:
