@@ -1,4 +1,4 @@
-"""The two ACO planners as planners: contract, motion models, budgets, traces, determinism."""
+"""The ACO planners as planners: contract, motion models, budgets, traces, determinism."""
 
 from __future__ import annotations
 
@@ -12,12 +12,12 @@ import pytest
 from antbench.maps.grid import GridMap, MotionModel
 from antbench.maps.metrics import heading_changes, path_length, weighted_turn_cost
 from antbench.maps.validation import invalid_reason
-from antbench.planners.aco import ClassicACO, ModifiedACO
+from antbench.planners.aco import AntColonySystem, ClassicACO, MaxMinACO, ModifiedACO
 from antbench.planners.aco.configs import ColonyPlanner
 from antbench.planners.api import Budget, Problem, Status
 from antbench.planners.errors import InvalidParameterError
 
-PLANNERS = [ClassicACO(), ModifiedACO()]
+PLANNERS = [ClassicACO(), ModifiedACO(), MaxMinACO(), AntColonySystem()]
 MOTIONS = [
     MotionModel(4),
     MotionModel(8, corner_cutting=False),
@@ -123,15 +123,17 @@ def test_trace_series_agree_with_the_path_and_each_other(planner):
     result = planner.solve(problem, Budget(iterations=40), 3)
     trace, extra = result.trace, result.trace.extra
     assert set(extra) >= {
-        "iteration_best", "mean_ant_cost", "goal_share", "dead_ends", "backtracks",
-        "cells_marked", "stagnation", "best_length",
+        "iteration_best", "mean_ant_cost", "goal_share", "dead_ends", "ants_died", "backtracks",
+        "marks_placed", "stagnation", "best_length",
     }  # fmt: skip
     assert np.all(np.diff(trace.best_cost) <= 0)
     assert trace.best_cost[-1] == pytest.approx(np.nanmin(extra["iteration_best"]))
     reached = extra["goal_share"] > 0
     assert np.all(extra["iteration_best"][reached] <= extra["mean_ant_cost"][reached] + 1e-9)
     assert np.all((extra["goal_share"] >= 0) & (extra["goal_share"] <= 1))
-    assert np.all(np.diff(extra["cells_marked"]) >= 0)
+    assert np.all(np.diff(extra["marks_placed"]) >= 0)
+    assert extra["ants_died"].sum() == result.stats["ants_died"]
+    assert np.all(extra["ants_died"] <= extra["dead_ends"])
     stagnation = extra["stagnation"][np.isfinite(extra["stagnation"])]
     assert np.all((stagnation >= 0) & (stagnation <= 1 + 1e-12))
     assert extra["backtracks"].sum() == result.stats["backtracks"]
@@ -206,7 +208,8 @@ def test_classic_and_modified_differ_only_in_defaults():
     assert classic.keys() == modified.keys()
     differ = {k for k in classic if classic[k] != modified[k]}
     assert differ == {
-        "turning_operator", "dead_end", "mark_dead_ends", "mark_rule", "staged", "turn_weight",
+        "turning_operator", "dead_end", "mark_dead_ends", "mark_rule", "staged", "stage_draw",
+        "turn_weight",
     }  # fmt: skip
     assert (ClassicACO.name, ModifiedACO.name) == ("aco-classic", "aco-modified")
     assert type(ModifiedACO(**classic).solve) is type(ClassicACO().solve)
@@ -217,6 +220,22 @@ def test_the_papers_defaults():
     assert (p.ants, p.iterations, p.alpha, p.beta, p.rho, p.q) == (25, 200, 1.0, 6.0, 0.2, 800.0)
     assert p.rho_form == "residue"
     assert ModifiedACO().turning_operator == (1.0, 0.9, 0.7, 0.5, 0.1)
+    assert ModifiedACO().stage_draw == "ant"  # "most of the artificial ants" (docs/aco.md)
+
+
+def test_the_standard_variants_papers_parameters():
+    mmas, acs = MaxMinACO(), AntColonySystem()
+    assert (mmas.rho, mmas.rho_form, mmas.p_best, mmas.deposit) == (
+        0.02, "evaporation", 0.05, "iteration_best",
+    )  # fmt: skip
+    assert mmas.pheromone_bounds == "mmas" and mmas.reinit_after is not None
+    assert (acs.q0, acs.local_update, acs.rho, acs.deposit) == (0.9, 0.1, 0.1, "global_best")
+    assert acs.evaporation_on == "deposited" and acs.tau0_rule == "nearest_neighbour"
+    # the shared budget, heuristic and motion handling: only the pheromone rules differ
+    for variant in (mmas, acs):
+        assert (variant.ants, variant.iterations, variant.beta, variant.heuristic) == (
+            25, 200, 6.0, "goal",
+        )  # fmt: skip
 
 
 @pytest.mark.parametrize(
@@ -229,11 +248,20 @@ def test_the_papers_defaults():
         ("mark_dead_ends", 1), ("mark_rule", "always"), ("mark_lifetime", 0),
         ("max_backtrack", -2), ("stage_bounds", (0.8, 0.2)), ("early_random", 1.5),
         ("late_greedy", -0.1), ("turn_weight", -1.0), ("max_steps", 0), ("staged", "yes"),
+        ("stage_draw", "walk"), ("pheromone", "both"), ("turn_cost_in", "neither"),
+        ("deposit", "best"), ("evaporation_on", "none"), ("pheromone_bounds", "acs"),
+        ("p_best", 1.0), ("q0", 1.0), ("q0", -0.1), ("local_update", 1.0), ("tau0_rule", "nn"),
+        ("global_best_every", 0), ("global_best_every", 5), ("reinit_after", 10),
     ],
 )  # fmt: skip
 def test_bad_parameters_name_the_field(field, value):
     with pytest.raises(InvalidParameterError, match=field):
         ModifiedACO(**{field: value})
+
+
+def test_bounds_need_evaporation_on_every_edge():
+    with pytest.raises(InvalidParameterError, match="pheromone_bounds"):
+        MaxMinACO(evaporation_on="deposited")
 
 
 def test_sequences_from_config_files_become_tuples():
