@@ -30,6 +30,8 @@ from antbench.report.html import write_html
 from antbench.report.markdown import write_markdown
 from antbench.report.owned import clear_owned, record_owned
 from antbench.report.paper_claims import BASELINE, CANDIDATE, NOT_TESTED, evaluate_claims
+from antbench.report.paper_claims import CSV_COLUMNS as CLAIM_COLUMNS
+from antbench.report.paper_claims import as_dicts as as_claim_dicts
 from antbench.report.progress import Steps, quiet
 from antbench.report.selection import select
 from antbench.report.store_reader import Results, load_results
@@ -203,7 +205,9 @@ def _tables(content: ReportContent, baseline: str, seed: int, progress: Steps) -
     same = [c for c in comparisons if (c.baseline, c.candidate) == (BASELINE, CANDIDATE)]
     claims = evaluate_claims(results, comparison=same[0] if same else None, seed=seed)
     if any(claim.verdict != NOT_TESTED for claim in claims):
-        content.tables.append(views.claims_table(claims, results.metrics))
+        csv = tables.write_csv(as_claim_dicts(claims), folder / "claims.csv", CLAIM_COLUMNS)
+        content.csv_files.append(csv)
+        content.tables.append(views.claims_table(claims, results.metrics, csv))
     else:
         claims = []
     evidence = Evidence(

@@ -26,6 +26,7 @@ class Cell:
     detail: str = ""  # the interval or quartiles, shown after the text
     sort: float | str | None = None  # what a click on the column header sorts by
     numeric: bool = True
+    wrap: bool = False  # long text (a sentence) that may break over lines in HTML
 
 
 @dataclass(frozen=True)

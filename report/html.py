@@ -90,7 +90,7 @@ def _sort_value(cell: Cell) -> str:
 
 
 def _cell(cell: Cell) -> str:
-    classes = "text" if not cell.numeric else ""
+    classes = " ".join(name for name, on in (("text", not cell.numeric), ("wrap", cell.wrap)) if on)
     detail = f"<small>{html.escape(cell.detail)}</small>" if cell.detail else ""
     attr = f' class="{classes}"' if classes else ""
     return f'<td{attr} data-v="{_sort_value(cell)}">{html.escape(cell.text)}{detail}</td>'

@@ -67,6 +67,14 @@ CLAIMS = (
 )
 
 
+CSV_TEST_COLUMNS = (
+    "map", "n_pairs", "baseline", "candidate", "difference", "ci_low", "ci_high", "pvalue",
+    "p_holm",
+)  # fmt: skip
+CSV_COLUMNS = ("claim", "metric", "verdict", "reason", "maps", "better_maps", "worse_maps",
+               *CSV_TEST_COLUMNS)  # fmt: skip
+
+
 @dataclass(frozen=True)
 class ClaimResult:
     """A claim judged: the maps that tested it, the pooled test, which maps went which way."""
@@ -78,6 +86,26 @@ class ClaimResult:
     better: tuple[str, ...]  # maps where the candidate is significantly better
     worse: tuple[str, ...]
     reason: str  # why the verdict, in a sentence
+
+
+def as_dicts(claims: Sequence[ClaimResult]) -> list[dict]:
+    """One CSV row per claim: the verdict, every map that tested it, the pooled test's values."""
+    rows = []
+    for result in claims:
+        row = result.pooled
+        rows.append(
+            {
+                "claim": result.claim.name,
+                "metric": result.claim.metric,
+                "verdict": result.verdict,
+                "reason": result.reason,
+                "maps": "; ".join(result.maps),
+                "better_maps": "; ".join(result.better),
+                "worse_maps": "; ".join(result.worse),
+                **{key: getattr(row, key) if row is not None else None for key in CSV_TEST_COLUMNS},
+            }
+        )
+    return rows
 
 
 def _trials_on(results: Results, keep: Callable[[TrialRecord], bool]) -> Results:

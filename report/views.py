@@ -203,18 +203,27 @@ def claim_numbers(result: ClaimResult, metrics: Catalogue) -> dict[str, str]:
     }
 
 
-def claims_table(claims: Sequence[ClaimResult], metrics: Catalogue) -> TableItem:
+def _maps_cell(result: ClaimResult, most: int = 3) -> Cell:
+    """The maps that test a claim: named when few, counted when many (the CSV names them all)."""
+    if not result.maps:
+        return _text("none")
+    if len(result.maps) <= most:
+        names = ", ".join(result.maps)
+        return Cell(names, sort=names, numeric=False, wrap=True)
+    return Cell(f"{len(result.maps)} maps", sort=len(result.maps))
+
+
+def claims_table(
+    claims: Sequence[ClaimResult], metrics: Catalogue, csv: Path | None = None
+) -> TableItem:
     """One row per claim: the maps that test it, the pooled test, the verdict."""
     rows, classes = [], []
     for result in claims:
         shown = claim_numbers(result, metrics)
-        maps = ", ".join(result.maps) or "none"
         rows.append(
             (
-                _text(result.claim.name),
-                _text(result.claim.metric),
-                _text(maps),
-                _text(shown.get("where", "–")),
+                _text(f"{result.claim.name} ({result.claim.metric})"),
+                _maps_cell(result),
                 Cell(
                     shown.get("pairs", "–"), sort=result.pooled.n_pairs if result.pooled else None
                 ),
@@ -223,7 +232,7 @@ def claims_table(claims: Sequence[ClaimResult], metrics: Catalogue) -> TableItem
                 _text(f"{shown.get('difference', '–')} {shown.get('interval', '')}".strip()),
                 _text(shown.get("p", "–")),
                 _text(result.verdict),
-                _text(result.reason),
+                Cell(result.reason, sort=result.reason, numeric=False, wrap=True),
             )
         )
         classes.append({"supported": "better", "not supported": "worse"}.get(result.verdict, ""))
@@ -232,13 +241,15 @@ def claims_table(claims: Sequence[ClaimResult], metrics: Catalogue) -> TableItem
         anchor=CLAIMS_ANCHOR,
         caption=(
             "each claim of Zhang, Chen and Liu tested as aco-modified against aco-classic on the "
-            "maps that test it (report/paper_claims.py); the pooled test over those maps (the one "
-            "map's test when there is one); supported: better in some test and worse in none"
+            "maps that test it (report/paper_claims.py; the CSV names every map); the pooled test "
+            "over those maps (the one map's test when there is one); supported: better in some "
+            "test and worse in none"
         ),
         columns=(
-            "Claim", "Metric", "Maps that test it", "Test", "Pairs", "aco-classic",
-            "aco-modified", "Difference [95% CI]", "Holm p", "Verdict", "Why",
+            "Claim (metric)", "Maps that test it", "Pairs", "aco-classic", "aco-modified",
+            "Difference [95% CI]", "Holm p", "Verdict", "Why",
         ),
         rows=rows,
+        csv=csv,
         row_classes=tuple(classes),
     )  # fmt: skip

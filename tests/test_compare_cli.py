@@ -248,7 +248,9 @@ def test_the_shipped_regression_suite_is_small_and_pairs_the_two_colonies():
     assert all(p.params == {} for p in suite.planners)  # the paper's defaults
     assert len(suite.seeds) >= 20
     assert {m.name for m in suite.maps} >= {"paper-style-20a", "paper-style-20b", "trap-20"}
-    assert all(m.grid.shape == (20, 20) for m in suite.maps)
+    # small: 20x20 maps, and one 50x50 comb map where the classic colony often fails
+    shapes = [m.grid.shape for m in suite.maps]
+    assert shapes.count((20, 20)) == len(shapes) - 1 and shapes.count((50, 50)) == 1
     assert all(p.optimal_cost is not None for m in suite.maps for p in m.problems)
 
 

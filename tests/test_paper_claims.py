@@ -125,19 +125,19 @@ def test_the_report_claims_agree_with_its_own_tables(tmp_path):
     text = (tmp_path / "out" / "report.md").read_text()
     results = load_results(db)
     claims = evaluate_claims(results)
-    table = {row[0]: row for row in _markdown_table(text, "The paper's claims")}
+    table = {row[0].split(" (")[0]: row for row in _markdown_table(text, "The paper's claims")}
     assert set(table) == {c.claim.name for c in claims}
     for claim in claims:
         shown = claim_numbers(claim, results.metrics)
         row = table[claim.claim.name]
-        assert row[9] == claim.verdict == SUPPORTED
-        assert (row[5], row[6]) == (shown["baseline"], shown["candidate"])
+        assert row[7] == claim.verdict == SUPPORTED
+        assert (row[3], row[4]) == (shown["baseline"], shown["candidate"])
         sentence = next(
             line for line in text.splitlines() if f"The paper's claim: {claim.claim.name}" in line
         )
         assert f"{claim.verdict}: {claim.reason}" in sentence
         assert f"{shown['baseline']} (aco-classic) against {shown['candidate']}" in sentence
-        assert f"Holm p {shown['p']}" in sentence and shown["p"] == row[8]
+        assert f"Holm p {shown['p']}" in sentence and shown["p"] == row[6]
     # the claims judged on every map are the paired comparison tables' pooled rows
     comparison = compare_labels(
         results, "aco-classic", "aco-modified", parse_metrics("length,turns", results.metrics)
@@ -146,10 +146,18 @@ def test_the_report_claims_agree_with_its_own_tables(tmp_path):
         pooled_row = next(r for r in _markdown_table(text, heading) if r[1] == ALL_MAPS)
         claim = next(c for c in claims if c.claim.metric == metric)
         assert (pooled_row[3], pooled_row[4]) == (
-            table[claim.claim.name][5],
-            table[claim.claim.name][6],
+            table[claim.claim.name][3],
+            table[claim.claim.name][4],
         )
-        assert pooled_row[6] == table[claim.claim.name][8]
+        assert pooled_row[6] == table[claim.claim.name][6]
         row = next(r for r in comparison.rows if r.metric == metric and r.map == ALL_MAPS)
         assert claim.pooled == row
-    assert re.search(r"escape from concave traps.*wall-8", text)
+    # every map that tests a claim is named in the claims CSV
+    import csv
+
+    with open(tmp_path / "out" / "tables" / "claims.csv", newline="") as handle:
+        stored = {row["claim"]: row for row in csv.DictReader(handle)}
+    escape = next(c for c in claims if c.claim.name == "escape from concave traps")
+    assert stored[escape.claim.name]["maps"].split("; ") == list(escape.maps)
+    assert stored[escape.claim.name]["verdict"] == SUPPORTED
+    assert re.search(r"escape from concave traps \(success\) \| 6 maps", text)

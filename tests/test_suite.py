@@ -416,7 +416,12 @@ def test_the_budget_sweep_suite_has_the_default_maps_and_every_planner():
 
     sweep = load_suite(packaged_suites()["budget-sweep"])
     default = load_suite(packaged_suites()["default"])
-    assert [m.grid.key for m in sweep.maps] == [m.grid.key for m in default.maps]
+    # every default map but the graded traps (added to the default suite later; the sweep keeps
+    # its size: docs/suites.md)
+    graded = ("u-trap", "comb-trap", "spiral-trap")
+    kept = [m for m in default.maps if not m.name.startswith(graded)]
+    assert len(kept) == len(default.maps) - 5
+    assert [m.grid.key for m in sweep.maps] == [m.grid.key for m in kept]
     built_in = {i.name for i in registry.discover() if i.distribution == "antbench"}
     assert {p.planner for p in sweep.planners} == built_in
     assert all(p.budget_sweep == (0.05, 0.2, 1.0, 5.0) for p in sweep.planners)
