@@ -1,0 +1,133 @@
+"""The report's newer figure sections (pheromone, frame strips, anytime and budget), each as
+(section, stem, title, caption, build) builders that `antbench.report.build` draws in page order.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+from matplotlib.figure import Figure
+
+from antbench.report.figures.anytime import anytime_figure, budget_axis, budget_figure
+from antbench.report.figures.frames import colony_labels, frame_strip_figure
+from antbench.report.figures.pheromone import FIELD as PHEROMONE
+from antbench.report.figures.pheromone import field_labels, pheromone_figure
+from antbench.report.figures.style import Styles, slug
+from antbench.report.store_reader import Results, TrialRecord
+
+# (section, file stem, title, caption, draw): a figure the report may hold (None: nothing to draw)
+Builder = tuple[str, str, str, str, Callable[[], Figure | None]]
+
+
+def frame_builders(results: Results, styles: Styles) -> list[Builder]:
+    """One frame strip per label whose planner is a colony."""
+    builders: list[Builder] = []
+    for label in colony_labels(results):
+        builders.append(
+            (
+                "Colony over iterations",
+                f"frames-{slug(label)}",
+                f"{label}: the best path over the iterations",
+                "The best path so far of one run per map family (the label's median-length "
+                "success on the main problem of the family's largest map) after 1, 5, 10, 25 "
+                "and 50 iterations and at the end of the run. The frames come from replaying "
+                "the stored run's first iterations (same parameters and seed); a replay is "
+                "drawn only when its best length equals the stored trace's at that iteration.",
+                lambda label=label: frame_strip_figure(results, label, styles),
+            )
+        )
+    return builders
+
+
+PHEROMONE_CAPTION = (
+    "The final pheromone of one run of {label} per map family, on the main problem of the "
+    "family's largest map, drawn over the map (log colours over the top four decades; dimmer "
+    "cells show the map) with the path that run returned (white). Per cell: the sum of the "
+    "pheromone on the legal moves into it. The run is the label's median-length trial when its "
+    'field is stored (the suite\'s `[report] pheromone`, by default "median"), else the stored '
+    "one with the lowest seed."
+)
+
+
+def pheromone_builders(results: Results) -> list[Builder]:
+    """One pheromone figure per label with stored fields."""
+    with_field = results.field_trials(PHEROMONE)
+    return [
+        (
+            "Pheromone",
+            f"pheromone-{slug(label)}",
+            f"Pheromone of {label}",
+            PHEROMONE_CAPTION.format(label=label),
+            lambda label=label: pheromone_figure(results, label, with_field),
+        )
+        for label in (field_labels(results, with_field) if with_field else [])
+    ]
+
+
+ANYTIME_CAPTION = (
+    "Left: length of the best path so far{relative}, median (line) and interquartile band over "
+    "the trials that have a path at that moment, so a curve starts at its label's first "
+    "solution. Right: the share of trials that have a path by then (the rest are unsolved). "
+    "Time is each planner's own clock from its start; in a budget sweep only each label's "
+    "largest budget enters."
+)
+BUDGET_CAPTION = (
+    "Planner Arena style, from the budget sweep: left, the share of trials solved within each "
+    "budget (95% Wilson intervals); right, the median length of the solved trials{relative} with "
+    "interquartile bars. Every budget is its own set of trials."
+)
+
+
+def _relative(results: Results, trials: Sequence[TrialRecord]) -> str:
+    if all((p := results.problems.get(t.problem_key)) and p.optimal_cost for t in trials):
+        return " relative to the optimum"
+    return ""
+
+
+def _problem_title(results: Results, problem_key: str) -> str:
+    problem = results.problems.get(problem_key)
+    record = results.maps.get(problem.map_key) if problem else None
+    map_name = record.name if record else "?"
+    name = problem.name if problem else problem_key[:12]
+    return map_name if name == map_name else f"{map_name} ({name})"
+
+
+def anytime_builders(results: Results, styles: Styles) -> list[Builder]:
+    """Anytime figures per family and per problem; budget figures when the store has a sweep."""
+    by_family: dict[str, list[TrialRecord]] = {}
+    by_problem: dict[str, list[TrialRecord]] = {}
+    for t in results.trials:
+        by_family.setdefault(results.family_of(t), []).append(t)
+        by_problem.setdefault(t.problem_key, []).append(t)
+    problems = sorted(by_problem, key=lambda k: (results.family_of(by_problem[k][0]),
+                                                 _problem_title(results, k)))  # fmt: skip
+    builders: list[Builder] = []
+    for kind, figure, caption in (
+        ("Anytime", anytime_figure, ANYTIME_CAPTION),
+        ("Budget", budget_figure, BUDGET_CAPTION),
+    ):
+        if kind == "Budget" and budget_axis(results.trials) is None:
+            continue
+        for family in results.families:
+            chosen = by_family[family]
+            builders.append(
+                (
+                    kind,
+                    f"{kind.lower()}-{slug(family)}",
+                    f"{kind} on {family} maps",
+                    caption.format(relative=_relative(results, chosen)),
+                    lambda f=figure, c=chosen, w=f"{family} maps": f(results, c, styles, w),
+                )
+            )
+        for key in problems:
+            chosen, where = by_problem[key], _problem_title(results, key)
+            builders.append(
+                (
+                    f"{kind} per problem",
+                    f"{kind.lower()}-problem-{slug(where)}-{key[:8]}",
+                    f"{kind} on {where}",
+                    caption.format(relative=_relative(results, chosen)),
+                    lambda f=figure, c=chosen, w=where: f(results, c, styles, w, small=True),
+                )
+            )
+    return builders
