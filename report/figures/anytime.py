@@ -122,10 +122,11 @@ def anytime_figure(
         cost_ax.fill_between(grid, low, high, color=styles.colour(label), alpha=0.18, linewidth=0)
         share_ax.plot(grid, share, linewidth=1.8, label=label, **styles.line(label))
     cost_ax.set_ylabel("best path length / optimum" if optima else "best path length")
-    cost_ax.set_title(f"{where}: best length of the solved trials")
+    figure.suptitle(where, fontsize=10 if small else 12)
+    cost_ax.set_title("best length of the solved trials", fontsize=9 if small else 11)
     share_ax.set_ylabel("share of trials with a path")
     share_ax.set_ylim(-0.02, 1.05)
-    share_ax.set_title(f"{where}: solved fraction")
+    share_ax.set_title("solved fraction", fontsize=9 if small else 11)
     for ax in (cost_ax, share_ax):
         ax.set_xscale("log")
         ax.xaxis.set_minor_locator(NullLocator())  # minor log ticks: most of the drawing
@@ -210,11 +211,12 @@ def budget_figure(
         ax.grid(True, alpha=0.3)
     share_ax.set_ylim(-0.02, 1.05)
     share_ax.set_ylabel("solved fraction (95% Wilson CI)")
-    share_ax.set_title(f"{where}: solved fraction by budget")
+    figure.suptitle(where, fontsize=10 if small else 12)
+    share_ax.set_title("solved fraction by budget", fontsize=9 if small else 11)
     cost_ax.set_ylabel(
         "median length / optimum (IQR bars)" if optima else "median length (IQR bars)"
     )
-    cost_ax.set_title(f"{where}: length of the solved trials by budget")
+    cost_ax.set_title("length of the solved trials by budget", fontsize=9 if small else 11)
     figure.legend(
         *share_ax.get_legend_handles_labels(),
         loc="outside lower center",
