@@ -218,3 +218,15 @@ def test_the_frame_strip_replays_the_stored_run_and_refuses_a_trace_it_does_not_
     titles = [ax.get_title().split("\n")[0] for ax in figure.axes if ax.get_title()]
     assert "iteration 5" not in titles and "iteration 10" in titles
     assert "iteration(s) 5 differed from the stored trace" in figure.get_suptitle()
+
+
+def test_a_bad_pheromone_choice_is_one_line_naming_the_key():
+    from antbench.benchmarks.errors import SuiteError
+
+    with pytest.raises(SuiteError) as error:
+        parse_suite(SUITE.format(report='[report]\npheromone = "al"'))
+    message = str(error.value)
+    assert "report.pheromone" in message and "did you mean 'all'" in message
+    assert "\n" not in message
+    with pytest.raises(SuiteError, match=r"report\.colour"):
+        parse_suite(SUITE.format(report='[report]\ncolour = "x"'))
