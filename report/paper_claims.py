@@ -149,6 +149,8 @@ def _judge(claim: Claim, comparison: Comparison) -> ClaimResult:
     rows = [r for r in comparison.rows if r.metric == claim.metric]
     per_map = [r for r in rows if r.map != ALL_MAPS]
     pooled = next((r for r in rows if r.map == ALL_MAPS), per_map[0] if len(per_map) == 1 else None)
+    if not any(r.n_pairs for r in per_map):
+        return _not_tested(claim, f"no pairs with a {claim.metric} value on either side")
     verdict, better, worse = _verdict(rows, pooled)
     maps = tuple(r.map for r in per_map)
     if verdict == SUPPORTED:
