@@ -1,8 +1,9 @@
 """The colony's per-map setup, built once per map and reused by every solve in a worker.
 
-A classic solve on maze512-1-0 spent 122 of its 146 ms building whole-map arrays that depend only
-on the map (the legal-move table) or on the map, the goal and the heuristic's parameters (eta^beta),
-plus two small turning tables that depend only on the motion model and the operator. They are
+Every solve used to rebuild whole-map arrays that depend only on the map (the legal-move table) or
+on the map, the goal and the heuristic's parameters (eta^beta), plus two small turning tables that
+depend only on the motion model and the operator: 73-76 ms of each solve on maze512-1-0
+(docs/aco.md, "Per-map setup"). They are
 kept here in one LRU bounded by count and bytes (`antbench.planners.bounded_cache`), keyed by the
 map's content hash `GridMap.key` (the harness hands each trial a fresh copy of the map, so object
 identity would never hit). Every array is read-only: the kernel only reads them, and a write by
