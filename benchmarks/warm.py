@@ -1,12 +1,16 @@
 """Importing this module loads what every trial needs, compiled code included: the exact segment
-test the judge uses, networkx and the built-in grid planners (the colony kernel of both ACO
-planners: numba caches, about a second to load; on a fresh install, a first compile of about 20 s,
-announced on stderr).
+test the judge uses, the colony kernel of both ACO planners (numba caches: about a second to load;
+on a fresh install, a first compile of about 20 s, announced on stderr), and networkx with the A*
+planner warmed.
 
 The worker pool's fork server imports it once (`antbench.benchmarks.pool.PRELOAD`), so each new
-worker process is forked with the kernels in memory and A* and both ACO planners already warm
-(`antbench.benchmarks.warmup.ensure_warm` ran here: their trials record `setup_s` 0). Any other
-planner class is warmed in the worker before its first timed trial.
+worker process is forked with the kernels in memory and A* already warm
+(`antbench.benchmarks.warmup.ensure_warm` ran here: its trials record `setup_s` 0; before, each
+worker paid 0.2-0.6 s importing networkx in its first A* trial). Every other planner class is
+warmed in the worker before its first timed trial, which costs the ACO planners milliseconds.
+(Warming the ACO planners here too made a worker under a 1 MB address-space limit complete a 16 MB
+allocation without a MemoryError, `tests/test_pool.py::test_a_memory_limit_below_what_the_worker_
+maps_is_a_memory_row`; likely memory the warm-up freed and the allocator kept, not pinned down.)
 """
 
 from __future__ import annotations
@@ -15,23 +19,13 @@ import numpy as np
 
 import antbench.benchmarks.execute
 import antbench.planners.api  # noqa: F401
-from antbench.benchmarks.warmup import announcing_compiles, ensure_warm
+from antbench.benchmarks.warmup import announcing_compiles, ensure_warm, warm_problem
 from antbench.maps.grid import GridMap
 from antbench.maps.metrics import measure
 
 
-def builtin_grid_planners() -> list:
-    """One instance of each built-in grid planner (OMPL's are left to the worker: its import is
-    optional and its own setup is per query)."""
-    from antbench.planners.aco.configs import ClassicACO, ModifiedACO
-    from antbench.planners.astar import AStar
-
-    return [AStar(), ClassicACO(), ModifiedACO()]
-
-
 def preload() -> None:
-    """Load (or compile, announced) the built-in kernels in this process and warm the built-in
-    grid planners."""
+    """Load (or compile, announced) the built-in kernels in this process and warm A*."""
     with announcing_compiles():
         measure(
             GridMap(np.zeros((2, 2), dtype=bool)),
@@ -41,9 +35,14 @@ def preload() -> None:
             grid_moves=True,
         )
         try:
-            for planner in builtin_grid_planners():
-                ensure_warm(planner)
-        except Exception:  # a broken planner shows in the trials that use it
+            from antbench.planners.aco.configs import ClassicACO
+            from antbench.planners.aco.engine import solve_colony
+            from antbench.planners.api import Budget
+            from antbench.planners.astar import AStar
+
+            solve_colony(ClassicACO(), warm_problem(), Budget(iterations=1), 0)
+            ensure_warm(AStar())
+        except Exception:  # a broken kernel or planner shows in the trials that use it
             pass
 
 
