@@ -158,7 +158,8 @@ def mixed_trials() -> list:
 
 def test_mixed_suite_cost_per_trial_beyond_runtime(benchmark):
     """Each trial through one warm worker: the call's wall time minus the trial's `runtime_s`
-    (and `setup_s`, 0 for these planners: the fork server warmed them). Target: under 2 ms."""
+    and `setup_s` (the warm-up: 0 for A*, warmed by the fork server; 1-2 ms for the colony's first
+    trial). Target: under 2 ms."""
     import statistics
 
     trials = mixed_trials()
