@@ -135,9 +135,9 @@ name = "mixed"
 seeds = 19
 timeout = 60
 [[maps]]
-preset = "paper-20a"
+preset = "paper-style-20a"
 [[maps]]
-preset = "paper-20b"
+preset = "paper-style-20b"
 [[maps]]
 preset = "trap-20"
 [[maps]]
@@ -158,7 +158,8 @@ def mixed_trials() -> list:
 
 def test_mixed_suite_cost_per_trial_beyond_runtime(benchmark):
     """Each trial through one warm worker: the call's wall time minus the trial's `runtime_s`
-    (and `setup_s`, 0 for these planners: the fork server warmed them). Target: under 2 ms."""
+    and `setup_s` (the warm-up: 0 for A*, warmed by the fork server; 1-2 ms for the colony's first
+    trial). Target: under 2 ms."""
     import statistics
 
     trials = mixed_trials()

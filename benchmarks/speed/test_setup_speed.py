@@ -4,7 +4,7 @@ same tables from the per-worker cache (pytest-benchmark; `planners/aco/setup_cac
     pytest benchmarks/speed/test_setup_speed.py                       # measure
     pytest benchmarks/speed/test_setup_speed.py --benchmark-disable   # smoke test
 
-Maps: paper-20a (20x20), the maze-256 preset (256x256) and MovingAI maze512-1-0 (512x512, from
+Maps: paper-style-20a (20x20), the maze-256 preset (256x256) and MovingAI maze512-1-0 (512x512, from
 ../shared). Each round makes what `engine._run` takes from the cache for a classic solve: the move
 table, eta^beta of the goal heuristic and the turning tables. Figures: docs/aco.md, "Per-map
 setup".
@@ -29,7 +29,7 @@ def _preset(name: str) -> Problem:
     return Problem(loaded.map, loaded.default_start, loaded.default_goal, name=name)
 
 
-@pytest.fixture(params=["paper-20a", "maze-256", "maze512-1-0"])
+@pytest.fixture(params=["paper-style-20a", "maze-256", "maze512-1-0"])
 def problem(request, shared_or_none) -> Problem:
     if request.param != "maze512-1-0":
         return _preset(request.param)

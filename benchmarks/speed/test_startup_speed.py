@@ -20,8 +20,8 @@ COMMANDS = {
     "help": ["--help"],
     "planners": ["planners"],
     "maps-list": ["maps", "list"],
-    "plan-astar": ["plan", "paper-20a", "--planner", "astar", "--json"],
-    "plan-aco-classic": ["plan", "paper-20a", "--planner", "aco-classic", "--json"],
+    "plan-astar": ["plan", "paper-style-20a", "--planner", "astar", "--json"],
+    "plan-aco-classic": ["plan", "paper-style-20a", "--planner", "aco-classic", "--json"],
 }
 
 
