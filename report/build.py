@@ -9,12 +9,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from matplotlib.figure import Figure
-
 from antbench.report import tables, views
 from antbench.report.compare import COLUMNS as COMPARISON_COLUMNS
 from antbench.report.compare import Comparison, as_dicts, compare_labels, parse_metrics
 from antbench.report.content import FigureItem, ReportContent
+from antbench.report.drawing import Drawing, usable_cpus
 from antbench.report.errors import ReportError
 from antbench.report.figure_sections import (
     Builder,
@@ -28,7 +27,7 @@ from antbench.report.figures.distributions import distribution_figure
 from antbench.report.figures.gallery import gallery_figure
 from antbench.report.figures.overview import overview_figure
 from antbench.report.figures.paths import path_overlay_figure
-from antbench.report.figures.style import FORMATS, Styles, save, slug
+from antbench.report.figures.style import FORMATS, Styles, slug
 from antbench.report.figures.success import success_figure
 from antbench.report.figures.turns import turn_histogram_figure
 from antbench.report.findings import Evidence, findings
@@ -44,6 +43,8 @@ from antbench.report.store_reader import Results, load_results
 from antbench.report.suite_labels import SuiteLabels, suite_labels
 
 REPORT_METRICS = "success,length,turns,runtime"
+# processes drawing figures at most: each holds a copy of the store and matplotlib
+MAX_DRAWING_WORKERS = 4
 
 
 # The standard ACO variants: each one present is also a baseline for the modified colony.
@@ -64,14 +65,6 @@ def comparison_pairs(results: Results, baseline: str) -> list[tuple[str, str]]:
             if names.get(label) == MODIFIED_COLONY and (base, label) not in pairs:
                 pairs.append((base, label))
     return pairs
-
-
-def _save(
-    content: ReportContent, figure: Figure | None, stem: str, formats: Sequence[str]
-) -> tuple[Path, ...]:
-    if figure is None:
-        return ()
-    return tuple(save(figure, content.out_dir / "figures", stem, formats))
 
 
 def _figure_builders(
@@ -164,17 +157,15 @@ def _figure_builders(
 SMALL_SECTIONS = ("Paths per map", "Anytime per problem", "Budget per problem")
 
 
-def _draw_figures(
-    content: ReportContent, builders: Sequence[Builder], formats: Sequence[str], progress: Steps
+def _add_figures(
+    content: ReportContent, builders: Sequence[Builder], saved: Sequence[tuple[Path, ...]]
 ) -> None:
-    for section, stem, title, caption, build in builders:
-        saved = _save(content, build(), stem, formats)
-        if saved:
+    for (section, _, title, caption, _), paths in zip(builders, saved, strict=True):
+        if paths:
             small = section in SMALL_SECTIONS
             content.figures.append(
-                FigureItem(section, title, caption, saved[0], saved[1:], small=small)
+                FigureItem(section, title, caption, paths[0], paths[1:], small=small)
             )
-        progress.advance(stem)
 
 
 SUMMARY_CAPTION = (
@@ -292,14 +283,17 @@ def build_report(
     maps: Sequence[str] = (),
     formats: Sequence[str] | str | None = None,
     progress: Steps | None = None,
+    workers: int | None = None,
 ) -> list[Path]:
     """Write the report of one store into out_dir; returns every file written.
 
     `baseline` is the label the paired tables compare every other label against (default: the
     suite's first label, see antbench.report.suite_labels); `planners` (labels) and `maps`
     (names, families or shell patterns) report part of the store; `formats` are the figure files
-    to write besides PNG (svg, pdf). Bad options are a ReportError raised before anything is
-    written. The figures and tables the previous report in out_dir listed are removed first.
+    to write besides PNG (svg, pdf); `workers` the processes that draw the figures (default: one
+    per usable CPU, at most MAX_DRAWING_WORKERS; 1 draws them in this process). Bad options are
+    a ReportError raised before anything is written. The figures and tables the previous report
+    in out_dir listed are removed first.
     """
     progress = progress or quiet()
     chosen_formats = check_formats(formats)
@@ -326,10 +320,16 @@ def build_report(
     builders = _figure_builders(content, styles, suite, seed)
     comparisons = len(comparison_pairs(results, baseline))
     progress.add(comparisons + 1 + len(builders) + 1)  # the overview and the pages: one each
-    _tables(content, baseline, seed, progress)
-    overview = _save(
-        content, overview_figure(results, styles, results.labels), "overview", chosen_formats
-    )
+    jobs = [("overview", lambda: overview_figure(results, styles, results.labels))]
+    jobs += [(stem, build) for _, stem, _, _, build in builders]
+    if workers is None:
+        workers = min(usable_cpus(), MAX_DRAWING_WORKERS)
+    drawing = Drawing(jobs, out / "figures", chosen_formats, workers)
+    try:  # the tables are worked out here while the workers draw
+        _tables(content, baseline, seed, progress)
+        overview, *saved = drawing.results(progress.advance)
+    finally:
+        drawing.close()
     if overview:
         content.overview = FigureItem(
             "Summary",
@@ -340,8 +340,7 @@ def build_report(
             overview[0],
             overview[1:],
         )
-    progress.advance("overview")
-    _draw_figures(content, builders, chosen_formats, progress)
+    _add_figures(content, builders, saved)
     html_path = write_html(content, out / "index.html")
     md_path = write_markdown(content, out / "report.md")
     progress.advance("pages")

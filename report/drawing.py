@@ -1,0 +1,91 @@
+"""Drawing the report's figures in worker processes: the figures are independent, so on two
+cores two of them are drawn and saved at a time, while the parent works out the tables.
+
+The workers are forked (they inherit the loaded store and the figure builders, which close over
+it and cannot be pickled); each returns only the paths it wrote. The figures come back in the
+builders' order whatever order they finish in, and a figure's files do not depend on the process
+that drew it, so the report is the same file for file as when drawn serially. Where fork is not
+available, or only one CPU is usable, everything is drawn in this process.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
+from pathlib import Path
+
+from matplotlib.figure import Figure
+
+from antbench.report.figures.style import save
+
+# (file stem, draw): a figure to draw (None: nothing to draw) and save under its stem
+Job = tuple[str, Callable[[], Figure | None]]
+
+# the jobs of the pool being started: set before the fork, so that the workers inherit them
+_JOBS: Sequence[Job] = ()
+# figures that cost several times a plain one (the frame strips run a planner): started first
+HEAVY_PREFIXES = ("frames-",)
+
+
+def usable_cpus() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+def draw_one(job: Job, folder: Path, formats: Sequence[str]) -> tuple[Path, ...]:
+    stem, build = job
+    figure = build()
+    return () if figure is None else tuple(save(figure, folder, stem, formats))
+
+
+def _draw_index(index: int, folder: Path, formats: Sequence[str]) -> tuple[Path, ...]:
+    return draw_one(_JOBS[index], folder, formats)
+
+
+class Drawing:
+    """The figures of `jobs`, drawn by up to `workers` processes from construction on; `results`
+    waits for them and gives each job's saved paths in job order."""
+
+    def __init__(
+        self, jobs: Sequence[Job], folder: Path, formats: Sequence[str], workers: int
+    ) -> None:
+        global _JOBS
+        self._jobs, self._folder, self._formats = list(jobs), folder, tuple(formats)
+        self._pool: ProcessPoolExecutor | None = None
+        self._futures: dict[int, Future] = {}
+        forkable = "fork" in multiprocessing.get_all_start_methods()
+        if workers < 2 or len(self._jobs) < 2 or not forkable:
+            return
+        _JOBS = self._jobs
+        context = multiprocessing.get_context("fork")
+        self._pool = ProcessPoolExecutor(min(workers, len(self._jobs)), mp_context=context)
+        heavy = [i for i, (stem, _) in enumerate(self._jobs) if stem.startswith(HEAVY_PREFIXES)]
+        for index in heavy + [i for i in range(len(self._jobs)) if i not in set(heavy)]:
+            self._futures[index] = self._pool.submit(
+                _draw_index, index, self._folder, self._formats
+            )
+
+    def results(self, done: Callable[[str], None]) -> list[tuple[Path, ...]]:
+        """Each job's paths in job order; `done(stem)` as each is collected."""
+        out = []
+        try:
+            for index, job in enumerate(self._jobs):
+                if self._pool is None:
+                    out.append(draw_one(job, self._folder, self._formats))
+                else:
+                    out.append(self._futures[index].result())
+                done(job[0])
+        finally:
+            self.close()
+        return out
+
+    def close(self) -> None:
+        global _JOBS
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+            _JOBS = ()
