@@ -8,7 +8,6 @@ from pathlib import Path
 
 from matplotlib import rc_context
 from matplotlib.figure import Figure
-from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
 # Okabe-Ito: distinguishable for colour-blind readers and in greyscale together with the styles.
 COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442")
@@ -107,42 +106,24 @@ def new_figure(width: float = 7.0, height: float = 4.0) -> Figure:
 
 
 FORMATS = ("png", "svg", "pdf")
-DPI = 150
 
 
 def save(
     figure: Figure, folder: Path, stem: str, formats: Sequence[str] = ("png", "svg")
 ) -> list[Path]:
     """Write the figure once per format (PNG at 150 dpi for screens and Markdown, SVG or PDF for
-    print). The layout is computed once, before the first format, then the engine is dropped:
-    matplotlib would otherwise draw the whole figure once more before each file just to lay it
-    out (about a third of a figure's cost), and a second format renders the same layout."""
+    print). The layout is computed once, for the first format, then frozen: a second format
+    only renders the same layout again."""
     folder.mkdir(parents=True, exist_ok=True)
-    freeze_layout(figure, DPI)
     out = []
     for fmt in formats:
         path = folder / f"{stem}.{fmt}"
         # a fixed salt for the SVG's element ids: the same store gives byte-identical files
         with rc_context({"svg.hashsalt": stem}):
-            figure.savefig(path, format=fmt, dpi=DPI, metadata=_metadata(fmt))
+            figure.savefig(path, format=fmt, dpi=150, metadata=_metadata(fmt))
+        figure.set_layout_engine("none")
         out.append(path)
     return out
-
-
-def freeze_layout(figure: Figure, dpi: float) -> None:
-    """Run the figure's layout engine once at `dpi` (the saved files' resolution), then remove it,
-    so that savefig draws each file once instead of twice."""
-    engine = figure.get_layout_engine()
-    if engine is None or isinstance(engine, PlaceHolderLayoutEngine):
-        figure.set_layout_engine(None)
-        return
-    shown_dpi = figure.dpi
-    figure.set_dpi(dpi)
-    try:
-        engine.execute(figure)
-    finally:
-        figure.set_dpi(shown_dpi)
-    figure.set_layout_engine(None)
 
 
 def _metadata(fmt: str) -> dict[str, str | None]:
