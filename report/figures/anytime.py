@@ -22,10 +22,9 @@ from collections.abc import Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.ticker import NullLocator
 
 from antbench.report.figures.convergence import step_values
-from antbench.report.figures.style import Styles, new_figure
+from antbench.report.figures.style import Styles, log_ticks, new_figure
 from antbench.report.stats import wilson_interval
 from antbench.report.store_reader import LengthCurve, Results, TrialRecord
 
@@ -129,7 +128,7 @@ def anytime_figure(
     share_ax.set_title("solved fraction", fontsize=9 if small else 11)
     for ax in (cost_ax, share_ax):
         ax.set_xscale("log")
-        ax.xaxis.set_minor_locator(NullLocator())  # minor log ticks: most of the drawing
+        log_ticks(ax.xaxis)
         ax.set_xlabel("time, s (log scale)")
         ax.grid(True, alpha=0.3)
     if cost_ax.get_lines():
@@ -206,7 +205,7 @@ def budget_figure(
     unit = "s" if axis == "seconds" else "iterations"
     for ax in (share_ax, cost_ax):
         ax.set_xscale("log")
-        ax.xaxis.set_minor_locator(NullLocator())  # minor log ticks: most of the drawing
+        log_ticks(ax.xaxis)
         ax.set_xlabel(f"budget, {unit} (log scale)")
         ax.grid(True, alpha=0.3)
     share_ax.set_ylim(-0.02, 1.05)

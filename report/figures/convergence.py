@@ -21,9 +21,8 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
-from matplotlib.ticker import NullFormatter
 
-from antbench.report.figures.style import Styles, new_figure
+from antbench.report.figures.style import Styles, log_ticks, new_figure
 from antbench.report.store_reader import LengthCurve, Results, TrialRecord
 
 TIME_POINTS = 200
@@ -142,7 +141,7 @@ def convergence_figure(results: Results, family: str, styles: Styles) -> Figure 
         last_iterations
     ):
         by_iter.set_xscale("log")
-        by_iter.xaxis.set_minor_formatter(NullFormatter())
+        log_ticks(by_iter.xaxis)
     by_iter.set_xlabel("iteration (log scale)" if by_iter.get_xscale() == "log" else "iteration")
     by_iter.set_ylabel(ylabel)
     by_iter.set_title(f"{family}: best cost by iteration")
@@ -157,7 +156,7 @@ def convergence_figure(results: Results, family: str, styles: Styles) -> Figure 
             )
             _plot(by_time, time_grid, curves, label, styles)
         by_time.set_xscale("log")
-        by_time.xaxis.set_minor_formatter(NullFormatter())
+        log_ticks(by_time.xaxis)
     by_time.set_xlabel("time, s (log scale)")
     by_time.set_ylabel(ylabel)
     by_time.set_title(f"{family}: best cost by time")

@@ -10,9 +10,8 @@ import math
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.ticker import NullFormatter
 
-from antbench.report.figures.style import Styles, new_figure
+from antbench.report.figures.style import Styles, log_ticks, new_figure
 from antbench.report.store_reader import Results
 
 
@@ -68,5 +67,5 @@ def distribution_figure(results: Results, family: str, styles: Styles) -> Figure
         ax.grid(True, axis="y", alpha=0.3)
         if metric == "runtime" and any(v > 0 for d in data for v in d):
             ax.set_yscale("log")
-            ax.yaxis.set_minor_formatter(NullFormatter())
+            log_ticks(ax.yaxis)
     return figure

@@ -7,7 +7,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from matplotlib import rc_context
+from matplotlib.axis import Axis
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter, NullLocator
 
 # Okabe-Ito: distinguishable for colour-blind readers and in greyscale together with the styles.
 COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442")
@@ -98,6 +100,18 @@ class Styles:
 
     def hatch(self, label: str) -> str:
         return self._by_label[label]["hatch"]
+
+
+def _plain(value: float, _position: object = None) -> str:
+    return f"{value:g}"
+
+
+def log_ticks(axis: Axis) -> None:
+    """Decade ticks on a log axis labelled as plain numbers (0.01, 1, 100) and no minor ticks:
+    matplotlib's default labels are mathtext (10 to a power), whose parsing and the minor
+    ticks' layout were most of the cost of drawing a log axis."""
+    axis.set_minor_locator(NullLocator())
+    axis.set_major_formatter(FuncFormatter(_plain))
 
 
 def new_figure(width: float = 7.0, height: float = 4.0) -> Figure:
