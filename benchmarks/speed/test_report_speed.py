@@ -10,7 +10,9 @@ and the same store made 5 and 10 times larger by copying every trial under new s
 trials is measured without planning for ten minutes. Each timing covers the work of the command
 after Python has started and imported it: reading the store, the statistics, the figures, the
 files. Baselines in the same run: `compare` with scipy's own Wilcoxon (one sign pattern at a
-time), and the report with SVG beside PNG (the former default). Figures: docs/report.md, "Cost".
+time), the report with SVG beside PNG (the former default), and the report with every figure
+drawn in this process (`workers=1`; by default one worker process per usable CPU draws them).
+Figures: docs/report.md, "Cost".
 """
 
 from __future__ import annotations
@@ -129,3 +131,12 @@ def test_report_with_svg_baseline(benchmark, default_store, tmp_path):
         iterations=1,
     )  # fmt: skip
     assert list((tmp_path / "out" / "figures").glob("*.svg"))
+
+
+def test_report_serial_baseline(benchmark, default_store, tmp_path):
+    """The default report with its figures drawn in this process, one after another, as before
+    they were drawn in worker processes."""
+    benchmark.pedantic(
+        build_report, (default_store, tmp_path / "out"), {"workers": 1}, rounds=1, iterations=1
+    )
+    assert (tmp_path / "out" / "index.html").is_file()
