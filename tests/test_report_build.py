@@ -370,3 +370,17 @@ def test_markdown_shows_labels_as_text(tmp_path):
     assert escaped in text
     for raw in ("*bold*", "[link](", "<img", "a|b", "`code`"):
         assert raw not in text.replace(escaped, ""), raw
+
+
+def test_figures_drawn_in_workers_are_the_files_drawn_serially(built, tmp_path):
+    """The worker processes change nothing a reader sees: the same files, byte for byte, and the
+    same page (so the figures in the same order)."""
+    db, _ = built
+    serial, pooled = tmp_path / "serial", tmp_path / "pooled"
+    build_report(db, serial, workers=1)
+    build_report(db, pooled, workers=2)
+    files = sorted(p.relative_to(serial) for p in serial.rglob("*") if p.is_file())
+    assert files == sorted(p.relative_to(pooled) for p in pooled.rglob("*") if p.is_file())
+    assert any(f.suffix == ".png" for f in files)
+    for name in files:
+        assert (serial / name).read_bytes() == (pooled / name).read_bytes(), name
