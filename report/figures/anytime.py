@@ -24,7 +24,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from antbench.report.figures.convergence import step_values
-from antbench.report.figures.style import Styles, log_ticks, new_figure
+from antbench.report.figures.style import Styles, fixed_figure, log_ticks, new_figure
 from antbench.report.stats import wilson_interval
 from antbench.report.store_reader import LengthCurve, Results, TrialRecord
 
@@ -94,6 +94,11 @@ def solved_quartiles(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
     return share, out[0], out[1], out[2]
 
 
+def _small_figure() -> Figure:
+    """A problem's anytime figure: one of many alike, laid out by hand (style.fixed_figure)."""
+    return fixed_figure(*SMALL, left=0.62, right=0.1, bottom=0.48, top=0.5, gap=0.78, columns=2)
+
+
 def anytime_figure(
     results: Results,
     trials: Sequence[TrialRecord],
@@ -111,7 +116,7 @@ def anytime_figure(
     if positive.size == 0:
         return None
     grid = np.geomspace(positive.min(), positive.max() * 1.0001, TIME_POINTS)
-    figure = new_figure(*(SMALL if small else LARGE))
+    figure = _small_figure() if small else new_figure(*LARGE)
     cost_ax, share_ax = figure.subplots(1, 2, sharex=True)
     for label in [lb for lb in results.labels if lb in by_label]:
         curves = np.array([step_values(c.seconds, c.best_length, grid) for c in by_label[label]])

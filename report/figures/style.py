@@ -119,6 +119,32 @@ def new_figure(width: float = 7.0, height: float = 4.0) -> Figure:
     return figure
 
 
+def fixed_figure(
+    width: float,
+    height: float,
+    *,
+    left: float,
+    right: float,
+    bottom: float,
+    top: float,
+    gap: float,
+    columns: int,
+) -> Figure:
+    """A figure whose margins and gap between `columns` axes are fixed in inches. For the many
+    small figures of one kind (an anytime figure per problem): a layout engine makes savefig draw
+    each figure twice, once to lay it out, which was about 40% of their cost."""
+    figure = Figure(figsize=(width, height))
+    axes_width = (width - left - right - gap * (columns - 1)) / columns
+    figure.subplots_adjust(
+        left=left / width,
+        right=1 - right / width,
+        bottom=bottom / height,
+        top=1 - top / height,
+        wspace=gap / axes_width,
+    )
+    return figure
+
+
 FORMATS = ("png", "svg", "pdf")
 
 
