@@ -302,14 +302,8 @@ def _plain_array(array: np.ndarray) -> list:
 
 
 def _trace_plain(trace: Any) -> dict[str, list]:
-    """`Trace.to_dict()`'s columns, each converted as one array."""
-    columns = {
-        "iteration": trace.iteration,
-        "seconds": trace.seconds,
-        "best_cost": trace.best_cost,
-        **trace.extra,
-    }
-    return {str(name): _plain_array(np.asarray(values)) for name, values in columns.items()}
+    """`Trace.columns()`, each converted as one array."""
+    return {str(name): _plain_array(np.asarray(v)) for name, v in trace.columns().items()}
 
 
 def _judge(

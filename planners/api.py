@@ -193,15 +193,18 @@ class Trace:
         # MappingProxyType does not pickle; rebuild from plain values (workers ship traces back).
         return (Trace, (self.iteration, self.seconds, self.best_cost, dict(self.extra)))
 
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every series by its stored name: the three required ones, then the extras."""
+        return {
+            "iteration": self.iteration,
+            "seconds": self.seconds,
+            "best_cost": self.best_cost,
+            **self.extra,
+        }
+
     def to_dict(self) -> dict[str, list]:
         """Plain lists, for JSON and the results store."""
-        out: dict[str, list] = {
-            "iteration": self.iteration.tolist(),
-            "seconds": self.seconds.tolist(),
-            "best_cost": self.best_cost.tolist(),
-        }
-        out.update({k: v.tolist() for k, v in self.extra.items()})
-        return out
+        return {name: values.tolist() for name, values in self.columns().items()}
 
     def __eq__(self, other: object) -> bool:
         """Same iterations, costs and extras; wall-clock `seconds` never repeat: not compared."""

@@ -9,12 +9,13 @@ import sys
 
 import numpy as np
 import pytest
+from greedy_walker import greedy_end
 from scipy import ndimage
 
 from antbench.maps.errors import MapError
 from antbench.maps.generators import GENERATORS, generate, parameters
 from antbench.maps.generators.traps import c_trap, u_trap
-from antbench.maps.grid import GridMap, MotionModel
+from antbench.maps.grid import MotionModel
 from antbench.maps.loaded import FAMILIES
 from antbench.maps.shortest import distances_from, optimal_cost
 
@@ -25,18 +26,6 @@ SIZES = {"random": (30, 40), "concave-traps": (40, 60), "nested-traps": (50, 70)
 def make(name: str, seed: int, **params):
     height, width = SIZES.get(name, (40, 60))
     return generate(name, height=height, width=width, seed=seed, **params)
-
-
-def greedy_end(grid: GridMap, start, goal):
-    """Where a walker stops that steps to the neighbour nearest the goal while that gets nearer."""
-    cell = start
-    while cell != goal:
-        here = math.dist(cell, goal)
-        best = min((math.dist(n, goal), n) for n, _ in grid.neighbours(cell))
-        if best[0] >= here:
-            return cell
-        cell = best[1]
-    return cell
 
 
 def walls_crossed(blocked: np.ndarray, cell, step) -> int:

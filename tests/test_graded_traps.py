@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from greedy_walker import greedy_end
 from scipy import ndimage
 
 from antbench.maps.errors import MapError
@@ -18,18 +19,6 @@ from antbench.maps.shortest import distances_from, optimal_cost
 
 FAMILIES = ("u-trap", "comb-trap", "spiral-trap")
 GRADED = {"u-trap": "depth", "comb-trap": "teeth", "spiral-trap": "turns"}
-
-
-def greedy_end(grid, start, goal):
-    """Where a walker stops that steps to the neighbour nearest the goal while that gets nearer."""
-    cell = start
-    while cell != goal:
-        here = math.dist(cell, goal)
-        best = min((math.dist(n, goal), n) for n, _ in grid.neighbours(cell))
-        if best[0] >= here:
-            return cell
-        cell = best[1]
-    return cell
 
 
 def worst_detour(loaded) -> float:

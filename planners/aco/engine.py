@@ -180,7 +180,6 @@ def _run(
     moves = setup_cache.move_tables(grid)
     legal, move_delta, step_len = moves.legal, moves.move_delta, moves.step_len
     eta_beta = setup_cache.heuristic_weight(grid, problem.goal, params.heuristic, params.beta)
-    reverse_move = np.array([offsets.index((-dr, -dc)) for dr, dc in offsets], dtype=np.int64)
     use_turn = params.turning_operator is not None
     turn_beta, turn_cost = setup_cache.turn_tables(
         offsets, params.turning_operator, params.beta, PAPER_TURNING_OPERATOR
@@ -203,7 +202,7 @@ def _run(
     run = kernel.ColonyRun(
         legal=legal,
         move_delta=move_delta,
-        reverse_move=reverse_move,
+        reverse_move=moves.reverse_move,
         step_len=step_len,
         eta_beta=eta_beta,
         turn_beta=turn_beta,

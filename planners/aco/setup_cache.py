@@ -34,10 +34,12 @@ class MoveTables:
     legal: np.ndarray  # uint8 (cells * moves): move k legal from cell c
     move_delta: np.ndarray  # int64 (moves,): flat index offset of move k
     step_len: np.ndarray  # float64 (moves,): length of move k
+    reverse_move: np.ndarray  # int64 (moves,): the move that undoes move k
 
     @property
     def nbytes(self) -> int:
-        return self.legal.nbytes + self.move_delta.nbytes + self.step_len.nbytes
+        arrays = (self.legal, self.move_delta, self.step_len, self.reverse_move)
+        return sum(a.nbytes for a in arrays)
 
 
 _cache: BoundedCache[object] = BoundedCache(SETUP_CACHE_SIZE, SETUP_CACHE_BYTES)
@@ -53,7 +55,7 @@ def _nbytes(value: object) -> int:
 
 
 def move_tables(grid: GridMap) -> MoveTables:
-    """The legal-move table and the move offsets and lengths of this map (cached)."""
+    """The legal-move table and the moves' offsets, lengths and reverses of this map (cached)."""
 
     def build() -> MoveTables:
         width = grid.width
@@ -63,6 +65,9 @@ def move_tables(grid: GridMap) -> MoveTables:
             legal=_read_only(legal),
             move_delta=_read_only(np.array([dr * width + dc for dr, dc in offsets], np.int64)),
             step_len=_read_only(np.array([step_cost(dr, dc) for dr, dc in offsets], np.float64)),
+            reverse_move=_read_only(
+                np.array([offsets.index((-dr, -dc)) for dr, dc in offsets], np.int64)
+            ),
         )
 
     tables, _cached = _cache.get_or_build(("moves", grid.key), build, _nbytes)

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from antbench.report.figures.paths import main_problem, representative_trials
+from antbench.report.figures.paths import largest_per_family, representative_trials
 from antbench.report.figures.style import Styles, new_figure
 from antbench.report.mapplot import draw_map
 from antbench.report.store_reader import MapRecord, Results, TrialRecord
@@ -55,22 +55,9 @@ def colony_labels(results: Results) -> list[str]:
 def strip_runs(results: Results, label: str) -> list[tuple[MapRecord, TrialRecord]]:
     """Per family (sorted): the family's largest map with a success of `label` on its main
     problem, and that representative trial."""
-    out = []
-    for family in results.families:
-        candidates = []
-        for key, record in results.maps.items():
-            if record.family != family:
-                continue
-            problem = main_problem(results, key)
-            trial = (
-                representative_trials(results, problem.problem_key).get(label) if problem else None
-            )
-            if trial is not None:
-                candidates.append((record.height * record.width, record.name, record, trial))
-        if candidates:
-            _, _, record, trial = max(candidates, key=lambda c: (c[0], c[1]))
-            out.append((record, trial))
-    return out
+    return largest_per_family(
+        results, lambda problem_key: representative_trials(results, problem_key).get(label)
+    )
 
 
 def _frames(

@@ -7,7 +7,7 @@ lucky or unlucky seed does not speak for the planner.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -43,6 +43,27 @@ def main_problem(results: Results, map_key: str) -> ProblemRecord | None:
     best = max(counts.values())
     key = next(k for k, n in counts.items() if n == best)
     return results.problems[key]
+
+
+def largest_per_family(
+    results: Results, pick: Callable[[str], TrialRecord | None]
+) -> list[tuple[MapRecord, TrialRecord]]:
+    """Per map family (sorted): its largest map (by cells, then name) whose main problem gives a
+    trial through `pick(problem_key)`, with that trial: one panel per family, the hardest map."""
+    out = []
+    for family in results.families:
+        candidates = []
+        for key, record in results.maps.items():
+            if record.family != family:
+                continue
+            problem = main_problem(results, key)
+            trial = pick(problem.problem_key) if problem else None
+            if trial is not None:
+                candidates.append((record.height * record.width, record.name, record, trial))
+        if candidates:
+            _, _, record, trial = max(candidates, key=lambda c: (c[0], c[1]))
+            out.append((record, trial))
+    return out
 
 
 def _draw(

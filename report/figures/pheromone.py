@@ -19,7 +19,7 @@ from matplotlib.image import AxesImage
 
 from antbench.benchmarks.fields import PHEROMONE
 from antbench.maps.grid import GridMap
-from antbench.report.figures.paths import main_problem, representative_trials
+from antbench.report.figures.paths import largest_per_family, representative_trials
 from antbench.report.figures.style import new_figure
 from antbench.report.mapplot import draw_map
 from antbench.report.store_reader import MapRecord, Results, TrialRecord
@@ -92,22 +92,9 @@ def pheromone_runs(
 ) -> list[tuple[MapRecord, TrialRecord]]:
     """Per map family (sorted): its largest map on whose main problem `label` has a stored field,
     and the trial drawn there (`shown_trial`)."""
-    out = []
-    for family in results.families:
-        candidates = []
-        for key, record in results.maps.items():
-            if record.family != family:
-                continue
-            problem = main_problem(results, key)
-            trial = (
-                shown_trial(results, label, problem.problem_key, with_field) if problem else None
-            )
-            if trial is not None:
-                candidates.append((record.height * record.width, record.name, record, trial))
-        if candidates:
-            _, _, record, trial = max(candidates, key=lambda c: (c[0], c[1]))
-            out.append((record, trial))
-    return out
+    return largest_per_family(
+        results, lambda problem_key: shown_trial(results, label, problem_key, with_field)
+    )
 
 
 def pheromone_figure(results: Results, label: str, with_field: set[str]) -> Figure | None:
