@@ -12,7 +12,6 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import faulthandler
-import multiprocessing
 import os
 import pickle
 import queue
@@ -28,6 +27,7 @@ from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Any
 
+from antbench.benchmarks import fork_server
 from antbench.benchmarks.execute import (
     CRASHED,
     ERROR,
@@ -49,7 +49,6 @@ POLL_S = 1.0  # while solve runs, the parent looks at the measuring mark this of
 MAX_MESSAGE_BYTES = 2**29  # 512 MB: a larger length header is garbage (a row of 10M points: 0.2 GB)
 _GARBLED = object()
 _READY, _PHASE, _NOTE, _UNREADABLE = "ready", "phase", "note", "unreadable"
-PRELOAD = ["antbench.benchmarks.warm"]
 _SETUP = "setup"
 
 
@@ -139,17 +138,6 @@ class Cancelled(Exception):
     """The runner was closed while its trial ran (an interrupt): the trial has no result."""
 
 
-def _context() -> multiprocessing.context.BaseContext:
-    # forkserver: children fork from a clean single-threaded server (the parent has threads:
-    # the pool's own, tqdm's, dask's), and start far faster than spawn.
-    # The server preloads what every trial needs, so a new worker is a fork away from ready.
-    if "forkserver" not in multiprocessing.get_all_start_methods():
-        return multiprocessing.get_context("spawn")
-    context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload(PRELOAD)
-    return context
-
-
 def _watch_parent(parent_pid: int) -> None:
     """Exit when the process that owns this worker is gone (killed machine, `kill -9`), even in
     the middle of a hanging trial; otherwise a hung planner would outlive the run."""
@@ -198,7 +186,7 @@ def _worker_main(
 
     import importlib
 
-    for module in PRELOAD:  # already imported when forked from a preloaded server
+    for module in fork_server.PRELOAD:  # already imported when forked from a preloaded server
         importlib.import_module(module)
     _close_shared_channels()
     from antbench.benchmarks import warmup
@@ -261,7 +249,7 @@ class IsolatedRunner:
     """One worker process running one trial at a time, with a timeout; replaced after a failure."""
 
     def __init__(self, log_dir: str | Path | None = None) -> None:
-        self._ctx = _context()
+        self._ctx = fork_server.context()
         self._own_dir = None if log_dir is not None else tempfile.mkdtemp(prefix="antbench-")
         self._log_dir = Path(log_dir if log_dir is not None else self._own_dir)
         self._proc: Any = None

@@ -22,12 +22,13 @@ import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, Literal
-
-import numpy as np
+from typing import TYPE_CHECKING, Any, Literal
 
 from antbench.maps.checks import unknown_name
 from antbench.maps.errors import MapError
+
+if TYPE_CHECKING:  # numpy only where a metric is computed: `compare --help` lists names
+    import numpy as np
 
 ENTRY_POINT_GROUP = "antbench.metrics"
 
@@ -198,6 +199,8 @@ def trace_marks(trace: Any) -> dict[str, float | None]:
     )
     if trace is None:
         return out
+    import numpy as np
+
     best = np.asarray(trace.best_cost, dtype=np.float64)
     finite = np.flatnonzero(np.isfinite(best))
     if len(finite) == 0:

@@ -16,6 +16,7 @@ both import this module and must stay light.
 from __future__ import annotations
 
 import difflib
+import fnmatch
 import math
 import numbers
 from collections.abc import Iterable, Mapping, Sequence
@@ -47,6 +48,12 @@ def did_you_mean(name: Any, choices: Iterable[str]) -> str:
     if not close:
         return ""
     return f"; did you mean {' or '.join(repr(c) for c in close)}?"
+
+
+def name_matches(name: str, pattern: str) -> bool:
+    """A name given in full, or a shell pattern (`random-*`): generated map names hold brackets
+    (`comb-trap-30x30[teeth=8]-s1`), which a pattern alone would read as a character class."""
+    return name == pattern or fnmatch.fnmatchcase(name, pattern)
 
 
 def listing(label: str, choices: Iterable[Any]) -> str:

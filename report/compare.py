@@ -18,19 +18,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from antbench.maps.catalogue import Catalogue, Metric, UnknownMetricError, catalogue
+from antbench.report.comparable import DEFAULT_METRICS, SUCCESS, comparable
 from antbench.report.errors import ReportError
 from antbench.report.stats import holm, mcnemar_exact, paired_numeric, pooled_over_problems
 from antbench.report.store_reader import Results, TrialRecord
 from antbench.report.tables import NOISE
 
 ALL_MAPS = "(all maps)"
-
-
-# Success is the trial's outcome, not a catalogue metric: paired by McNemar's exact test.
-SUCCESS = Metric(
-    "success", "Success", "", "success rate (McNemar)", better="higher", over="all", paired=True
-)
-DEFAULT_METRICS = ("success", "length", "turns")
 
 
 def metric_value(metric: Metric, trial: TrialRecord) -> float:
@@ -40,11 +34,6 @@ def metric_value(metric: Metric, trial: TrialRecord) -> float:
     if metric.successful_only and not trial.success:
         return math.nan
     return trial.value(metric.name)
-
-
-def comparable(metrics: Catalogue | None = None) -> list[Metric]:
-    """Success and every metric the catalogue marks `paired` (the installed one by default)."""
-    return [SUCCESS, *(metrics if metrics is not None else catalogue()).where(paired=True)]
 
 
 def parse_metrics(

@@ -6,11 +6,10 @@ A name that matches nothing is a ReportError with the closest name and every nam
 
 from __future__ import annotations
 
-import fnmatch
 from collections.abc import Sequence
 from dataclasses import replace
 
-from antbench.maps.checks import did_you_mean, listing
+from antbench.maps.checks import did_you_mean, listing, name_matches
 from antbench.report.errors import ReportError
 from antbench.report.store_reader import Results
 
@@ -50,7 +49,7 @@ def select(
         found = {
             key
             for key, m in results.maps.items()
-            if fnmatch.fnmatchcase(m.name, pattern) or m.family == pattern
+            if name_matches(m.name, pattern) or m.family == pattern
         }
         if not found:
             raise _unknown("map", pattern, [*names, *families], f"{where}: --maps")

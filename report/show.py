@@ -7,7 +7,6 @@ built-in one. Matplotlib is imported only to draw.
 
 from __future__ import annotations
 
-import fnmatch
 import json
 import math
 from collections.abc import Sequence
@@ -17,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from antbench.benchmarks.fields import PHEROMONE
-from antbench.maps.checks import did_you_mean, listing
+from antbench.maps.checks import did_you_mean, listing, name_matches
 from antbench.report import rounding
 from antbench.report.errors import ReportError
 from antbench.report.store_reader import ProblemRecord, Results, TrialRecord
@@ -183,7 +182,7 @@ def _matches(
     if maps:
         record = results.maps.get(trial.map_key)
         name = record.name if record is not None else trial.map_key
-        return any(fnmatch.fnmatchcase(name, pattern) for pattern in maps)
+        return any(name_matches(name, pattern) for pattern in maps)
     return True
 
 
@@ -200,7 +199,7 @@ def list_trials(results: Results, planners: Sequence[str] = (), maps: Sequence[s
             )
     map_names = sorted({m.name for m in results.maps.values()})
     for pattern in maps:
-        if not any(fnmatch.fnmatchcase(n, pattern) for n in map_names):
+        if not any(name_matches(n, pattern) for n in map_names):
             raise ReportError(
                 f"{results.path}: --map {pattern!r}: matches no map"
                 f"{did_you_mean(pattern, map_names)}{listing('maps', map_names)}"

@@ -3,6 +3,7 @@ the colours per planner name."""
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 
@@ -183,3 +184,22 @@ def test_compare_reports_each_metric_done_to_its_progress_bar(store, monkeypatch
     assert main(["compare", str(store), "--metric", "success,length,turns"]) in (0, 1)
     assert capsys.readouterr().err == ""  # not a terminal: nothing drawn
     assert bars[0].done == bars[0].total == 3
+
+
+def test_a_generated_map_name_with_brackets_selects_itself(tmp_path):
+    """Generated names hold brackets (`comb-trap-30x30[teeth=8]-s1`): given in full, a name
+    selects its map in `report --maps` and `show --list --map` (a shell pattern alone would read
+    `[teeth=8]` as a character class and match nothing); patterns still work beside it."""
+    bracketed = "comb-trap-12x12[teeth=3]-s1"
+    trials = paired_trials([wall_map(bracketed), open_map()], range(3), length_shift=1.0)
+    db = write_store(tmp_path / "r.db", trials)
+    out = tmp_path / "out"
+    assert main(["report", str(db), "-o", str(out), "--maps", bracketed]) == 0
+    assert {s for s in stems(out) if s.startswith("map-")} == {"map-comb-trap-12x12-teeth-3-s1"}
+    listed = io.StringIO()
+    with contextlib.redirect_stdout(listed):
+        assert main(["show", str(db), "--list", "--map", bracketed]) == 0
+    *rows, count = listed.getvalue().splitlines()[1:]
+    assert rows and all(bracketed in row for row in rows)
+    assert count == f"{len(rows)} trial(s)"
+    assert main(["report", str(db), "-o", str(tmp_path / "p"), "--maps", "comb-trap-*"]) == 0

@@ -45,8 +45,8 @@ def imported_by(*argv: str) -> dict:
         ("plan", "--help"),
         ("maps", "--help"),
         ("report", "--help"),
-        # `compare --help` lists the comparable metrics from antbench.report.compare, which
-        # imports scipy.stats at module level (left as it is: the report package's own module)
+        ("compare", "--help"),
+        ("run", "--help"),
         ("export", "--help"),
         ("show", "--help"),
     ],

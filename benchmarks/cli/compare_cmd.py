@@ -25,7 +25,7 @@ EXIT_STATUS = {
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from antbench.report.compare import DEFAULT_METRICS, comparable
+    from antbench.report.comparable import DEFAULT_METRICS, comparable
 
     parser.description = (
         "Paired statistical comparison of a candidate planner label against a baseline; exits "

@@ -8,13 +8,15 @@ import os
 import signal
 import sys
 import time
-from fnmatch import fnmatchcase
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from antbench.benchmarks.cli.options import describe_exit_status, positive_seconds, whole_number
 from antbench.benchmarks.errors import HarnessError, StoreError
-from antbench.benchmarks.trials import Trial
+from antbench.maps.checks import name_matches
+
+if TYPE_CHECKING:  # `run --help` imports no numpy (tests/test_startup_imports.py)
+    from antbench.benchmarks.trials import Trial
 
 EXIT_STATUS = {
     0: "every trial ran and is stored (a planner that fails, raises or times out is a recorded "
@@ -101,7 +103,7 @@ def selected(trials: list[Trial], patterns: list[str]) -> list[Trial]:
         t
         for t in trials
         if any(
-            fnmatchcase(name, pattern)
+            name_matches(name, pattern)
             for pattern in patterns
             for name in (
                 t.planner_label,
@@ -140,6 +142,21 @@ def _on_sigterm(signum: int, frame: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from antbench.benchmarks import fork_server
+
+    # the workers' fork server preloads numpy, networkx and the kernels in its own process
+    # while this one reads the suite (about 0.5 s of a short run's wall time)
+    local = not (args.list or args.dask or args.dask_local)
+    early = local and fork_server.start_early()
+    try:
+        return _run(args)
+    except BaseException:
+        if early:
+            fork_server.stop()
+        raise
+
+
+def _run(args: argparse.Namespace) -> int:
     from antbench.benchmarks import environment
     from antbench.benchmarks.progress import Progress
     from antbench.benchmarks.store import ResultStore

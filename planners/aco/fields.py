@@ -22,10 +22,11 @@ def incoming_pheromone(tau: np.ndarray, grid: GridMap) -> np.ndarray:
     """
     h, w = grid.shape
     offsets = grid.motion.offsets
-    per_move = np.asarray(tau, dtype=np.float64).reshape(h, w, len(offsets))
-    legal = np.moveaxis(grid.move_mask, 0, -1)
-    walked = np.where(legal, per_move, 0.0)
+    moves = len(offsets)
+    # one contiguous (height, width) plane per move: the shifted sums below read whole planes
+    per_move = np.asarray(tau, dtype=np.float64).reshape(h * w, moves).T.reshape(moves, h, w)
+    walked = np.where(grid.move_mask, per_move, 0.0)
     padded = np.zeros((h + 2, w + 2), dtype=np.float64)
     for k, (dr, dc) in enumerate(offsets):
-        padded[1 + dr : 1 + dr + h, 1 + dc : 1 + dc + w] += walked[:, :, k]
+        padded[1 + dr : 1 + dr + h, 1 + dc : 1 + dc + w] += walked[k]
     return padded[1:-1, 1:-1].astype(np.float32)
