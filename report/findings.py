@@ -62,14 +62,45 @@ def _median_clause(rows: Sequence[dict[str, Any]], metric: Metric, criterion: st
     best = _best(rows, f"{metric.name}_median", metric.higher_is_better)
     if not best:
         return None
-    row = best[0]
-    text, quartiles = rounding.median_cell(
-        row[f"{metric.name}_median"], row[f"{metric.name}_q1"], row[f"{metric.name}_q3"], metric
-    )
     unit = "" if metric.unit in ("", rounding.FRACTION) else f" {metric.unit}"
-    who = _names([r["planner_label"] for r in best], len(rows))
+
+    def detail(row: dict[str, Any]) -> str:
+        text, quartiles = rounding.median_cell(
+            row[f"{metric.name}_median"], row[f"{metric.name}_q1"], row[f"{metric.name}_q3"], metric
+        )
+        return f"{text}{unit} (quartiles {quartiles})"
+
     noun = metric.label.lower()
-    return f"{criterion}: {who}, median {noun} {text}{unit} (quartiles {quartiles})"
+    return f"{criterion}: {_tied(best, len(rows), detail, f'median {noun} ')}"
+
+
+EACH = "{each}"  # in a detail: " each" where several planners share it
+
+
+def _tied(
+    best: Sequence[dict[str, Any]],
+    everyone: int,
+    detail: Callable[[dict[str, Any]], str],
+    lead: str,
+) -> str:
+    """'who, lead DETAIL' for the planners tied on the headline number, grouped by their detail:
+    tied planners can still differ in trials, interval or quartiles, and each group says its own."""
+    groups: dict[str, list[str]] = {}
+    for row in best:
+        groups.setdefault(detail(row), []).append(row["planner_label"])
+    whole = everyone if len(groups) == 1 else 0
+    return "; ".join(
+        f"{_names(labels, whole)}, {lead}{text.replace(EACH, ' each' if len(labels) > 1 else '')}"
+        for text, labels in groups.items()
+    )
+
+
+def _success_detail(row: dict[str, Any]) -> str:
+    rate, interval = rounding.percent(
+        row["success_rate"], row["success_ci_low"], row["success_ci_high"]
+    )
+    trials = f"{row['trials']} trial{'s' * (row['trials'] != 1)}"
+    return f"{rate} of {trials}{EACH} (95% CI {interval})"
 
 
 def best_per_family(evidence: Evidence) -> list[Finding]:
@@ -82,15 +113,7 @@ def best_per_family(evidence: Evidence) -> list[Finding]:
         clauses = []
         top = _best(rows, "success_rate", higher=True)
         if top:
-            rate, interval = rounding.percent(
-                top[0]["success_rate"], top[0]["success_ci_low"], top[0]["success_ci_high"]
-            )
-            who = _names([r["planner_label"] for r in top], len(rows))
-            each = " each" if len(top) > 1 else ""
-            clauses.append(
-                f"most successes: {who}, {rate} of {top[0]['trials']} trials{each} "
-                f"(95% CI {interval})"
-            )
+            clauses.append(f"most successes: {_tied(top, len(rows), _success_detail, '')}")
         # relative to the optimum when the store knows it, so that map sizes do not mix
         length = "gap" if "gap" in metrics and _best(rows, "gap_median", False) else "length"
         for name, criterion in (

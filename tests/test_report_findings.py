@@ -78,8 +78,12 @@ def test_best_per_family_names_the_winner_with_its_number_and_interval(evidence)
     # the candidate failed once in 8 and is 1 cell longer: the baseline wins success and length
     assert "most successes: aco-classic, 100% of 8 trials (95% CI [68, 100])" in trap.text
     assert "shortest paths: aco-classic, median gap to optimum" in trap.text
-    # equal turns: a tie names both
-    assert "fewest turns: every planner, median turns" in trap.text
+    # equal median turns over different successful trials: a tie names both, each with its own
+    # quartiles (one set of quartiles would be the first planner's, said of both)
+    assert (
+        "fewest turns: aco-classic, median turns 6.0 (quartiles [3.8, 7.0]); aco-modified, "
+        "median turns 6.0 (quartiles [3.5, 6.5])" in trap.text
+    )
     rows = [r for r in evidence.family_rows if r["family"] == "trap"]
     baseline = next(r for r in rows if r["planner_label"] == "aco-classic")
     gap, quartiles = rounding.median_cell(
@@ -138,3 +142,17 @@ def test_comparison_tables_are_one_per_metric_with_the_differing_rows_first(evid
     assert [length.row_classes[i] for i in length.shown] == ["worse"] * len(length.shown)
     turns = shown[2]
     assert turns.shown == ()  # equal turns: no row differs
+
+
+def test_tied_planners_with_their_own_trials_and_intervals_each_say_theirs(tmp_path):
+    """A* runs once per problem while a colony runs every seed: tied on 100% success, the two
+    differ in trials and interval, and the sentence must not give one's figures for both."""
+    trials = paired_trials([wall_map()], range(8), length_shift=1.0)
+    for trial in paired_trials([wall_map()], [0], baseline="astar", candidate="astar-again"):
+        if trial.label == "astar":
+            trials.append(trial)
+    results = load_results(write_store(tmp_path / "r.db", trials))
+    text = next(f.text for f in findings(_evidence(results)) if f.question.startswith("Best on"))
+    assert "most successes: aco-classic and aco-modified, 100% of 8 trials each" in text
+    assert "astar, 100% of 1 trial (95% CI [21, 100])" in text
+    assert "every planner" not in text.split(";")[0]
