@@ -105,3 +105,17 @@ class ReportContent:
 
     def relative(self, path: Path) -> str:
         return path.relative_to(self.out_dir).as_posix()
+
+
+def counted(n: int, noun: str) -> str:
+    """'1 map', '18 maps'."""
+    return f"{n} {noun}{'s' * (n != 1)}"
+
+
+def scope(results: Results) -> str:
+    """What the report covers: '558 trials of 4 planner labels on 18 maps (18 problems)'."""
+    return (
+        f"{counted(len(results.trials), 'trial')} of "
+        f"{counted(len(results.labels), 'planner label')} on {counted(len(results.maps), 'map')} "
+        f"({counted(len(results.problems), 'problem')})"
+    )

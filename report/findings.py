@@ -59,7 +59,10 @@ def _best(rows: Sequence[dict[str, Any]], key: str, higher: bool) -> list[dict[s
 
 
 def _median_clause(rows: Sequence[dict[str, Any]], metric: Metric, criterion: str) -> str | None:
-    best = _best(rows, f"{metric.name}_median", metric.higher_is_better)
+    # a cost over all trials (runtime) ranks only planners that found a path at all: a planner
+    # that fails at once is not the fastest
+    ranked = [r for r in rows if metric.over != "all" or (r.get("success_rate") or 0) > 0]
+    best = _best(ranked, f"{metric.name}_median", metric.higher_is_better)
     if not best:
         return None
     unit = "" if metric.unit in ("", rounding.FRACTION) else f" {metric.unit}"
@@ -113,7 +116,8 @@ def best_per_family(evidence: Evidence) -> list[Finding]:
         clauses = []
         top = _best(rows, "success_rate", higher=True)
         if top:
-            clauses.append(f"most successes: {_tied(top, len(rows), _success_detail, '')}")
+            lead = "most successes" if top[0]["success_rate"] > 0 else "no planner found a path"
+            clauses.append(f"{lead}: {_tied(top, len(rows), _success_detail, '')}")
         # relative to the optimum when the store knows it, so that map sizes do not mix
         length = "gap" if "gap" in metrics and _best(rows, "gap_median", False) else "length"
         for name, criterion in (

@@ -12,7 +12,7 @@ import html
 from pathlib import Path
 
 from antbench.benchmarks.atomic import write_text
-from antbench.report.content import Cell, FigureItem, ReportContent, TableItem
+from antbench.report.content import Cell, FigureItem, ReportContent, TableItem, scope
 from antbench.report.views import (
     COMPARISONS_ANCHOR,
     COMPARISONS_TITLE,
@@ -219,8 +219,7 @@ def write_html(content: ReportContent, path: Path) -> Path:
         '<meta name="viewport" content="width=device-width, initial-scale=1">',
         f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>",
         f"<h1>{html.escape(title)}</h1>",
-        f'<p class="lead">{len(results.trials)} trials of {len(results.labels)} planner labels '
-        f"on {len(results.maps)} maps ({len(results.problems)} problems), from "
+        f'<p class="lead">{html.escape(scope(results))}, from '
         f"<code>{html.escape(str(results.path))}</code>.</p>",
         '<h2 id="summary">Summary</h2>',
     ]

@@ -6,7 +6,7 @@ import re
 from pathlib import Path
 
 from antbench.benchmarks.atomic import write_text
-from antbench.report.content import FigureItem, ReportContent, TableItem
+from antbench.report.content import FigureItem, ReportContent, TableItem, scope
 from antbench.report.views import COMPARISONS_TITLE, EXTRA_BASELINES, several_baselines
 
 # The characters that make Markdown of text anywhere in a line: emphasis, code, links and images,
@@ -84,9 +84,7 @@ def write_markdown(content: ReportContent, path: Path) -> Path:
     lines = [
         f"# antbench report: {_escape(suites)}",
         "",
-        f"{len(results.trials)} trials of {len(results.labels)} planner labels on "
-        f"{len(results.maps)} maps ({len(results.problems)} problems), from "
-        f"{_code(results.path)}.",
+        f"{scope(results)}, from {_code(results.path)}.",
         "",
         "## Summary",
         "",

@@ -384,3 +384,24 @@ def test_figures_drawn_in_workers_are_the_files_drawn_serially(built, tmp_path):
     assert any(f.suffix == ".png" for f in files)
     for name in files:
         assert (serial / name).read_bytes() == (pooled / name).read_bytes(), name
+
+
+def test_a_store_where_no_run_found_a_path_still_reports(tmp_path):
+    """Every trial failed (a wall cuts the start off the goal): the report is written, the
+    summary says no planner found a path, the time axes of the convergence figure (log scale over
+    no drawable point) do not fail the build."""
+    from antbench.benchmarks.cli import main
+
+    suite = tmp_path / "walled.toml"
+    suite.write_text(
+        'name = "walled"\nseeds = 3\n[[maps]]\nname = "walled"\n'
+        'grid = ["..#..", "..#..", "..#.."]\nstart = [0, 0]\ngoal = [0, 4]\n'
+        '[[planners]]\nplanner = "aco-classic"\n'
+    )
+    db, out = tmp_path / "r.db", tmp_path / "out"
+    assert main(["run", str(suite), "-o", str(db), "--workers", "1"]) == 0
+    assert main(["report", str(db), "-o", str(out)]) == 0
+    text = (out / "report.md").read_text()
+    assert "3 trials of 1 planner label on 1 map (1 problem)" in text
+    assert r"no planner found a path: aco-classic, 0% of 3 trials (95% CI \[0, 56\])" in text
+    assert (out / "figures" / "convergence-inline.png").stat().st_size > 0

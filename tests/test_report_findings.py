@@ -156,3 +156,13 @@ def test_tied_planners_with_their_own_trials_and_intervals_each_say_theirs(tmp_p
     assert "most successes: aco-classic and aco-modified, 100% of 8 trials each" in text
     assert "astar, 100% of 1 trial (95% CI [21, 100])" in text
     assert "every planner" not in text.split(";")[0]
+
+
+def test_a_planner_that_never_finds_a_path_is_not_the_fastest(tmp_path):
+    """Runtime is a cost over all trials: a planner that fails every run (here as fast as the
+    other) is left out of "fastest", which ranks the planners that found a path."""
+    trials = paired_trials([wall_map()], range(6), candidate_fails=range(6))
+    results = load_results(write_store(tmp_path / "r.db", trials))
+    text = next(f.text for f in findings(_evidence(results)) if f.question.startswith("Best on"))
+    assert "fastest: aco-classic, median runtime" in text
+    assert "most successes: aco-classic, 100% of 6 trials" in text

@@ -36,7 +36,7 @@ def test_planners_and_maps_report_part_of_the_store(store, tmp_path):
                  "--maps", "wall-*"])  # fmt: skip
     assert code == 0
     results_md = (out / "report.md").read_text()
-    assert "trials of 2 planner labels on 1 maps" in results_md
+    assert "trials of 2 planner labels on 1 map (1 problem)" in results_md
     assert "map-wall-12" in stems(out) and "map-open-10" not in stems(out)
     assert "ablation-aco-modified" not in stems(out)  # one label of the planner is left
     rows = (out / "tables" / "by_map.csv").read_text().splitlines()

@@ -141,6 +141,7 @@ def convergence_figure(results: Results, family: str, styles: Styles) -> Figure 
         last_iterations
     ):
         by_iter.set_xscale("log")
+        by_iter.set_xlim(max(1.0, float(grid[0])), float(grid[-1]))  # all-failed curves: no data
         log_ticks(by_iter.xaxis)
     by_iter.set_xlabel("iteration (log scale)" if by_iter.get_xscale() == "log" else "iteration")
     by_iter.set_ylabel(ylabel)
@@ -156,12 +157,18 @@ def convergence_figure(results: Results, family: str, styles: Styles) -> Figure 
             )
             _plot(by_time, time_grid, curves, label, styles)
         by_time.set_xscale("log")
+        by_time.set_xlim(float(time_grid[0]), float(time_grid[-1]))
         log_ticks(by_time.xaxis)
     by_time.set_xlabel("time, s (log scale)")
     by_time.set_ylabel(ylabel)
     by_time.set_title(f"{family}: best cost by time")
+    solved = any(np.isfinite(t.best_length).any() for lb in labels for t in by_label[lb])
     for ax in (by_iter, by_time):
         ax.grid(True, alpha=0.3)
+        if not solved:
+            ax.text(0.5, 0.5, "no run in this family found a path", ha="center", va="center",
+                    transform=ax.transAxes)  # fmt: skip
+            ax.set_yticks([])
         if ax.get_lines():
             ax.legend(fontsize="small", title="median, IQR band")
     return figure
