@@ -89,8 +89,9 @@ def describe(results: Results, trial: TrialRecord) -> str:
     if trial.invalid_reason:
         outcome += f" ({trial.invalid_reason})"
     lines.append(f"outcome   {outcome}")
-    if details.get("error"):
-        lines.append(f"error     {str(details['error']).splitlines()[0]}")
+    if details.get("error"):  # the planner's message: an error only when the trial failed
+        heading = "error  " if not trial.success else "message"
+        lines.append(f"{heading}   {str(details['error']).splitlines()[0]}")
     lines.append("metrics")
     declared = results.metrics
     known = [m for m in declared.values() if m.name in trial.metrics]
