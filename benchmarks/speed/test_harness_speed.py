@@ -35,13 +35,17 @@ name = "open"
 start = [0, 0]
 goal = [3, 7]
 [[planners]]
-planner = "misbehaving:Straight"
+planner = "misbehaving:SeededStraight"
 """
 ENV = {"antbench_version": "speed", "host": "h", "cpu": "c"}
 
 
 def synthetic(seeds: int):
-    return parse_trusted(f'name = "synthetic"\nseeds = {seeds}\n' + OPEN)
+    """`seeds` trivial trials: a stochastic planner runs once per seed (a deterministic one would
+    run once in all, its row standing for every seed)."""
+    suite = parse_trusted(f'name = "synthetic"\nseeds = {seeds}\n' + OPEN)
+    assert len(suite.trials()) == seeds
+    return suite
 
 
 def test_in_process_cost_per_trial(benchmark):

@@ -90,6 +90,15 @@ class Straight(Planner):
 
 
 @dataclass(frozen=True)
+class SeededStraight(Straight):
+    """Straight, declared stochastic: one trial per seed, so a suite of N seeds runs N trivial
+    trials (the harness's own cost per trial, benchmarks/speed/test_harness_speed.py)."""
+
+    name: ClassVar[str] = "test-seeded-straight"
+    capabilities: ClassVar[Capabilities] = Capabilities(continuous=True, stochastic=True)
+
+
+@dataclass(frozen=True)
 class Raiser(Planner):
     name: ClassVar[str] = "test-raiser"
 
