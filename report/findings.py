@@ -16,7 +16,7 @@ from typing import Any
 from antbench.maps.catalogue import Metric
 from antbench.report import rounding
 from antbench.report.compare import ALL_MAPS, SUCCESS, Comparison, Row
-from antbench.report.content import Finding
+from antbench.report.content import Finding, counted
 from antbench.report.paper_claims import ClaimResult
 from antbench.report.store_reader import Results
 from antbench.report.views import claim_numbers, difference_text, difference_unit
@@ -67,7 +67,7 @@ def _median_clause(rows: Sequence[dict[str, Any]], metric: Metric, criterion: st
         return None
     unit = "" if metric.unit in ("", rounding.FRACTION) else f" {metric.unit}"
 
-    def detail(row: dict[str, Any]) -> str:
+    def detail(row: dict[str, Any], shared: bool) -> str:
         text, quartiles = rounding.median_cell(
             row[f"{metric.name}_median"], row[f"{metric.name}_q1"], row[f"{metric.name}_q3"], metric
         )
@@ -77,33 +77,32 @@ def _median_clause(rows: Sequence[dict[str, Any]], metric: Metric, criterion: st
     return f"{criterion}: {_tied(best, len(rows), detail, f'median {noun} ')}"
 
 
-EACH = "{each}"  # in a detail: " each" where several planners share it
-
-
 def _tied(
     best: Sequence[dict[str, Any]],
     everyone: int,
-    detail: Callable[[dict[str, Any]], str],
+    detail: Callable[[dict[str, Any], bool], str],
     lead: str,
 ) -> str:
     """'who, lead DETAIL' for the planners tied on the headline number, grouped by their detail:
-    tied planners can still differ in trials, interval or quartiles, and each group says its own."""
-    groups: dict[str, list[str]] = {}
+    tied planners can still differ in trials, interval or quartiles, and each group says its own.
+    `detail(row, shared)` is told whether several planners share it (for "each")."""
+    groups: dict[str, list[dict[str, Any]]] = {}
     for row in best:
-        groups.setdefault(detail(row), []).append(row["planner_label"])
+        groups.setdefault(detail(row, False), []).append(row)
     whole = everyone if len(groups) == 1 else 0
-    return "; ".join(
-        f"{_names(labels, whole)}, {lead}{text.replace(EACH, ' each' if len(labels) > 1 else '')}"
-        for text, labels in groups.items()
-    )
+    clauses = []
+    for rows in groups.values():
+        who = _names([r["planner_label"] for r in rows], whole)
+        clauses.append(f"{who}, {lead}{detail(rows[0], len(rows) > 1)}")
+    return "; ".join(clauses)
 
 
-def _success_detail(row: dict[str, Any]) -> str:
+def _success_detail(row: dict[str, Any], shared: bool) -> str:
     rate, interval = rounding.percent(
         row["success_rate"], row["success_ci_low"], row["success_ci_high"]
     )
-    trials = f"{row['trials']} trial{'s' * (row['trials'] != 1)}"
-    return f"{rate} of {trials}{EACH} (95% CI {interval})"
+    each = " each" if shared else ""
+    return f"{rate} of {counted(row['trials'], 'trial')}{each} (95% CI {interval})"
 
 
 def best_per_family(evidence: Evidence) -> list[Finding]:
