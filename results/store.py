@@ -5,13 +5,16 @@ trial committed so far and the file stays consistent. One writer per file: openi
 its lock (`antbench.results.lock`) for as long as it is open. Trial keys are primary
 keys: a second row for a stored key is an error naming the trial, never dropped in silence;
 `--resume` skips the keys already present. An existing file is checked (`PRAGMA quick_check`)
-before anything is written into it.
+before anything is written into it. A results file removed or replaced while it is written
+(`rm results.db` during a run) is noticed at the next row: the run fails, saying so, and the rows
+stored so far are saved to a new file beside it (`StoreGone`), never left in a deleted file.
 """
 
 from __future__ import annotations
 
 import contextlib
 import json
+import os
 import sqlite3
 from collections.abc import Mapping
 from pathlib import Path
@@ -55,6 +58,10 @@ def _columns(conn: sqlite3.Connection, table: str) -> list[str]:
     return [row[1] for row in conn.execute(f"PRAGMA table_info({table})")]
 
 
+class StoreGone(StoreError):
+    """The results file was removed or replaced while this process wrote into it."""
+
+
 class ResultStore:
     """An open results file. Use as a context manager; every `add_trial` is its own commit."""
 
@@ -67,6 +74,7 @@ class ResultStore:
         # which trials keep their fields (`Result.extras`): the suite's `[report] pheromone`,
         # set by `begin_run`
         self.field_policy = DEFAULT_POLICY
+        self._gone: str | None = None  # set once the file is found removed (check_in_place)
         self.lock = StoreLock(self.path).acquire()
         try:
             self._open()
@@ -258,9 +266,47 @@ class ResultStore:
                 f"({problem.optimal_source}); write this suite into another file with -o"
             )
 
+    def check_in_place(self) -> None:
+        """Raise StoreGone when the results file is no longer at its path (removed, or another
+        file put there): what is committed would go into a file nobody can open. The rows stored
+        so far are first saved beside it (`rescued`)."""
+        if self._gone is not None:
+            raise StoreGone(self._gone)
+        what = self.lock.replaced()
+        if what is None:
+            return
+        count = self.trial_count()
+        rows = f"the {count} trials stored so far" if count != 1 else "the 1 trial stored so far"
+        try:
+            saved = f"{rows} {'are' if count != 1 else 'is'} saved in {self.rescued()}"
+        except (OSError, sqlite3.Error) as error:
+            saved = f"{rows} could not be saved ({error})"
+        self._gone = f"{self.path} {what} while this run wrote into it; the run stops: {saved}"
+        raise StoreGone(self._gone)
+
+    def rescued(self) -> Path:
+        """A copy of the open store in a new file beside its path (`NAME.recovered.db`, or with a
+        number when that exists): the rows of a file that was removed under the writer."""
+        for number in range(1, 1000):
+            suffix = ".recovered" if number == 1 else f".recovered-{number}"
+            target = self.path.with_name(self.path.name + suffix + ".db")
+            try:
+                fd = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
+            except FileExistsError:
+                continue
+            os.close(fd)
+            copy = sqlite3.connect(target)
+            try:
+                self.conn.backup(copy)
+            finally:
+                copy.close()
+            return target
+        raise OSError(f"no free name for a copy beside {self.path}")
+
     def add_trial(self, run_id: int, row: Mapping[str, Any]) -> bool:
         """Commit one finished trial with its metrics. A trial whose key is stored already is an
-        error naming it (the single writer never sends one twice: it would be a harness bug)."""
+        error naming it (the single writer never sends one twice: it would be a harness bug).
+        Raises StoreGone after the commit when the file is no longer at its path."""
         values = {k: row[k] for k in self.trial_columns if k in row}
         values["run_id"] = run_id
         names = list(values)
@@ -307,6 +353,7 @@ class ResultStore:
                 "INSERT OR IGNORE INTO trial_seeds VALUES (?, ?)",
                 [(values["trial_key"], int(seed)) for seed in seeds if seed is not None],
             )
+        self.check_in_place()
         return True
 
     def add_seeds(self, trials: Any) -> None:
@@ -346,6 +393,7 @@ class ResultStore:
         return len(dropped)
 
     def end_run(self, run_id: int, status: str) -> None:
+        self.check_in_place()
         if self.field_policy == "median":
             self.keep_median_fields()
         with self.conn:

@@ -3,13 +3,16 @@ store, no silent drops, and a damaged or hand-edited store is one clear line in 
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import sqlite3
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -75,41 +78,128 @@ def test_a_second_writer_is_refused_naming_the_first(tmp_path):
     ResultStore(db).close()  # and free again
 
 
+@contextlib.contextmanager
+def run_held_open(
+    folder: Path, db: Path, name: str = "held", expect: int = 0
+) -> Iterator[tuple[Any, list[str]]]:
+    """A first `antbench run -o db` held in its first timed trial until the block ends: (its
+    process, the command line of the run); at the end it must exit with `expect`. The test
+    synchronises on the trial's start and opens the gate itself (misbehaving:Gated), so no timing
+    decides who runs first."""
+    gate = folder / f"{name}.gate"
+    suite = write_suite(
+        folder,
+        BODY.replace('"misbehaving:SeededGood"', '"misbehaving:Gated"').replace(
+            'label = "good"\n', f'label = "good"\nparams = {{ gate = "{gate}" }}\n'
+        ),
+        name=name,
+    )
+    command = [*ANTBENCH, "run", "--allow-module-targets", str(suite)]
+    first = subprocess.Popen(
+        [*command, "-o", str(db), "--workers", "1"],
+        env=plugin_env(),
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        started = Path(f"{gate}.started")
+        deadline = time.monotonic() + 300  # a bound on a hung run, not a timing assumption
+        while not started.exists():
+            assert first.poll() is None, first.stderr.read()
+            assert time.monotonic() < deadline, "the first run never began a trial"
+            time.sleep(0.05)
+        yield first, command
+        gate.touch()
+        assert first.wait(timeout=300) == expect, first.stderr.read()
+    finally:
+        gate.touch()
+        if first.poll() is None:
+            first.kill()
+        first.wait()
+
+
 def test_two_runs_on_one_store_at_once(tmp_path):
     """The second `antbench run -o same.db` is refused in one line naming the file and the first
     run's process; the first one's rows are all there."""
-    suite = write_suite(
-        tmp_path,
-        BODY.replace('label = "good"\n', 'label = "good"\nparams = { delay = 0.4 }\n'),
-        name="slow",
-    )
     db = tmp_path / "same.db"
-    command = [*ANTBENCH, "run", "--allow-module-targets", str(suite), "-o", str(db)]
-    first = subprocess.Popen(
-        [*command, "--workers", "1"], env=plugin_env(), stderr=subprocess.PIPE, text=True
-    )
-    try:
-        deadline = time.monotonic() + 60
-        while not lock_path(db).exists():
-            assert first.poll() is None, first.stderr.read()
-            assert time.monotonic() < deadline, "the first run never took its lock"
-            time.sleep(0.05)
+    with run_held_open(tmp_path, db) as (first, command):
         for extra in ([], ["--resume"]):
             second = subprocess.run(
-                [*command, *extra], env=plugin_env(), capture_output=True, text=True, timeout=120
+                [*command, "-o", str(db), *extra],
+                env=plugin_env(),
+                capture_output=True,
+                text=True,
+                timeout=300,
             )
             assert second.returncode == 2
             line = second.stderr.strip()
             assert len(line.splitlines()) == 1, line
             assert f"{db} is being written by another antbench run (pid {first.pid}" in line
-        assert first.wait(timeout=120) == 0, first.stderr.read()
-    finally:
-        if first.poll() is None:
-            first.kill()
     with sqlite3.connect(db) as conn:
         assert conn.execute("SELECT COUNT(*) FROM trials").fetchone()[0] == 12
         assert conn.execute("SELECT COUNT(*) FROM suite_runs").fetchone()[0] == 1
     assert not lock_path(db).exists()
+
+
+def test_two_names_of_one_file_are_one_store(tmp_path):
+    """A hard link (in the same folder or another) is the same file: a writer through one name
+    refuses a second through the other, naming the first run's process (issue 25, case 1)."""
+    db = tmp_path / "hl.db"
+    db.touch()
+    os.link(db, tmp_path / "hl2.db")
+    (tmp_path / "elsewhere").mkdir()
+    os.link(db, tmp_path / "elsewhere" / "hl3.db")
+    with ResultStore(db):
+        for name in (tmp_path / "hl2.db", tmp_path / "elsewhere" / "hl3.db"):
+            with pytest.raises(
+                StoreError,
+                match=rf"{name.name} is being written by another antbench run "
+                rf"\(pid {os.getpid()}, through another name of the same file",
+            ):
+                ResultStore(name)
+    ResultStore(tmp_path / "hl2.db").close()  # free again once the first is closed
+
+
+def test_two_runs_through_a_hard_link_at_once(tmp_path):
+    """`antbench run A -o hl.db` and `antbench run B -o hl2.db` (a hard link) at once: B is
+    refused in one line; the file holds A's rows, all of them, and nothing of B."""
+    db = tmp_path / "hl.db"
+    db.touch()
+    os.link(db, tmp_path / "hl2.db")
+    with run_held_open(tmp_path, db) as (first, _):
+        other = write_suite(tmp_path, BODY, name="other")
+        link = str(tmp_path / "hl2.db")
+        second = subprocess.run(
+            [*ANTBENCH, "run", "--allow-module-targets", str(other), "-o", link],
+            env=plugin_env(),
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert second.returncode == 2, second.stderr
+        line = second.stderr.strip()
+        assert len(line.splitlines()) == 1, line
+        assert "hl2.db is being written by another antbench run" in line
+        assert f"pid {first.pid}, through another name of the same file" in line
+    with sqlite3.connect(db) as conn:
+        assert conn.execute("SELECT COUNT(*) FROM trials").fetchone()[0] == 12
+        assert {r[0] for r in conn.execute("SELECT suite_name FROM suite_runs")} == {"held"}
+
+
+def test_a_store_removed_during_a_run_fails_the_run_and_keeps_its_rows(tmp_path):
+    """`rm results.db` while a run writes into it: the run notices at its next row and fails in
+    one line (exit 2), and the rows stored so far are in a new file beside it (issue 25, case
+    15)."""
+    db = tmp_path / "rm.db"
+    with run_held_open(tmp_path, db, expect=2) as (first, _):
+        for name in (db, Path(f"{db}-wal"), Path(f"{db}-shm")):
+            name.unlink(missing_ok=True)
+    err = first.stderr.read().strip().splitlines()
+    assert "rm.db was removed while this run wrote into it; the run stops" in err[-1], err
+    assert "the 1 trial stored so far is saved in" in err[-1], err
+    assert not db.exists()
+    with sqlite3.connect(tmp_path / "rm.db.recovered.db") as conn:
+        assert conn.execute("SELECT COUNT(*) FROM trials").fetchone()[0] == 1
 
 
 def test_a_trial_stored_twice_is_an_error_naming_it(store_file, tmp_path):

@@ -149,3 +149,22 @@ class MemoryHog(Planner):
             block = np.empty(64 * 1024 * 1024, dtype=np.uint8)
             block[:4096] = 1
             hoard.append(block)
+
+
+@dataclass(frozen=True)
+class Gated(SeededGood):
+    """SeededGood that holds each timed trial until the test opens its gate: it creates
+    `GATE.started` as a trial begins, then waits until the file `gate` exists. A test that must
+    act while a run is under way (a second run on its store, an interrupt) synchronises on these
+    two events, not on how long anything takes."""
+
+    name: ClassVar[str] = "test-gated"
+    gate: str = ""
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        if self.gate and problem.map.name != "warm-up":
+            with open(self.gate + ".started", "a"):
+                pass
+            while not os.path.exists(self.gate):
+                time.sleep(0.01)
+        return super().solve(problem, budget, seed)
