@@ -1,7 +1,8 @@
 """Output files appear whole or not at all: written under a temporary name, then renamed.
 
 An export, a report table or a comparison CSV that fails half-way (a damaged store, a full disk,
-Ctrl-C) leaves the previous file, or none, never a truncated one.
+Ctrl-C) leaves the previous file, or none, never a truncated one. And no output replaces the store
+it was read from (`not_the_store`): `antbench export results.db -o results.db` is refused.
 """
 
 from __future__ import annotations
@@ -11,6 +12,31 @@ import os
 from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any
+
+from antbench.results.errors import ExportError
+
+# the files of one SQLite store: the database and its journals
+_STORE_SUFFIXES = ("", "-wal", "-shm", "-journal")
+
+
+def not_the_store(out: str | os.PathLike[str], store: str | os.PathLike[str]) -> Path:
+    """`out`, unless it is the results store `store` or one of its journal files under any name
+    (the same device and inode: a symlink or a hard link too): writing it would replace the
+    results it was read from."""
+    out, store = Path(out), Path(store)
+    for suffix in _STORE_SUFFIXES:
+        own = store.with_name(store.name + suffix)
+        try:
+            same = os.path.samefile(out, own)
+        except OSError:  # either does not exist
+            continue
+        if same:
+            what = "the results store" if not suffix else f"the {suffix[1:]} file of the store"
+            raise ExportError(
+                f"{out} is {what} {store} itself: writing it would destroy the results; "
+                "give another output file with -o"
+            )
+    return out
 
 
 @contextlib.contextmanager

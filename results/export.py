@@ -17,7 +17,7 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
-from antbench.results.atomic import replacing, write_text
+from antbench.results.atomic import not_the_store, replacing, write_text
 from antbench.results.catalogue import Metric
 from antbench.results.connection import connect_checked
 from antbench.results.errors import ExportError, MissingExtraError
@@ -53,7 +53,8 @@ def _connect(db_path: str | Path) -> sqlite3.Connection:
 
 def export_csv(db_path: str | Path, out: str | Path) -> int:
     """Write one CSV row per trial (`antbench.results.table`) and its data dictionary beside it
-    (`dictionary_path`); returns the row count."""
+    (`dictionary_path`); returns the row count. Neither may be the store itself."""
+    _outputs_spare_the_store(db_path, out)
     table = read_table(db_path)
     with replacing(out, "w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
@@ -62,6 +63,12 @@ def export_csv(db_path: str | Path, out: str | Path) -> int:
             writer.writerow(["" if v is None else v for v in row])
     write_dictionary(table, dictionary_path(out))
     return len(table)
+
+
+def _outputs_spare_the_store(db_path: str | Path, out: str | Path) -> None:
+    """Refuse, before reading anything, an output or data dictionary that is the store."""
+    not_the_store(out, db_path)
+    not_the_store(dictionary_path(out), db_path)
 
 
 def write_dictionary(table: Table, path: str | Path) -> Path:
@@ -88,6 +95,7 @@ _ARROW_TYPES = {
 def export_parquet(db_path: str | Path, out: str | Path) -> int:
     """Write the same table as the CSV as a parquet file (each column's kind, unit and meaning in
     its field metadata) and its data dictionary beside it; returns the row count."""
+    _outputs_spare_the_store(db_path, out)
     try:
         import pyarrow as pa
         import pyarrow.parquet as pq
@@ -151,7 +159,7 @@ def export_ompl_logs(db_path: str | Path, out_dir: str | Path) -> list[Path]:
     }
     properties = run_properties(list(declared_metrics(conn).values()))
     values = metric_values(conn)
-    written: list[Path] = []
+    logs: list[tuple[Path, str]] = []
     used: set[str] = set()
     for (suite_name, _), rows in sorted(
         experiments.items(), key=lambda kv: (kv[0][0], kv[1][0]["problem_name"])
@@ -161,12 +169,12 @@ def export_ompl_logs(db_path: str | Path, out_dir: str | Path) -> list[Path]:
         while name in used:
             name += "_"
         used.add(name)
-        path = out / f"{name}.log"
         text = _experiment_log(suite_name, rows, info, properties, values)
-        write_text(path, text)
-        written.append(path)
+        logs.append((out / f"{name}.log", text))
     conn.close()
-    return written
+    for path, _ in logs:  # every name checked before the first is written
+        not_the_store(path, db_path)
+    return [write_text(path, text) for path, text in logs]
 
 
 def _experiment_log(

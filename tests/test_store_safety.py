@@ -297,6 +297,48 @@ def test_ompl_log_export_onto_an_existing_file_is_one_line(store_file, tmp_path,
     assert existing.read_text() == "mine"
 
 
+@pytest.mark.parametrize(
+    ("store_name", "argv"),
+    [
+        ("victim.db", ["export", "{db}", "-o", "{db}"]),
+        ("victim.db", ["export", "{db}", "--format", "parquet", "-o", "{db}"]),
+        ("store.csv", ["export", "{db}"]),  # the default output's name is the input's
+        ("store.parquet", ["export", "{db}", "--format", "parquet"]),
+        ("victim.db", ["export", "{db}", "-o", "{folder}/alias.csv"]),  # a hard link of it
+        ("x.columns.csv", ["export", "{db}", "-o", "{folder}/x.csv"]),  # its data dictionary
+        ("victim.db", ["export", "{db}", "-o", "{db}-wal"]),  # its journal
+        (
+            "victim.db",
+            ["compare", "{db}", "--baseline", "good", "--candidate", "walker", "--csv", "{db}"],
+        ),
+    ],
+    ids=[
+        "csv",
+        "parquet",
+        "default-csv",
+        "default-parquet",
+        "hard-link",
+        "dictionary",
+        "wal",
+        "compare",
+    ],
+)
+def test_no_output_is_written_over_its_store(store_file, tmp_path, capsys, store_name, argv):
+    """`antbench export victim.db -o victim.db` made the store a CSV (issue 25, case 2): an
+    output that is the store (or its journal, under any name) is one line, exit 2, and the
+    store is left as it was."""
+    db = copy_of(store_file, tmp_path, store_name)
+    Path(f"{db}-wal").write_bytes(b"")
+    os.link(db, tmp_path / "alias.csv")
+    before = db.read_bytes()
+    capsys.readouterr()
+    assert main([a.format(db=db, folder=tmp_path) for a in argv]) == 2
+    line = one_line(capsys)
+    assert "itself: writing it would destroy the results; give another output file" in line
+    assert db.read_bytes() == before
+    assert sqlite3.connect(db).execute("SELECT COUNT(*) FROM trials").fetchone()[0] == 12
+
+
 # -- hand-edited rows ---------------------------------------------------------------------
 @pytest.mark.parametrize(
     ("edit", "words"),

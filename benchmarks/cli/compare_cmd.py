@@ -99,12 +99,17 @@ def run(args: argparse.Namespace) -> int:
     from antbench.report.errors import ReportError
     from antbench.report.progress import Steps
     from antbench.report.tables import write_csv
+    from antbench.results.atomic import not_the_store
     from antbench.results.catalogue import Catalogue
     from antbench.results.errors import ResultsError
     from antbench.results.reader import load_results
 
     progress = Steps(0, "compare")
     try:
+        if args.csv is not None:  # never written over a store it compares
+            for store in (args.db, args.against):
+                if store is not None:
+                    not_the_store(args.csv, store)
         new = load_results(args.db)
         old = load_results(args.against) if args.against is not None else None
         known = Catalogue([*new.metrics.values(), *(old.metrics.values() if old else ())])
