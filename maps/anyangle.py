@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit
 
 from antbench.maps.geometry import blocked_or_outside as _shut
-from antbench.maps.geometry import blocked_u8, segment_clear
+from antbench.maps.geometry import blocked_u8, segment_surely_clear
 from antbench.maps.grid import Cell, GridMap
 
 # Search steps (edge tests and cells scanned) before a search gives up: deterministic, unlike a
@@ -98,7 +98,7 @@ def _passes_pinch(blocked: np.ndarray, r0: int, c0: int, r1: int, c1: int) -> bo
 def _sees(blocked: np.ndarray, r0: int, c0: int, r1: int, c1: int, closed: bool) -> bool:
     """The edge test: the open segment rule (no blocked interior, no crack), and without corner
     cutting no pass through a diagonal pinch either (the limit of paths that touch nothing)."""
-    if not segment_clear(blocked, r0 / 2.0, c0 / 2.0, r1 / 2.0, c1 / 2.0, False):
+    if not segment_surely_clear(blocked, r0 / 2.0, c0 / 2.0, r1 / 2.0, c1 / 2.0, False):
         return False
     return not (closed and _passes_pinch(blocked, r0, c0, r1, c1))
 

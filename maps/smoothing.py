@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from antbench.maps.geometry import blocked_u8, segment_clear
+from antbench.maps.geometry import blocked_u8, segment_surely_clear
 from antbench.maps.grid import GridMap
 
 POSTPROCESSORS = ("shortcut",)
@@ -32,7 +32,7 @@ def _shortcut(blocked: np.ndarray, path: np.ndarray, closed: bool) -> np.ndarray
     i = 0
     while i < n - 1:
         j = n - 1
-        while j > i + 1 and not segment_clear(
+        while j > i + 1 and not segment_surely_clear(
             blocked, path[i, 0], path[i, 1], path[j, 0], path[j, 1], closed
         ):
             j -= 1

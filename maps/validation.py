@@ -7,6 +7,10 @@ import numpy as np
 from antbench.maps.geometry import blocked_u8, first_blocked_segment
 from antbench.maps.grid import Cell, GridMap
 
+# How far (in cells, along each axis) a path's first and last points may be from the start and
+# goal cells' centres: an absolute tolerance, the same on a 1x4000 map as on a 20x20 one.
+END_TOLERANCE = 1e-9
+
 
 def invalid_reason(
     grid: GridMap, path: np.ndarray, start: Cell, goal: Cell, *, grid_moves: bool
@@ -23,9 +27,9 @@ def invalid_reason(
         return f"path must be a non-empty (N, 2) array, got shape {pts.shape}"
     if not np.all(np.isfinite(pts)):
         return "path has a non-finite coordinate"
-    if not np.allclose(pts[0], start, atol=1e-9):
+    if not _at(pts[0], start):
         return f"path starts at {pts[0].tolist()}, not at the start {start}"
-    if not np.allclose(pts[-1], goal, atol=1e-9):
+    if not _at(pts[-1], goal):
         return f"path ends at {pts[-1].tolist()}, not at the goal {goal}"
     closed = not grid.motion.corner_cutting
     bad = first_blocked_segment(blocked_u8(grid.blocked), np.ascontiguousarray(pts), closed)
@@ -35,6 +39,11 @@ def invalid_reason(
     if grid_moves:
         return _illegal_move_reason(grid, pts)
     return None
+
+
+def _at(point: np.ndarray, cell: Cell) -> bool:
+    """Whether `point` is the cell's centre, within END_TOLERANCE cells on each axis."""
+    return bool(np.all(np.abs(point - np.asarray(cell, dtype=np.float64)) <= END_TOLERANCE))
 
 
 def _illegal_move_reason(grid: GridMap, pts: np.ndarray) -> str | None:
