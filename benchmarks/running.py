@@ -169,6 +169,39 @@ def planned_trials(
     return kept
 
 
+def changed_label(store: Any, suite: Suite, planned: Sequence[Trial]) -> str | None:
+    """None when every label of `planned` runs as the store's trials of that suite and label ran
+    (planner, the parameters both hold, post-processing); else what differs, for one label.
+    Resuming then would store two configurations under one label."""
+    import json
+
+    from antbench.benchmarks.execute import _params_json
+
+    now: dict[str, tuple[str, dict[str, Any], str | None]] = {}
+    for trial in planned:
+        if trial.planner_label not in now:
+            params = json.loads(_params_json(trial))
+            now[trial.planner_label] = (trial.planner_name, params, trial.postprocess)
+    for label, planner, params_json, postprocess in store.label_configurations(suite.name):
+        if label not in now:
+            continue
+        planner_now, params_now, postprocess_now = now[label]
+        differences = []
+        if planner != planner_now:
+            differences.append(f"planner {planner!r} (now {planner_now!r})")
+        stored = json.loads(params_json or "{}")
+        differences += [
+            f"{name} = {json.dumps(stored[name])} (now {json.dumps(params_now[name])})"
+            for name in sorted(stored.keys() & params_now.keys())
+            if stored[name] != params_now[name]
+        ]
+        if postprocess != postprocess_now:
+            differences.append(f"postprocess {postprocess!r} (now {postprocess_now!r})")
+        if differences:
+            return f"label {label!r} of suite {suite.name!r} ran with {', '.join(differences)}"
+    return None
+
+
 def run_suite(
     suite: Suite | str | os.PathLike[str] | None,
     store: str | os.PathLike[str],
@@ -185,6 +218,7 @@ def run_suite(
     max_trials: int | None = None,
     log: Log | None = _to_stderr,
     argv: Sequence[str] | None = None,
+    force: bool = False,
 ) -> RunSummary:
     """Run a suite's trials in isolated workers into the results store `store`.
 
@@ -192,7 +226,9 @@ def run_suite(
     default suite, or a suite object (`antbench.benchmarks.suite.load_suite`). The reading options
     (`allow_module_targets`, `map_roots`, `max_trials`) apply when it is read here.
     `store`: the SQLite results file; one that holds trials is refused unless `resume`, which runs
-    only the trials it does not hold. `workers`: local worker processes (default: the CPU count),
+    only the trials it does not hold, and is refused when a label's configuration (planner,
+    parameters, post-processing) differs from the one its stored trials ran with, unless `force`.
+    `workers`: local worker processes (default: the CPU count),
     or with `dask=True` the workers of a local dask cluster; `dask` may also be a scheduler's
     address. `only`: shell patterns, as `antbench run --only`. `budget_seconds`: every label's
     budget, as `--budget-seconds`. `trials`: run these trials of the suite instead of all of them
@@ -227,6 +263,7 @@ def run_suite(
             ),
             say=say,
             argv=None if argv is None else list(argv),
+            force=force,
         )
     except RunInterrupted:
         raise
@@ -262,6 +299,7 @@ def _run(
     read: dict[str, Any],
     say: Log,
     argv: list[str] | None,
+    force: bool,
 ) -> RunSummary:
     from antbench.benchmarks import environment
     from antbench.results.store import ResultStore
@@ -287,6 +325,13 @@ def _run(
             raise StoreError(
                 f"{shown} already holds {store.trial_count()} trials: pass --resume to run "
                 "only the missing ones into it, or -o another file"
+            )
+        changed = None if force or not store.trial_count() else changed_label(store, suite, planned)
+        if changed is not None:
+            raise StoreError(
+                f"{shown}: {changed}: resuming would store two "
+                "configurations under one label; write to a new store with -o, give the label a "
+                "new name, or pass --force to resume anyway"
             )
         done_keys = store.trial_keys()
         todo = [t for t in planned if t.key not in done_keys]

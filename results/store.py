@@ -156,6 +156,17 @@ class ResultStore:
     def trial_keys(self) -> set[str]:
         return {r[0] for r in self.conn.execute("SELECT trial_key FROM trials")}
 
+    def label_configurations(self, suite_name: str) -> list[tuple[str, str, str, str | None]]:
+        """Each (label, planner, params_json, postprocess) the suite's stored trials ran with."""
+        return [
+            tuple(row)
+            for row in self.conn.execute(
+                "SELECT DISTINCT planner_label, planner_name, params_json, postprocess "
+                "FROM trials WHERE suite_name = ? ORDER BY planner_label",
+                (suite_name,),
+            )
+        ]
+
     # -- writing -----------------------------------------------------------------------------------
     def begin_run(
         self,

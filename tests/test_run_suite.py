@@ -75,6 +75,46 @@ def test_a_store_with_trials_needs_resume_which_runs_only_the_rest(tmp_path):
     assert json.loads(runs[1][5]) == ["run", "x"]
 
 
+def test_resume_refuses_a_label_whose_configuration_changed(tmp_path, capsys):
+    """Changing a parameter and resuming under the same label stored two configurations under
+    one label, with no word (issue 25, case 5): it is one line naming the label and the change,
+    saying how to start a new store or force it; adding seeds or labels still resumes."""
+    suite = write_suite(tmp_path, BODY)
+    db = tmp_path / "r.db"
+    assert run_suite(suite, db, progress=False, log=None).trials_run == TRIALS
+    changed = BODY.replace(
+        "budget = { iterations = 3 }", "budget = { iterations = 3 }\nparams = { alpha = 2.0 }"
+    )
+    write_suite(tmp_path, changed.replace("seeds = 3", "seeds = 4"))
+    with pytest.raises(StoreError) as refused:
+        run_suite(suite, db, resume=True, progress=False, log=None)
+    message = str(refused.value)
+    assert "r.db: label 'aco-classic' of suite 't' ran with alpha = 1.0 (now 2.0)" in message
+    assert "write to a new store with -o" in message and "--force" in message
+    assert "\n" not in message
+    with sqlite3.connect(db) as conn:  # nothing run, no run row added
+        assert conn.execute("SELECT COUNT(*) FROM trials").fetchone()[0] == TRIALS
+        assert conn.execute("SELECT COUNT(*) FROM suite_runs").fetchone()[0] == 1
+    # through the CLI: one line, exit 2; --force resumes anyway
+    command = [sys.executable, "-m", "antbench.benchmarks.cli", "run", str(suite), "-o", str(db)]
+    done = subprocess.run([*command, "--resume"], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert "label 'aco-classic' of suite 't' ran with alpha = 1.0 (now 2.0)" in done.stderr
+    forced = run_suite(suite, db, resume=True, force=True, progress=False, log=None)
+    assert forced.trials_run == 2 * 4  # the new configuration's trials (A*'s are stored)
+    # an unchanged label with a seed more resumes as before
+    other = tmp_path / "o.db"
+    run_suite(write_suite(tmp_path, BODY, name="u"), other, progress=False, log=None)
+    more = run_suite(
+        write_suite(tmp_path, BODY.replace("seeds = 3", "seeds = 4"), name="u"),
+        other,
+        resume=True,
+        progress=False,
+        log=None,
+    )
+    assert (more.trials_run, more.already_stored) == (2, TRIALS)
+
+
 def test_a_suite_object_a_shipped_name_and_chosen_trials(tmp_path):
     from antbench.benchmarks.running import read_suite
 

@@ -11,7 +11,8 @@ EXIT_STATUS = {
     0: "every trial ran and is stored (a planner that fails, raises or times out is a recorded "
     "trial, not an error)",
     2: "bad input: a bad suite, a results file of another schema or already holding trials "
-    "without --resume, --only matching nothing (one line on stderr)",
+    "without --resume, a label whose configuration changed since its stored trials (without "
+    "--force), --only matching nothing (one line on stderr)",
     130: "interrupted (Ctrl-C): the finished trials are kept; --resume runs the rest",
     143: "terminated (SIGTERM), as for 130",
 }
@@ -54,6 +55,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--resume",
         action="store_true",
         help="continue into an existing results file: run only the trials it does not hold",
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="with --resume: resume even when a label's planner, parameters or post-processing "
+        "differ from those its stored trials ran with (its rows then mix two configurations)",
     )
     parser.add_argument(
         "--budget-seconds",
@@ -104,6 +111,7 @@ def run(args: argparse.Namespace) -> int:
             map_roots=args.map_root,
             max_trials=args.max_trials,
             argv=sys.argv[1:],
+            force=args.force,
         )
     except RunInterrupted as interrupted:
         return 143 if interrupted.terminated else 130
