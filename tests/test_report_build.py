@@ -406,3 +406,21 @@ def test_a_store_where_no_run_found_a_path_still_reports(tmp_path):
     assert "3 trials of 1 planner label on 1 map (1 problem)" in text
     assert r"no planner found a path: aco-classic, 0% of 3 trials (95% CI \[0, 56\])" in text
     assert (out / "figures" / "convergence-inline.png").stat().st_size > 0
+
+
+def test_maps_whose_names_look_alike_get_a_figure_each(tmp_path):
+    """Maps named `w/1` and `w-1` shared one figure file, so one section showed the other map
+    (issue 25, case 6); and on a case-insensitive file system so would `W-1` and `w-1`."""
+    names = ["w/1", "w-1", "W-1", "w-1-" + "0" * 16]
+    maps = [wall_map(name=name, size=12 + i) for i, name in enumerate(names)]
+    db = write_store(tmp_path / "r.db", paired_trials(maps, range(3)))
+    out = tmp_path / "out"
+    build_report(db, out)
+    figures = sorted(p.name for p in (out / "figures").glob("map-*.png"))
+    assert len(figures) == len(names), figures
+    assert len({name.lower() for name in figures}) == len(names)
+    assert "map-w-1.png" in figures  # a name that is a safe stem is its own
+    markdown = (out / "report.md").read_text()
+    linked = r"Representative paths on ([^\]\n]+?)\]\((figures/map-[^)]+\.png)\)"
+    shown = re.findall(linked, markdown)
+    assert len({figure for _, figure in shown}) == len(names), shown

@@ -6,6 +6,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import re
 
 import pytest
 from report_fixtures import open_map, paired_trials, wall_map, write_store
@@ -195,7 +196,9 @@ def test_a_generated_map_name_with_brackets_selects_itself(tmp_path):
     db = write_store(tmp_path / "r.db", trials)
     out = tmp_path / "out"
     assert main(["report", str(db), "-o", str(out), "--maps", bracketed]) == 0
-    assert {s for s in stems(out) if s.startswith("map-")} == {"map-comb-trap-12x12-teeth-3-s1"}
+    # its figure: the name's safe stem and a hash of the name (report.figures.style.slug)
+    (figure,) = (s for s in stems(out) if s.startswith("map-"))
+    assert re.fullmatch(r"map-comb-trap-12x12-teeth-3-s1-[0-9a-f]{16}", figure)
     listed = io.StringIO()
     with contextlib.redirect_stdout(listed):
         assert main(["show", str(db), "--list", "--map", bracketed]) == 0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -175,7 +176,17 @@ def _metadata(fmt: str) -> dict[str, str | None]:
     return {}
 
 
+_HASHED = re.compile(r"-[0-9a-f]{16}$")
+
+
 def slug(text: str) -> str:
-    """A file-name-safe stem for a map or family name."""
-    out = "".join(ch if ch.isalnum() or ch in "-_" else "-" for ch in text)
-    return "-".join(part for part in out.split("-") if part) or "x"
+    """A file-name-safe stem for a map, family or label name, one per name: a name that is a safe
+    stem already (ASCII letters, digits, '-' and '_', no capitals: a case-insensitive file system
+    must not merge two of them) is its own stem; any other gets a hash of the name appended
+    (`w/1` and `w-1` are `w-1-<hash>` and `w-1`), and so does a safe name that ends as a hashed
+    stem does, so no name can take another's figure file."""
+    out = "".join(ch if ch.isascii() and (ch.isalnum() or ch in "-_") else "-" for ch in text)
+    stem = "-".join(part for part in out.split("-") if part) or "x"
+    if stem == text and text == text.lower() and not _HASHED.search(text):
+        return stem
+    return f"{stem}-{hashlib.sha1(text.encode()).hexdigest()[:16]}"
