@@ -14,6 +14,7 @@ import glob
 import itertools
 import math
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -117,6 +118,16 @@ class MapSources:
             "from its own folder only (pass --map-root DIR to allow another folder)",
         )
 
+    @property
+    def _escaped_base(self) -> Path:
+        """The suite's folder with glob's special characters escaped."""
+        return Path(glob.escape(str(self.base)))
+
+    def allowed(self, key: str, value: Any) -> Callable[[Path], Path]:
+        """The check `antbench.maps.loading.load` calls on every file before it opens one (the
+        `.scen` beside a map too): inside the roots, or refused naming `key`'s `value`."""
+        return lambda path: self.inside(key, value, path)
+
     def read(self, entry: dict[str, Any], where: str, motion: MotionModel) -> list[SuiteMap]:
         """The maps of one entry `where` (e.g. "maps[2]"), read by the method named as its kind."""
         kinds = [k for k in MAP_KINDS if k in entry]
@@ -193,11 +204,13 @@ class MapSources:
         """The files a path or glob names, relative to the suite's folder; at least one, each
         inside the allowed roots (checked before anything is read)."""
         pattern = self.check.text(key, value)
-        full = Path(pattern).expanduser()
-        if not full.is_absolute():
-            full = self.base / full
-        if glob.has_magic(str(full)):
-            found = sorted(Path(p) for p in glob.glob(str(full)))
+        given = Path(pattern).expanduser()
+        full = given if given.is_absolute() else self.base / given
+        # the exact name first, then the pattern; only the suite's own text is a pattern, never
+        # the folder it lies in (a suite in `s[1]/` must find its own `m.txt`, not `s1/m.txt`)
+        if glob.has_magic(pattern) and not full.is_file():
+            where = str(given) if given.is_absolute() else str(self._escaped_base / given)
+            found = sorted(Path(p) for p in glob.glob(where))
             if not found:
                 raise self.check.fail(key, value, f"no file matches {full}")
             return [self.inside(key, value, p) for p in found]
@@ -215,12 +228,15 @@ class MapSources:
             raise self.check.fail(
                 f"{where}.name", entry["name"], "cannot name a glob of several files"
             )
+        # a query given in the entry needs no .scen: one beside the file is then not read
+        given = ("start" in entry and "goal" in entry) and not any(
+            k in entry for k in SELECTION_KEYS
+        )
         for file in files:
-            scen = loading.scen_beside(file) if file.suffix.lower() == ".map" else None
-            if scen is not None:
-                self.inside(f"{where}.file", str(file), scen)
             try:
-                loaded = loading.load(file)
+                loaded = loading.load(
+                    file, allowed=self.allowed(f"{where}.file", str(file)), scenarios=not given
+                )
             except MapError as error:
                 raise self.check.fail(f"{where}.file", str(file), _message(error)) from None
             spec = {"file": str(file)}
@@ -267,7 +283,8 @@ class MapSources:
                         f"{where}.scenario", str(scen), f"its map {map_file} is missing; set `map`"
                     )
             try:
-                loaded = loading.load(map_file)
+                allowed = self.allowed(f"{where}.scenario", str(scen))
+                loaded = loading.load(map_file, allowed=allowed, scenarios=False)
                 scenarios = list(movingai.read_scen(scen, grid=loaded.map))
             except MapError as error:
                 raise self.check.fail(f"{where}.scenario", str(scen), _message(error)) from None

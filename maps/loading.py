@@ -8,11 +8,17 @@ Any map file may have a `.scen` beside it (`X.map.scen`, `X.png.scen`, ... or el
 every preset and every map `antbench maps generate` writes do. The default query is the file's own
 (a text grid's `# start:`/`# goal:` comments), else scenario 0 of that `.scen`: the presets' rule,
 so a written map reads back with the query it was written with, whatever its format.
+
+A caller that must keep to some folders (a suite reads files from its own folder only) passes
+`allowed`: it is called with every file before that file is opened, the `.scen` beside the map
+included, and raises to refuse it. `scenarios=False` reads no `.scen` at all (a query given on the
+command line needs none, so a broken one beside the map does not block it).
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -57,8 +63,16 @@ def _unknown(spec: str, reason: str) -> MapError:
     return MapError(f"{reason}{did_you_mean(spec, names)}{listing('presets', names)}")
 
 
-def load(spec: str | os.PathLike[str], *, motion: MotionModel | None = None) -> LoadedMap:
-    """Load a preset by name or a map file by extension; `motion` overrides the motion model."""
+def load(
+    spec: str | os.PathLike[str],
+    *,
+    motion: MotionModel | None = None,
+    allowed: Callable[[Path], object] | None = None,
+    scenarios: bool = True,
+) -> LoadedMap:
+    """Load a preset by name or a map file by extension; `motion` overrides the motion model.
+    `allowed(path)` is called before each file is opened (it raises to refuse one);
+    `scenarios=False` skips the `.scen` beside the file."""
     from antbench.maps import presets
 
     if isinstance(spec, str) and (spec in _preset_names() or spec in presets.ALIASES):
@@ -76,16 +90,21 @@ def load(spec: str | os.PathLike[str], *, motion: MotionModel | None = None) -> 
     if suffix not in EXTENSIONS:
         kinds = ", ".join(f"{ext} ({kind})" for ext, kind in EXTENSIONS.items())
         raise MapError(f"{path}: unknown map file type {path.suffix!r}; supported: {kinds}")
-    return _load_file(path, suffix).with_motion(motion)
+    check = allowed if allowed is not None else (lambda path: None)
+    return _load_file(path, suffix, check, scenarios).with_motion(motion)
 
 
-def _load_file(path: Path, suffix: str) -> LoadedMap:
+def _load_file(
+    path: Path, suffix: str, allowed: Callable[[Path], object], with_scenarios: bool
+) -> LoadedMap:
+    allowed(path)
     grid, start, goal, family = _read_grid(path, suffix)
     scenarios: tuple[Scenario, ...] = ()
-    scen = scen_beside(path)
+    scen = scen_beside(path) if with_scenarios else None
     if scen is not None:
         from antbench.maps.formats.movingai import read_scen
 
+        allowed(scen)
         scenarios = read_scen(scen, grid=grid)
     if start is None and scenarios:
         start, goal = scenarios[0].start, scenarios[0].goal

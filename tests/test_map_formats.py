@@ -149,6 +149,44 @@ def test_bad_scen_files_name_file_line_and_problem(tmp_path, text, line, phrase)
     expect_error(write(tmp_path, "bad.scen", text), read_scen, line, phrase)
 
 
+@pytest.mark.parametrize("value", ["+2", "-0", "1_0", "٣", "²"])
+@pytest.mark.parametrize("column", [1, 5, 6])
+def test_one_number_rule_for_scen_columns_and_map_headers(tmp_path, column, value):
+    """`+2`, `-0` and `2.8_28` were accepted in a .scen while `1_0` was refused (issue 25,
+    case 14): whole numbers are ASCII digits, the optimal length digits with a decimal point and
+    exponent; every other spelling is refused naming the line and column (and in a .map header,
+    the line), on both the fast path and the line-by-line one."""
+    fields = GOOD.split("\t")
+    fields[column - 1] = value
+    for extra in ("", GOOD.replace("6.2", "x") + "\n"):  # alone, or beside a line that is bad
+        text = "version 1\n" + "\t".join(fields) + "\n" + extra
+        expect_error(write(tmp_path, "bad.scen", text), read_scen, 2, f"column {column} (")
+    header = HEADER.replace("height 2", f"height {value}")
+    expect_error(write(tmp_path, "bad.map", header + "...\n...\n"), read_map, 2, "height N")
+
+
+@pytest.mark.parametrize("value", ["2.8_28", "+1", "-0", "1e", "٣", "inf", "0x1p3"])
+def test_one_number_rule_for_the_optimal_length(tmp_path, value):
+    text = "version 1\n" + GOOD.replace("6.2", value) + "\n"
+    expect_error(write(tmp_path, "bad.scen", text), read_scen, 2, "column 9 (optimal length)")
+    for good in ("6", "6.", ".5", "6.25", "1e2", "1.5E-3"):
+        text = "version 1\n" + GOOD.replace("6.2", good) + "\n"
+        assert read_scen(write(tmp_path, "ok.scen", text))[0].optimal_cost == float(good)
+
+
+def test_a_byte_order_mark_at_the_start_of_a_map_file_is_ignored(tmp_path):
+    """A BOM gave `cell 1 is '\\ufeff#'` (issue 25, case 14); every text format ignores it."""
+    bom = "\ufeff"
+    grid = read_text_grid(write(tmp_path, "g.txt", bom + "# start: 0, 0\n0 1\n0 0\n"))
+    assert grid.blocked.tolist() == [[False, True], [False, False]] and grid.start == (0, 0)
+    compact = read_text_grid(write(tmp_path, "c.txt", bom + "01\n00\n"))
+    assert compact.blocked.tolist() == [[False, True], [False, False]]
+    movingai = read_map(write(tmp_path, "m.map", bom + HEADER + "..@\n...\n"))
+    assert movingai.blocked.tolist() == [[False, False, True], [False, False, False]]
+    scen = read_scen(write(tmp_path, "m.scen", bom + "version 1\n" + GOOD + "\n"))
+    assert scen[0].optimal_cost == 6.2
+
+
 def test_scen_checked_against_its_map(tmp_path):
     path = write(tmp_path, "m.scen", "version 1\n" + GOOD + "\n")
     wrong_size = GridMap(np.zeros((4, 7), dtype=bool), name="m")

@@ -396,3 +396,15 @@ def test_a_wrong_scen_optimum_is_said_and_the_exact_one_used(capsys, tmp_path, w
     assert data["optimal_length"] != 100.0 and data["metrics"]["gap"] == pytest.approx(0.0)
     (line,) = err.strip().splitlines()
     assert "states optimum 100" in line and "the exact one is used" in line
+
+
+def test_a_broken_scen_beside_a_map_does_not_block_an_explicit_query(tmp_path, capsys):
+    """With --start/--goal the .scen beside the map is not needed: a broken one used to stop
+    `plan` (issue 25, case 14); without them it is still read, and its error named."""
+    grid = tmp_path / "m.map"
+    grid.write_text("type octile\nheight 2\nwidth 3\nmap\n...\n...\n")
+    (tmp_path / "m.map.scen").write_text("version 1\nnot a scenario line\n")
+    report = plan_json(capsys, str(grid), "--planner", "astar", "--start", "0,0", "--goal", "1,2")
+    assert report["valid"] is True and report["status"] == "solved"
+    code, out, err = plan(capsys, str(grid), "--planner", "astar")
+    assert_one_line_error(code, out, err, "m.map.scen:2", "expected 9 columns")

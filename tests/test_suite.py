@@ -514,6 +514,68 @@ def test_files_outside_the_suites_folder_are_refused_before_reading(tmp_path, mo
     assert ("passwd" if kind == "dotdot" else "secret") in message
 
 
+@pytest.mark.parametrize(
+    "beside", ["m.scen", "m.txt.scen", "scenario-entry-map"], ids=["X.scen", "X.txt.scen", "entry"]
+)
+def test_no_file_the_loader_opens_lies_outside_the_suites_folder(tmp_path, beside):
+    """A `m.scen` symlink beside a `.txt` map, pointing outside, was opened and its first line
+    printed (issue 25, case 7): every file the loader opens is held to the suite's folder, the
+    `.scen` beside any map included, and nothing of it is read."""
+    suite_dir, _ = _outside_file(tmp_path)
+    secret = tmp_path / "hostname"
+    secret.write_text("the-secret-first-line\n")
+    (suite_dir / "m.txt").write_text("0 0 0\n0 0 0\n")
+    if beside == "scenario-entry-map":  # the map a scenario entry names has its own .scen
+        (suite_dir / "m.map").write_text("type octile\nheight 2\nwidth 3\nmap\n...\n...\n")
+        (suite_dir / "m.map.scen").symlink_to(secret)
+        (suite_dir / "q.scen").write_text("version 1\n0\tm.map\t3\t2\t0\t0\t2\t1\t2.41421356\n")
+        entry = 'scenario = "q.scen"\nmap = "m.map"\n'
+    else:
+        (suite_dir / beside).symlink_to(secret)
+        entry = 'file = "m.txt"\n'
+    text = f"seeds = 1\n[[maps]]\n{entry}" + GOOD
+    if beside == "scenario-entry-map":
+        assert load_trusted(write_suite(suite_dir, text)).maps[0].grid.shape == (2, 3)
+        return  # its own .scen is not opened: the entry names the scenarios
+    with pytest.raises(SuiteError) as info:
+        load_trusted(write_suite(suite_dir, text))
+    message = str(info.value)
+    assert f"{beside} (-> {secret}) is outside the suite's folder" in message, message
+    assert "the-secret-first-line" not in message
+    # with the query in the entry, the .scen is not needed and not opened
+    given = text.replace('file = "m.txt"\n', 'file = "m.txt"\nstart = [0, 0]\ngoal = [1, 2]\n')
+    assert load_trusted(write_suite(suite_dir, given)).maps[0].grid.shape == (2, 3)
+
+
+def test_a_suite_in_a_folder_whose_name_is_a_glob_reads_its_own_maps(tmp_path, monkeypatch):
+    """A suite in `s[1]/` did not find its own map, and with `--map-root .` silently read
+    `s1/m.txt` (issue 25, case 8): only the suite's own text is a pattern, and an exact name
+    comes first."""
+    own, decoy = tmp_path / "s[1]", tmp_path / "s1"
+    own.mkdir()
+    decoy.mkdir()
+    (own / "m.txt").write_text("0 0 0\n0 1 0\n")
+    (decoy / "m.txt").write_text("0 0 0\n0 0 0\n")
+    (own / "odd[2].txt").write_text("0 0\n0 0\n")  # an exact name with brackets
+    monkeypatch.chdir(tmp_path)
+    options = ReadOptions(allow_module_targets=True, map_roots=(Path("."),))
+    for entry, cells in (
+        ('file = "m.txt"', [[False, False, False], [False, True, False]]),
+        ('file = "*.txt"\nstart = [0, 0]\ngoal = [0, 1]', None),
+        ('file = "odd[2].txt"', [[False, False], [False, False]]),
+    ):
+        goal = "" if "goal" in entry else "\nstart = [0, 0]\ngoal = [0, 1]"
+        text = f"seeds = 1\n[[maps]]\n{entry}{goal}\n" + GOOD
+        for read in (load_trusted, lambda path: load_suite(path, options)):
+            suite = read(write_suite(own, text))
+            if cells is None:  # the glob: the suite's own two files, none of the decoy's
+                assert sorted(m.spec["file"] for m in suite.maps) == sorted(
+                    str(own / name) for name in ("m.txt", "odd[2].txt")
+                )
+            else:
+                assert suite.maps[0].grid.blocked.tolist() == cells
+
+
 def test_a_map_root_allows_a_folder_and_shipped_suites_read_shipped_maps(tmp_path):
     suite_dir, outside = _outside_file(tmp_path)
     text = f'seeds = 1\n[[maps]]\nfile = "{outside}"\nstart = [0, 0]\ngoal = [1, 2]\n' + GOOD

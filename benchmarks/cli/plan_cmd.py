@@ -175,7 +175,8 @@ def build_query(args: argparse.Namespace) -> tuple[LoadedMap, Query]:
     """Load the map and make the Problem with its optimum (from the .scen or exact Dijkstra)."""
     from antbench.maps.loading import load
 
-    loaded = load(args.map)
+    # a query given on the command line needs no .scen (a broken one must not block it)
+    loaded = load(args.map, scenarios=args.start is None or args.goal is None)
     motion = parse_motion(args.connectivity, args.corner_cutting, loaded.map.motion)
     loaded = loaded.with_motion(motion)
     scenario_index = args.scenario

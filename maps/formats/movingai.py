@@ -8,12 +8,18 @@ row of the wrong width or a wrong number of rows.
 `.scen`: `version 1` (or `1.0`), then one problem per line, tab separated (or, when a line has no
 tab, space separated): bucket, map file, map width, map height, start x, start y, goal x, goal y,
 optimal length. x is the column and y the row.
+
+Numbers follow one rule in both (`INTEGER`, `DECIMAL`): ASCII digits, and for the optimal length
+an optional decimal point and exponent; `+2`, `-0`, `1_0` and `2.8_28` are refused alike, with the
+line and column named. A UTF-8 byte-order mark at the start of a file is ignored.
 """
 
 from __future__ import annotations
 
+import codecs
 import math
 import os
+import re
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -32,13 +38,22 @@ _LETTERS[[ord(ch) for ch in PASSABLE]] = _FREE
 _LETTERS[[ord(ch) for ch in BLOCKED]] = _WALL
 
 
+# The one number rule of `.map` headers and `.scen` columns: whole numbers in ASCII digits, and an
+# optimal length in digits with an optional decimal point and exponent. No sign, no `_` digit
+# separators, no other scripts' digits (Python's int() and float() accept all three).
+INTEGER = re.compile(r"[0-9]+")
+DECIMAL = re.compile(r"(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+
+
 def _lines(path: Path) -> list[bytes]:
+    """The file's lines, trailing blanks cut; a UTF-8 byte-order mark at its start is dropped."""
     try:
         data = path.read_bytes()
     except FileNotFoundError:
         raise MapFormatError(path, None, "no such file") from None
     except IsADirectoryError:
         raise MapFormatError(path, None, "is a directory, not a file") from None
+    data = data.removeprefix(codecs.BOM_UTF8)
     return [line.rstrip(b" \t\r") for line in data.split(b"\n")]
 
 
@@ -48,7 +63,12 @@ def _text(line: bytes) -> str:
 
 def _header_number(path: Path, number: int, line: bytes, key: str) -> int:
     words = _text(line).split()
-    if len(words) != 2 or words[0].lower() != key or not words[1].isdigit() or int(words[1]) < 1:
+    if (
+        len(words) != 2
+        or words[0].lower() != key
+        or not INTEGER.fullmatch(words[1])
+        or int(words[1]) < 1
+    ):
         raise MapFormatError(path, number, f"expected '{key} N' with N >= 1, got {_text(line)!r}")
     return int(words[1])
 
@@ -140,15 +160,12 @@ def _check_scen_line(path: Path, number: int, fields: list[str], grid: GridMap |
     values = {}
     for column, name in _INT_COLUMNS.items():
         text = fields[column]
-        if not text.isdigit():
+        if not INTEGER.fullmatch(text):
             raise MapFormatError(
                 path, number, f"column {column + 1} ({name}) must be an integer >= 0, got {text!r}"
             )
         values[column] = int(text)
-    try:
-        optimum = float(fields[8])
-    except ValueError:
-        optimum = math.nan
+    optimum = float(fields[8]) if DECIMAL.fullmatch(fields[8]) else math.nan
     if not (math.isfinite(optimum) and optimum >= 0):
         raise MapFormatError(
             path, number, f"column 9 (optimal length) must be a number >= 0, got {fields[8]!r}"
@@ -182,6 +199,14 @@ def _fast_scenarios(lines: list[str], grid: GridMap | None) -> tuple[Scenario, .
     """
     rows = [words for words in (line.split() for line in lines[1:]) if words]
     if any(len(words) != 9 for words in rows):
+        return None
+    # every number by the one rule, in two matches over the whole file
+    whole = " ".join(w[i] for w in rows for i in (0, 2, 3, 4, 5, 6, 7))
+    lengths = " ".join(w[8] for w in rows)
+    if rows and not (
+        re.fullmatch(rf"{INTEGER.pattern}(?: {INTEGER.pattern})*", whole)
+        and re.fullmatch(rf"{DECIMAL.pattern}(?: {DECIMAL.pattern})*", lengths)
+    ):
         return None
     try:
         values = np.array(

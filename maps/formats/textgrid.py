@@ -3,7 +3,8 @@
 Cells are separated by spaces, tabs or commas, or not at all (`0110`); every row must have the
 width of the first. Blank lines may come before and after the grid, not inside it. Lines starting
 with `#` are comments; three of them carry metadata that `antbench.maps.loading` uses:
-`# start: R, C`, `# goal: R, C` ((row, col) cells) and `# description: free text`.
+`# start: R, C`, `# goal: R, C` ((row, col) cells) and `# description: free text`. A UTF-8
+byte-order mark at the start of the file is ignored.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from antbench.maps.grid import Cell, GridMap
 
 _SEPARATORS = re.compile(r"[\s,]+")
 _METADATA = re.compile(r"#\s*(start|goal|description)\s*:\s*(.*)$", re.IGNORECASE)
-_CELL = re.compile(r"\(?\s*(\d+)\s*[,\s]\s*(\d+)\s*\)?$")
+_CELL = re.compile(r"\(?\s*([0-9]+)\s*[,\s]\s*([0-9]+)\s*\)?$")
 
 
 @dataclass(frozen=True)
@@ -55,7 +56,7 @@ def read_text_grid(path: str | os.PathLike[str]) -> TextGrid:
     """Read a 0/1 text grid and its metadata comments."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8", errors="replace")
+        text = path.read_text(encoding="utf-8-sig", errors="replace")  # a BOM is no cell
     except FileNotFoundError:
         raise MapFormatError(path, None, "no such file") from None
     except IsADirectoryError:
