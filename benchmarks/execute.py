@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from antbench.benchmarks.handover import capped
 from antbench.benchmarks.sequence import (
     HAND_OVER,
     JUDGE,
@@ -127,7 +128,9 @@ def failure_row(
     from antbench.benchmarks.judge import unmeasured
 
     row = base_row(trial)
-    row.update(status=status, error=error, metrics=unmeasured(runtime_s=wall_s, setup_s=setup_s))
+    row.update(
+        status=status, error=capped(error), metrics=unmeasured(runtime_s=wall_s, setup_s=setup_s)
+    )
     return row
 
 

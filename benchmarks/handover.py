@@ -90,6 +90,22 @@ class Handover:
         return f"the planner changed what it was handed: {', '.join(changed)}"
 
 
+# A planner's message (and a failed trial's error text) keeps at most this many characters: a
+# message of hundreds of megabytes would fill the store and every export, or overflow the pipe
+# from the worker (it then read as garbage). The cut is said at the end of the text.
+MAX_MESSAGE_CHARS = 20_000
+
+
+def capped(text: str) -> str:
+    """`text`, or its first MAX_MESSAGE_CHARS characters and a line saying it was cut."""
+    if len(text) <= MAX_MESSAGE_CHARS:
+        return text
+    return (
+        text[:MAX_MESSAGE_CHARS] + f"\n[cut by the harness: {len(text):,} characters, of which "
+        f"the first {MAX_MESSAGE_CHARS:,} are kept]"
+    )
+
+
 def taken_back(result: Any) -> Result:
     """The planner's answer as a plain `Result` of copies, each field read once.
 
@@ -115,6 +131,11 @@ def taken_back(result: Any) -> Result:
         path=np.array(result.path, dtype=np.float64),
         trace=plain_trace,
         stats=dict(result.stats),
-        message=str(result.message),
+        message=_message(result.message),
         extras={str(k): np.array(v) for k, v in dict(getattr(result, "extras", {})).items()},
     )
+
+
+def _message(message: Any) -> str:
+    """The planner's message as a plain str, capped (a str is not copied whole to be cut)."""
+    return capped(str.__str__(message) if isinstance(message, str) else str(message))

@@ -302,3 +302,37 @@ def test_the_planner_gets_a_copy_and_the_keys_come_from_the_harness():
     assert row["trial_key"] == key and row["map_key"] == map_key
     assert trial.map.blocked[1, 1]  # the trial's own copy still has its wall
     assert row["valid"] == 0 and "the map's cells" in row["invalid_reason"]
+
+
+def test_a_huge_message_is_cut_and_says_so(tmp_path):
+    """A planner's 200 MB message was stored as is, and one of 600 MB read as garbage in the
+    harness's pipe (issue 25, case 11): messages and error texts keep their first 20,000
+    characters and say how long they were; the row is stored like any other."""
+    from antbench.benchmarks.handover import MAX_MESSAGE_CHARS
+    from antbench.results.store import ResultStore
+
+    size = 30_000_000
+    suite = parse_trusted(
+        'name = "chatty"\nseeds = 1\ntimeout = 60\n'
+        + WALL_MAP
+        + f'[[planners]]\nplanner = "misbehaving:Chatty"\nparams = {{ size = {size} }}\n'
+        + '[[planners]]\nplanner = "misbehaving:Chatty"\nlabel = "raises"\n'
+        + f"params = {{ size = {size}, raises = true }}\n"
+    )
+    db = tmp_path / "r.db"
+    rows: list[dict] = []
+    with ResultStore(db) as store:
+        run_id = store.begin_run(suite, {}, backend="local", workers=1, planned=2, skipped=0)
+        run_local(suite.trials(), lambda row: (rows.append(row), store.add_trial(run_id, row)))
+    assert len(rows) == 2
+    for row in rows:
+        text = row["error"]
+        assert len(text) < MAX_MESSAGE_CHARS + 200 and "blah blah" in text
+        assert text.endswith("characters, of which the first 20,000 are kept]")
+    (message,) = (r for r in rows if r["planner_label"] == "misbehaving:Chatty")
+    assert message["status"] == "failed"
+    assert message["error"].endswith(f"[cut by the harness: {size:,} characters, of which the "
+                                     "first 20,000 are kept]")  # fmt: skip
+    (raised,) = (r for r in rows if r["planner_label"] == "raises")
+    assert raised["status"] == "error" and raised["error"].startswith("Traceback")
+    assert db.stat().st_size < 5_000_000

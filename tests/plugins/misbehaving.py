@@ -168,3 +168,18 @@ class Gated(SeededGood):
             while not os.path.exists(self.gate):
                 time.sleep(0.01)
         return super().solve(problem, budget, seed)
+
+
+@dataclass(frozen=True)
+class Chatty(Planner):
+    """Answers with a message of `size` characters (`raises`: raises an exception that long)."""
+
+    name: ClassVar[str] = "test-chatty"
+    size: int = 1000
+    raises: bool = False
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        text = "blah " * (self.size // 5)
+        if self.raises and problem.map.name != "warm-up":
+            raise RuntimeError(text)
+        return Result(Status.FAILED, message=text)
