@@ -371,7 +371,10 @@ class MapSources:
             self.free_ends(grid, tuple(s.start), tuple(s.goal), where)
         from antbench.maps.shortest import disagrees, optimal_costs
 
-        exact = optimal_costs(grid, [(tuple(s.start), tuple(s.goal)) for s in chosen])
+        try:
+            exact = optimal_costs(grid, [(tuple(s.start), tuple(s.goal)) for s in chosen])
+        except MapError as error:  # a map too large for this machine's memory
+            raise self.check.fail(where, spec, _message(error)) from None
         # a .scen optimum holds for 8-connected moves without corner cutting only, and only when
         # it is the exact optimum of this map: it is checked, and a wrong one is said once
         scen_ok = grid.motion == MotionModel(8, False)
@@ -489,7 +492,10 @@ class MapSources:
             else:
                 from antbench.maps.shortest import optimal_cost
 
-                self.optima[key] = (optimal_cost(grid, start, goal), "dijkstra")
+                try:
+                    self.optima[key] = (optimal_cost(grid, start, goal), "dijkstra")
+                except MapError as error:  # a map too large for this machine's memory
+                    raise self.check.fail(where, name, _message(error)) from None
         cost, source = self.optima[key]
         if key not in self.anyangle:
             from antbench.maps.anyangle import anyangle_optimum

@@ -32,10 +32,17 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from antbench.maps.errors import MapError
 from antbench.maps.geometry import blocked_or_outside as _shut
 from antbench.maps.geometry import blocked_u8, segment_surely_clear
 from antbench.maps.grid import Cell, GridMap
+from antbench.maps.memory import require
 
+# Bytes per cell the search may take at most (the corners, their search arrays, the shadow spans
+# per blocked cell): 72 measured on a map of isolated blocked cells, where every lattice point is a
+# corner, 38 on a random map (2026-12-24). A map whose search would not fit in the memory available
+# gets no any-angle optimum, with a note saying why (antbench.maps.memory).
+SEARCH_BYTES_PER_CELL = 100
 # Search steps (edge tests and cells scanned) before a search gives up: deterministic, unlike a
 # time limit. A step took 100-500 ns here, so this is 5-25 s; random 1024x1024 maps need at most
 # 13 M (docs/metrics.md, "Any-angle optimum").
@@ -530,6 +537,12 @@ def anyangle_optimum(
     """
     from antbench.maps.metrics import path_length
 
+    cells = grid.height * grid.width
+    try:
+        require("the any-angle optimum", cells * SEARCH_BYTES_PER_CELL)
+    except MapError as error:  # optional: continuous planners then get no gap, never a wrong one
+        note = f"not computed: {error}"
+        return AnyAngleOptimum(None, None, note, 0, 0)
     blocked = blocked_u8(grid.blocked)
     closed = not grid.motion.corner_cutting
     rows, cols, bits = corners(grid.blocked, grid.motion.corner_cutting)

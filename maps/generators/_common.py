@@ -11,11 +11,16 @@ from antbench.maps.checks import Checker
 from antbench.maps.errors import MapError
 from antbench.maps.grid import Cell, GridMap
 from antbench.maps.loaded import LoadedMap
+from antbench.maps.memory import require
 from antbench.maps.scenario import Scenario
 
-# The largest map a generator makes (8192 x 8192): generating needs several float arrays of this
-# size, and far larger maps are typos (a MemoryError, minutes later) rather than benchmarks.
+# The largest map a generator makes (8192 x 8192): far larger maps are typos rather than
+# benchmarks. Below it, the machine's memory is the cap: generating and the map's exact optimum
+# take at most GENERATE_BYTES_PER_CELL bytes per cell (67 measured for `random`, the largest, and
+# 15-20 for the others, 2026-12-24), and a map that would not fit in the memory available is
+# refused before it is made, naming its size (antbench.maps.memory).
 MAX_CELLS = 2**26
+GENERATE_BYTES_PER_CELL = 80
 
 
 class Params(Checker):
@@ -33,6 +38,14 @@ class Params(Checker):
                 f"is {self.height * self.width} cells, more than a generator makes ({MAX_CELLS}, "
                 "e.g. 8192 x 8192)",
             )
+        try:
+            require(
+                f"generating a {self.height} x {self.width} map ({self.height * self.width:,} "
+                f"cells at {GENERATE_BYTES_PER_CELL} bytes each)",
+                self.height * self.width * GENERATE_BYTES_PER_CELL,
+            )
+        except MapError as error:
+            raise self.fail("height x width", f"{self.height} x {self.width}", str(error)) from None
         self.seed = self.integer("seed", seed, minimum=0)
 
     def cell(self, name: str, value: Any, default: Cell) -> Cell:
