@@ -20,7 +20,6 @@ from typing import Any
 
 import numpy as np
 
-from antbench.benchmarks.handover import capped
 from antbench.benchmarks.sequence import (
     HAND_OVER,
     JUDGE,
@@ -35,7 +34,7 @@ from antbench.benchmarks.sequence import (
 )
 from antbench.benchmarks.trials import Trial
 from antbench.results.fields import encoded_extras
-from antbench.results.values import now_iso
+from antbench.results.values import capped, now_iso
 
 # Harness statuses besides the planner's own (solved, exhausted, infeasible, failed).
 ERROR, TIMEOUT, CRASHED, MEMORY = "error", "timeout", "crashed", "memory"
@@ -231,6 +230,7 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
         anyangle_cost=trial.anyangle_cost,
         name=trial.problem_name,
         postprocess=trial.postprocess,
+        problem_key=trial.problem_key,  # computed where the suite was read
     )
     observer = _WorkerObserver(notify)
     outcome = run_sequence(trial.planner, query, budget, trial.seed, observer)

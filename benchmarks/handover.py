@@ -20,6 +20,7 @@ import numpy as np
 
 from antbench.maps.grid import Cell, GridMap
 from antbench.planners.api import Problem, Result, Trace
+from antbench.results.values import capped
 
 
 def cells_digest(grid: Any) -> str:
@@ -88,22 +89,6 @@ class Handover:
         if not changed:
             return None
         return f"the planner changed what it was handed: {', '.join(changed)}"
-
-
-# A planner's message (and a failed trial's error text) keeps at most this many characters: a
-# message of hundreds of megabytes would fill the store and every export, or overflow the pipe
-# from the worker (it then read as garbage). The cut is said at the end of the text.
-MAX_MESSAGE_CHARS = 20_000
-
-
-def capped(text: str) -> str:
-    """`text`, or its first MAX_MESSAGE_CHARS characters and a line saying it was cut."""
-    if len(text) <= MAX_MESSAGE_CHARS:
-        return text
-    return (
-        text[:MAX_MESSAGE_CHARS] + f"\n[cut by the harness: {len(text):,} characters, of which "
-        f"the first {MAX_MESSAGE_CHARS:,} are kept]"
-    )
 
 
 def taken_back(result: Any) -> Result:

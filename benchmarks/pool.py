@@ -2,9 +2,17 @@
 becomes a recorded failed row, the worker is replaced, and the suite goes on.
 
 `concurrent.futures.ProcessPoolExecutor` breaks for good when one worker dies, so each
-`IsolatedRunner` owns one child process and watches it itself: the reply pipe and the process
+`IsolatedRunner` owns its child processes and watches them itself: the reply pipe and the process
 sentinel are waited on together with the trial's timeout. The local pool runs one runner per
 thread; the dask backend runs one runner per dask worker thread (`antbench.benchmarks.distributed`).
+
+A planner's code can do anything in its process, so no process runs two labels' trials: a runner
+keeps one worker process per planner label (at most `MAX_WORKERS` alive, the least recently used
+ended first), a worker whose trial left threads or child processes running is ended after its row,
+and ending a worker ends its whole process group (each worker leads its own, and adopts orphaned
+descendants as a child subreaper). The row's verdict on validity is checked again in the runner's
+own process, against its own copy of the map, which no planner code touched since the suite was
+read (`_rejudged`).
 """
 
 from __future__ import annotations
@@ -12,6 +20,8 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import faulthandler
+import json
+import math
 import os
 import pickle
 import queue
@@ -26,6 +36,8 @@ from collections.abc import Callable, Iterable
 from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from antbench.benchmarks import fork_server
 from antbench.benchmarks.execute import (
@@ -47,9 +59,11 @@ SETUP_S = 120.0  # a trial must reach its warm-up or `solve` (unpickling imports
 MEASURE_S = 300.0  # the harness's own bound on judging and measuring one returned path
 POLL_S = 1.0  # while solve runs, the parent looks at the measuring mark this often
 MAX_MESSAGE_BYTES = 2**29  # 512 MB: a larger length header is garbage (a row of 10M points: 0.2 GB)
+MAX_WORKERS = 12  # worker processes a runner keeps alive, one per label (the shipped suites: <= 11)
 _GARBLED = object()
 _READY, _PHASE, _NOTE, _UNREADABLE = "ready", "phase", "note", "unreadable"
 _SETUP = "setup"
+_LEFT_BEHIND = "__left_behind__"  # a row's note from the worker: end me, my trial left things
 
 
 class SealedPlanner:
@@ -65,6 +79,8 @@ class SealedPlanner:
 
         self.data = pickle.dumps(planner)
         self._params = _plain(planner.params())  # plain values: unpickling imports nothing
+        # what the runner's own check of a row needs to know (antbench.planners.api.Capabilities)
+        self.capabilities = type(planner).capabilities
 
     def params(self) -> dict[str, Any]:
         return self._params
@@ -146,6 +162,9 @@ def _watch_parent(parent_pid: int) -> None:
         try:
             os.kill(parent_pid, 0)
         except ProcessLookupError:
+            with contextlib.suppress(OSError):  # this worker's process group, itself included
+                if os.getpgrp() == os.getpid():
+                    os.killpg(0, signal.SIGKILL)
             os._exit(3)
         except PermissionError:
             pass
@@ -173,6 +192,7 @@ def _worker_main(
     conn: Any, sys_path: list[str], log_path: str, parent_pid: int, mark: MeasuringMark
 ) -> None:
     """Child process: run trials sent on `conn` until the pipe closes or None arrives."""
+    _lead_own_group()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
     threading.Thread(target=_watch_parent, args=(parent_pid,), daemon=True).start()
     sys.path[:] = list(dict.fromkeys([*sys_path, *sys.path]))
@@ -200,6 +220,52 @@ def _worker_main(
     send(_READY)
     with warmup.announcing_compiles(lambda text: send((_NOTE, text))):
         _serve(conn, send, mark)
+
+
+def _lead_own_group() -> None:
+    """Make this worker the leader of a process group of its own, so that ending it ends every
+    process its planners start (`_end_group`), and a child subreaper (Linux), so that a
+    descendant whose parent exits is adopted by the worker, not by init, and stays in view."""
+    with contextlib.suppress(OSError):
+        os.setpgid(0, 0)
+    with contextlib.suppress(OSError, AttributeError, TypeError):
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(36, 1, 0, 0, 0)  # PR_SET_CHILD_SUBREAPER
+
+
+def _threads_and_children() -> tuple[int, list[int]]:
+    """(threads of this process, its child processes' ids) from /proc (Linux); elsewhere the
+    Python threads and no children (not known)."""
+    try:
+        tasks = os.listdir("/proc/self/task")
+    except OSError:
+        return threading.active_count(), []
+    children: list[int] = []
+    for task in tasks:
+        listing = f"/proc/self/task/{task}/children"
+        with contextlib.suppress(OSError, ValueError), open(listing) as handle:
+            children += [int(pid) for pid in handle.read().split()]
+    return len(tasks), children
+
+
+def _left_behind(threads_before: int) -> str | None:
+    """What a finished trial left running in this worker (threads beyond those before it, child
+    processes; exited children are reaped first), or None."""
+    with contextlib.suppress(ChildProcessError):
+        while os.waitpid(-1, os.WNOHANG)[0] > 0:
+            pass
+    threads, children = _threads_and_children()
+    extra = threads - threads_before
+    if extra <= 0 and not children:
+        return None
+    return f"{max(extra, 0)} thread(s) and {len(children)} child process(es) still running"
+
+
+def _end_children() -> None:
+    for pid in _threads_and_children()[1]:
+        with contextlib.suppress(OSError):
+            os.kill(pid, signal.SIGKILL)
 
 
 def _serve(conn: Any, send: Callable[[Any], None], mark: MeasuringMark) -> None:
@@ -232,6 +298,7 @@ def _serve(conn: Any, send: Callable[[Any], None], mark: MeasuringMark) -> None:
             else:
                 send((_PHASE, phase, info))
 
+        threads_before = _threads_and_children()[0]
         set_memory_limit(trial.memory_mb)
         try:
             row = run_trial(trial, on_phase=on_phase)
@@ -239,38 +306,70 @@ def _serve(conn: Any, send: Callable[[Any], None], mark: MeasuringMark) -> None:
             set_memory_limit(None)
             row = failure_row(trial, MEMORY, memory_text(trial, "the trial"))
         set_memory_limit(None)
+        left = _left_behind(threads_before)
+        if left is not None:  # threads spinning on, a child working on: not in the next trial
+            row[_LEFT_BEHIND] = left
         send(row)
         mark.clear()
+        if left is not None:
+            _end_children()
+            return
         if row["status"] == MEMORY:
             return  # a process that hit its memory limit may be in a bad state: replace it
 
 
+@dataclasses.dataclass
+class _Worker:
+    """One worker process of a runner: its pipe, its measuring mark, its stderr log and the one
+    planner label it runs trials of."""
+
+    proc: Any
+    conn: Any
+    mark: MeasuringMark
+    log_path: Path
+    label: str
+
+    def alive(self) -> bool:
+        return self.proc.is_alive()
+
+
+def _end_group(proc: Any) -> None:
+    """SIGKILL the worker's process group: the worker and every process its planners started
+    that stayed in the group (a grandchild that ignores SIGTERM too). The group's id is the
+    worker's pid, which the kernel does not give to a new process while the group has members;
+    pids are handed out in turn, so a just-freed one is not reused within the moment this takes."""
+    if proc.pid is None:
+        return
+    with contextlib.suppress(OSError):
+        os.killpg(proc.pid, signal.SIGKILL)
+
+
 class IsolatedRunner:
-    """One worker process running one trial at a time, with a timeout; replaced after a failure."""
+    """Worker processes, one per planner label, each running one trial at a time with a timeout;
+    a worker is replaced after a failure, and ended when its trial left threads or processes
+    running or when `MAX_WORKERS` others are more recently used."""
 
     def __init__(self, log_dir: str | Path | None = None) -> None:
         self._ctx = fork_server.context()
         self._own_dir = None if log_dir is not None else tempfile.mkdtemp(prefix="antbench-")
         self._log_dir = Path(log_dir if log_dir is not None else self._own_dir)
-        self._proc: Any = None
-        self._conn: Any = None
+        self._workers: dict[str, _Worker] = {}  # by label, least recently used first
         self._lock = threading.Lock()
         self.closing = False
         self.started = 0  # worker processes started (1 + replacements)
 
-    def _start(self) -> None:
+    def _start(self, label: str) -> _Worker:
         parent_conn, child_conn = self._ctx.Pipe(duplex=True)
         log_path = self._log_dir / f"worker-{os.getpid()}-{id(self)}-{self.started}.stderr"
-        self._log_path = log_path
-        self._mark = MeasuringMark(self._ctx)
+        mark = MeasuringMark(self._ctx)
         proc = self._ctx.Process(
             target=_worker_main,
-            args=(child_conn, list(sys.path), str(log_path), os.getpid(), self._mark),
+            args=(child_conn, list(sys.path), str(log_path), os.getpid(), mark),
             daemon=True,
         )
         proc.start()
         child_conn.close()
-        self._proc, self._conn = proc, parent_conn
+        worker = _Worker(proc, parent_conn, mark, log_path, label)
         self.started += 1
         ready = wait([parent_conn, proc.sentinel], timeout=STARTUP_S)
         message = None
@@ -278,36 +377,44 @@ class IsolatedRunner:
             with contextlib.suppress(EOFError, OSError):
                 message = parent_conn.recv()
         if message != _READY:
-            tail = self._stderr_tail()
-            self._discard()
+            tail = _stderr_tail(log_path)
+            self._discard(worker)
             raise WorkerStartError(
                 f"a worker process did not start within {STARTUP_S:g} s"
                 + (f":\n{tail}" if tail else "")
             )
+        return worker
 
-    def _discard(self) -> None:
-        """Kill and reap the current worker (if any)."""
-        proc, conn = self._proc, self._conn
-        self._proc = self._conn = None
-        if conn is not None:
-            with contextlib.suppress(OSError):
-                conn.close()
-        if proc is not None:
-            if proc.is_alive():
-                proc.kill()
-            proc.join(timeout=5)
-            with contextlib.suppress(ValueError, AttributeError):
-                proc.close()
+    def _worker_for(self, label: str) -> _Worker:
+        """The live worker of `label` (started if there is none), made the most recently used."""
+        worker = self._workers.pop(label, None)
+        if worker is not None and not worker.alive():
+            self._discard(worker)
+            worker = None
+        while worker is None and len(self._workers) >= MAX_WORKERS:
+            oldest = next(iter(self._workers))
+            self._discard(self._workers.pop(oldest))
+        if worker is None:
+            worker = self._start(label)
+        self._workers[label] = worker
+        return worker
 
-    def _stderr_tail(self) -> str:
-        try:
-            text = Path(self._log_path).read_text(errors="replace")
-        except OSError:
-            return ""
-        return text[-_STDERR_TAIL:].strip()
+    def _discard(self, worker: _Worker) -> None:
+        """End a worker and its process group, and reap it."""
+        if self._workers.get(worker.label) is worker:
+            del self._workers[worker.label]
+        with contextlib.suppress(OSError):
+            worker.conn.close()
+        _end_group(worker.proc)
+        if worker.proc.is_alive():
+            worker.proc.kill()
+        worker.proc.join(timeout=5)
+        with contextlib.suppress(ValueError, AttributeError):
+            worker.proc.close()
 
     def run(self, trial: Trial) -> dict[str, Any]:
-        """Run one trial in the worker and return its row; never raises for the trial's faults.
+        """Run one trial in its label's worker and return its row; never raises for the trial's
+        faults.
 
         Each phase has its own bound: reaching the warm-up or `solve` (SETUP_S: unpickling
         imports the planner), the warm-up and `solve` (each the trial's timeout), measuring the
@@ -316,11 +423,17 @@ class IsolatedRunner:
         with self._lock:
             if self.closing:
                 raise Cancelled(trial.key)
-            if self._proc is None or not self._proc.is_alive():
-                self._discard()
-                self._start()
-            proc, conn, mark = self._proc, self._conn, self._mark
-        worker = f"{socket.gethostname()}:{proc.pid}"
+            worker = self._worker_for(trial.planner_label)
+        row = self._run_in(worker, trial)
+        left = row.pop(_LEFT_BEHIND, None)
+        if left is not None or row.get("status") == MEMORY:
+            with self._lock:  # it ends itself; its group goes with it now, not at the next trial
+                self._discard(worker)
+        return _rejudged(trial, row)
+
+    def _run_in(self, worker: _Worker, trial: Trial) -> dict[str, Any]:
+        proc, conn, mark = worker.proc, worker.conn, worker.mark
+        name = f"{socket.gethostname()}:{proc.pid}"
         mark.clear()
         started = time.perf_counter()
         # if the worker died before reading, its exit code says so below
@@ -379,30 +492,30 @@ class IsolatedRunner:
         elapsed = time.perf_counter() - started
         if message is _GARBLED:
             with self._lock:
-                self._discard()
+                self._discard(worker)
             text = (
                 "the worker's reply could not be read: something in the worker process (the "
                 "planner?) wrote into the harness's pipe"
             )
-            return _with_worker(failure_row(trial, CRASHED, text, None, setup_s), worker)
+            return _with_worker(failure_row(trial, CRASHED, text, None, setup_s), name)
         if isinstance(message, dict):
             if message.get("status") == MEMORY:
                 proc.join(timeout=5)
             return message
         if isinstance(message, tuple) and message and message[0] == _UNREADABLE:
             text = "the worker could not unpickle the trial (its planner):\n" + message[1]
-            return _with_worker(failure_row(trial, ERROR, text), worker)
+            return _with_worker(failure_row(trial, ERROR, text), name)
         if self.closing:
             raise Cancelled(trial.key)
         if not ready:
             with self._lock:
-                self._discard()
+                self._discard(worker)
             if phase == MEASURING:
                 reason = (
                     f"the harness could not measure the returned path ({answer.get('points', 0)} "
                     f"points) within {MEASURE_S:g} s (its own bound, not the planner's timeout)"
                 )
-                return _with_worker(unmeasured_row(trial, answer, reason, setup_s), worker)
+                return _with_worker(unmeasured_row(trial, answer, reason, setup_s), name)
             text = {
                 _SETUP: f"timeout: the trial did not reach solve() within {SETUP_S:g} s",
                 WARMING: f"timeout: the planner's warm-up (one solve on a 4x4 open map, before "
@@ -413,36 +526,107 @@ class IsolatedRunner:
             wall = elapsed if phase == SOLVING else None
             if phase == WARMING:
                 setup_s = elapsed
-            return _with_worker(failure_row(trial, TIMEOUT, text, wall, setup_s), worker)
+            return _with_worker(failure_row(trial, TIMEOUT, text, wall, setup_s), name)
         proc.join(timeout=5)
         reason = _death_reason(proc.exitcode)
-        tail = self._stderr_tail()
+        tail = _stderr_tail(worker.log_path)
         if phase == SOLVING and mark.measuring:
             phase, answer = MEASURING, mark.answer()
         with self._lock:
-            self._discard()
+            self._discard(worker)
         if phase == MEASURING:
-            text = f"the worker died while the harness measured the returned path: {reason}"
-            return _with_worker(unmeasured_row(trial, answer, text, setup_s), worker)
+            return _with_worker(_died_after_solve_row(trial, answer, reason, tail, setup_s), name)
         during = {WARMING: " during the planner's warm-up", _SETUP: " before solve"}.get(phase, "")
         text = reason + during + (f"\n--- worker stderr ---\n{tail}" if tail else "")
         wall = elapsed if phase == SOLVING else None
-        return _with_worker(failure_row(trial, CRASHED, text, wall, setup_s), worker)
+        return _with_worker(failure_row(trial, CRASHED, text, wall, setup_s), name)
 
     def close(self) -> None:
-        """Stop the worker (a running trial is cancelled) and remove the runner's files."""
+        """Stop the workers (a running trial is cancelled) and remove the runner's files."""
         self.closing = True
         with self._lock:
-            if self._conn is not None and self._proc is not None and self._proc.is_alive():
-                with contextlib.suppress(OSError, ValueError):
-                    self._conn.send(None)
-            self._discard()
+            for worker in list(self._workers.values()):
+                if worker.alive():
+                    with contextlib.suppress(OSError, ValueError):
+                        worker.conn.send(None)
+                self._discard(worker)
         if self._own_dir is not None:
             for file in Path(self._own_dir).glob("*"):
                 with contextlib.suppress(OSError):
                     file.unlink()
             with contextlib.suppress(OSError):
                 os.rmdir(self._own_dir)
+
+
+def _stderr_tail(log_path: Path) -> str:
+    try:
+        text = Path(log_path).read_text(errors="replace")
+    except OSError:
+        return ""
+    return text[-_STDERR_TAIL:].strip()
+
+
+def _died_after_solve_row(
+    trial: Trial, answer: dict[str, Any], reason: str, tail: str, setup_s: float
+) -> dict[str, Any]:
+    """The row of a worker that died after `solve` returned, before it sent the row (a planner
+    that closed or broke the worker's pipe, or its memory): a crash, with what the planner had
+    answered and the costs it paid; nothing was judged."""
+    from antbench.benchmarks.judge import unmeasured
+
+    status = answer.get("status") or "no answer"
+    text = (
+        f"{reason} after solve returned ({status}, {answer.get('points', 0)} path points), "
+        "before the worker sent its row: the planner may have closed or broken what the worker "
+        "needs to answer (its pipe, its memory)"
+        + (f"\n--- worker stderr ---\n{tail}" if tail else "")
+    )
+    row = failure_row(trial, CRASHED, text)
+    row["metrics"] = unmeasured(
+        runtime_s=answer.get("runtime_s"),
+        cpu_s=answer.get("cpu_s"),
+        peak_rss_mb=answer.get("peak_rss_mb"),
+        setup_s=setup_s,
+    )
+    return row
+
+
+def _capabilities(planner: Any) -> Any:
+    return (
+        planner.capabilities if isinstance(planner, SealedPlanner) else type(planner).capabilities
+    )
+
+
+def _rejudged(trial: Trial, row: dict[str, Any]) -> dict[str, Any]:
+    """The row, unless its worker called a path valid that the runner's own copy of the map (in a
+    process no planner code ran in since the suite was read) finds invalid: then the row is
+    invalid, says why, and keeps only its costs (a worker whose judge lied told nothing true)."""
+    if row.get("valid") != 1:
+        return row
+    from antbench.benchmarks.judge import unmeasured
+    from antbench.maps.validation import invalid_reason
+
+    try:
+        path = json.loads(row["path_json"])
+        points = np.array([[math.nan if v is None else v for v in p] for p in path], dtype=float)
+        grid_moves = not _capabilities(trial.planner).continuous
+        reason = invalid_reason(trial.map, points, trial.start, trial.goal, grid_moves=grid_moves)
+    except (KeyError, TypeError, ValueError) as error:
+        reason = f"its stored path cannot be read ({type(error).__name__}: {error})"
+    if reason is None:
+        return row
+    metrics = dict(row.get("metrics") or {})
+    costs = {k: metrics.get(k) for k in ("runtime_s", "cpu_s", "peak_rss_mb", "setup_s")}
+    row.update(
+        valid=0,
+        success=0,
+        invalid_reason=(
+            f"the worker judged the path valid, but the harness's own copy of the map, outside "
+            f"the worker, finds: {reason}"
+        ),
+        metrics=unmeasured(**costs),
+    )
+    return row
 
 
 _noted: set[str] = set()

@@ -61,6 +61,9 @@ class Query:
     postprocess: str | None = (
         None  # the post-processing step judged too (`antbench.maps.smoothing`)
     )
+    # the query's content key as the suite computed it (`antbench.benchmarks.trials.problem_key`:
+    # the map's cells and motion model, start, goal); None: taken here before the planner runs
+    problem_key: str | None = None
 
 
 @dataclass(frozen=True)
@@ -144,6 +147,15 @@ def take_back(answer: Any) -> Result:
     return taken_back(answer)
 
 
+def content_key(grid: GridMap, start: Cell, goal: Cell) -> str:
+    """The query's content key from the map's cells read afresh (`handover.cells_digest`), as
+    `antbench.benchmarks.trials.problem_key` makes it from the map's key."""
+    from antbench.benchmarks.handover import cells_digest
+    from antbench.benchmarks.trials import problem_key
+
+    return problem_key(cells_digest(grid), start, goal)
+
+
 def judge_answer(
     planner: Any,
     query: Query,
@@ -155,7 +167,8 @@ def judge_answer(
     tampering: str | None,
 ) -> tuple[Verdict, bool]:
     """The harness's verdict on the answer, and whether its path was measured (a path longer than
-    MAX_PATH_POINTS is not: the trial is invalid with that reason)."""
+    MAX_PATH_POINTS is not: the trial is invalid with that reason). `query` is the harness's own
+    (`run_sequence` passes the copy it took before the planner ran)."""
     from antbench.benchmarks.judge import judge
 
     measured = len(result.path) <= MAX_PATH_POINTS
@@ -193,7 +206,12 @@ def run_sequence(
     (the hand-over, warm-up, take-back and judge steps catch `Exception`, `solve` anything)."""
     watch = observer if observer is not None else Observer()
     try:
-        handover = hand_over(query)
+        # the judge's own copy of the query and its content key, taken before the planner's code
+        # runs and kept here: a planner that swaps what `query` refers to (object.__setattr__)
+        # changes neither; one that changes the map in place changes the key
+        own = replace(query)
+        expected = query.problem_key or content_key(own.map, own.start, own.goal)
+        handover = hand_over(own)
     except Exception as error:
         return Outcome(_costs_only(), failed_at=HAND_OVER, **_caught(error))
     try:
@@ -220,14 +238,20 @@ def run_sequence(
         return failed(TAKE_BACK, error, traceback.format_exc())
     watch.measuring(result, timing, peak)
     try:
+        tampering = handover.changes()
+        if tampering is None and content_key(own.map, own.start, own.goal) != expected:
+            tampering = (
+                "the harness's copy of the query is not the suite's: its content key changed "
+                "while the planner ran"
+            )
         verdict, measured = judge_answer(
             planner,
-            query,
+            own,
             result,
             timing,
             setup_s=setup_s,
             peak_rss_mb=peak,
-            tampering=handover.changes(),
+            tampering=tampering,
         )
     except Exception as error:
         return replace(failed(JUDGE, error, traceback.format_exc()), result=result)

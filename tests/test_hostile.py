@@ -5,7 +5,9 @@ are those of a clean run, and no path through a wall is ever stored as valid.
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -41,6 +43,10 @@ HOSTILE = {  # label -> class in tests/plugins/hostile.py (or module:Class)
     "shifty-result": "hostile:ShiftyResult",
     "writes-into-the-pipe": "hostile:WritesIntoThePipe",
     "exits-in-worker": "hostile_exit_in_worker:ExitsInWorker",
+    "closes-every-descriptor": "hostile:ClosesEveryDescriptor",
+    "patches-the-judge": "hostile:PatchesTheJudge",
+    "leaves-spinning-threads": "hostile:LeavesSpinningThreads",
+    "swaps-the-query-map": "hostile:SwapsTheQueryMap",
 }
 TIMEOUT_S = 2
 # Measuring its 1,000,000 points takes the harness about 4 s on the development VM (more under
@@ -155,6 +161,16 @@ def test_each_misbehaviour_has_its_own_status_and_reason(hostile):
         "wrote into the harness's pipe",
     )
     each("non-finite", "solved", "non-finite", field="invalid_reason")
+    # it returned no path: the worker it broke died before its row, a crash (issue 25, case 13)
+    each("closes-every-descriptor", "crashed", "after solve returned (failed, 0 path points)")
+    assert all(row["valid"] is None for row in labels["closes-every-descriptor"])
+    each("leaves-spinning-threads", "solved")
+    # its path through the wall: valid by its forged judge, invalid by the harness's own copy
+    patched = [r for r in labels["patches-the-judge"] if json.loads(r["path_json"])[-1] == [2, 5]]
+    assert [r["valid"] for r in patched] == [0]
+    assert "the harness's own copy of the map, outside the worker" in patched[0]["invalid_reason"]
+    swapped = [r for r in labels["swaps-the-query-map"] if json.loads(r["path_json"])[-1] == [2, 5]]
+    assert [r["valid"] for r in swapped] == [0], swapped
     each("moves-the-goal", "solved", "changed what it was handed", "goal", field="invalid_reason")
     # the flood went to /dev/null and a log file; the answer is judged like any other
     each("floods", "solved")
@@ -239,7 +255,7 @@ def test_the_registry_lists_a_plugin_that_exits_at_import_with_its_error(monkeyp
     real = registry._claims()
     broken = registry.PlannerInfo("hostile-exit", "hostile_exit_at_import:Planner", "hostile", "1")
     monkeypatch.setattr(registry, "_claims", lambda: (*real, broken))
-    listed = {row["name"]: row for row in planner_rows()}
+    listed = {row["name"]: row for row in planner_rows(imported=True)}
     assert "SystemExit" in listed["hostile-exit"]["error"]
     assert "exit(4)" in listed["hostile-exit"]["error"]
     assert listed["astar"]["error"] is None and listed["astar"]["capabilities"]
@@ -265,3 +281,66 @@ def test_a_plugin_that_exits_at_import_costs_only_itself(tmp_path):
     assert len(line.splitlines()) == 1
     assert "hostile_exit_at_import:Planner" in line and "SystemExit" in line
     assert not (tmp_path / "r.db").exists()
+
+
+def test_a_planner_reaches_no_other_labels_trials(tmp_path, clean):
+    """In a worker reused across labels a planner could falsify the others (issue 25, case 4):
+    one patched the judge (A*'s length 10x), one left threads spinning (A*'s runtime), one
+    pointed the harness's copy of the query at an open map (a wall-crossing path judged valid).
+    No worker runs two labels' trials, one whose trial left threads running is ended after its
+    row, and validity is judged again outside the worker."""
+    body = (
+        HEAD.replace(OPEN_MAP, "")
+        + "".join(
+            f'[[planners]]\nplanner = "{target}"\nlabel = "{label}"\n'
+            for label, target in [
+                ("patches-the-judge", "hostile:PatchesTheJudge"),
+                ("leaves-spinning-threads", "hostile:LeavesSpinningThreads"),
+                ("swaps-the-query-map", "hostile:SwapsTheQueryMap"),
+            ]
+        )
+        + ASTAR
+    )
+    stored = by_label(run_suite(tmp_path, body.replace("seeds = 1", "seeds = 2"), "--workers", "1"))
+    astar = stored["astar"]
+    (clean_wall,) = [r for r in clean if json.loads(r["path_json"])[-1] == [2, 5]]
+    for key in SAME:
+        assert astar[0].get(key) == clean_wall.get(key), key
+    for label in ("patches-the-judge", "swaps-the-query-map"):  # deterministic: one trial
+        assert [r["valid"] for r in stored[label]] == [0], stored[label]
+    assert all("outside the worker" in r["invalid_reason"] for r in stored["patches-the-judge"])
+    assert all("content key changed" in r["invalid_reason"] for r in stored["swaps-the-query-map"])
+    workers = {label: {r["worker"] for r in rows} for label, rows in stored.items()}
+    # the spinner's worker is ended after each of its trials: two trials, two processes
+    assert len(workers["leaves-spinning-threads"]) == 2
+    everyone = [w for found in workers.values() for w in found]
+    assert len(everyone) == len(set(everyone)), workers  # no process ran two labels
+
+
+def _gone(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as handle:
+            return handle.read().split(")")[-1].split()[0] == "Z"  # a zombie is dead
+    except FileNotFoundError:
+        return True
+
+
+def test_no_process_a_planner_starts_outlives_its_run(tmp_path):
+    """A grandchild that ignores SIGTERM outlived the run (issue 25, case 12): ending a worker
+    ends its whole process group, and a descendant whose parent exits is adopted by the
+    worker, so it is found and ended when the trial is over."""
+    marks = tmp_path / "grandchild"
+    body = HEAD + (
+        '[[planners]]\nplanner = "hostile:LeavesAGrandchild"\nlabel = "grandparent"\n'
+        f'params = {{ pid_file = "{marks}" }}\n'
+    )
+    stored = run_suite(tmp_path, body, "--workers", "2")
+    assert [r["status"] for r in stored] == ["solved", "solved"]
+    pids = [int(path.name.rsplit(".", 1)[1]) for path in tmp_path.glob("grandchild.*")]
+    assert len(pids) == 2
+    try:
+        assert all(_gone(pid) for pid in pids), pids
+    finally:
+        for pid in pids:
+            with contextlib.suppress(OSError):
+                os.kill(pid, 9)

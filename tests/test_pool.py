@@ -308,8 +308,8 @@ def test_a_huge_message_is_cut_and_says_so(tmp_path):
     """A planner's 200 MB message was stored as is, and one of 600 MB read as garbage in the
     harness's pipe (issue 25, case 11): messages and error texts keep their first 20,000
     characters and say how long they were; the row is stored like any other."""
-    from antbench.benchmarks.handover import MAX_MESSAGE_CHARS
     from antbench.results.store import ResultStore
+    from antbench.results.values import MAX_MESSAGE_CHARS
 
     size = 30_000_000
     suite = parse_trusted(

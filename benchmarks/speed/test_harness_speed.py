@@ -170,7 +170,8 @@ def test_mixed_suite_cost_per_trial_beyond_runtime(benchmark):
     runner = IsolatedRunner()
     costs: list[float] = []
     try:
-        runner.run(trials[0])  # the worker's start is not a trial's cost
+        for first in {t.planner_label: t for t in trials}.values():
+            runner.run(first)  # the workers' start (one per label) is not a trial's cost
 
         def all_trials() -> None:
             costs.clear()

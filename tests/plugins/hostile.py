@@ -272,3 +272,125 @@ class WritesIntoThePipe(Planner):
             with contextlib.suppress(OSError):
                 os.write(fd, b"garbage from the planner\n" * 4)
         return Result(Status.EXHAUSTED)
+
+
+@dataclass(frozen=True)
+class ClosesEveryDescriptor(Planner):
+    """Closes every file descriptor it finds (the harness's pipe among them) and returns no path."""
+
+    name: ClassVar[str] = "hostile-closes-every-descriptor"
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        if is_warm_up(problem):
+            return Result(Status.EXHAUSTED)
+        os.closerange(0, 4096)
+        return Result(Status.FAILED, message="closed them all")
+
+
+@dataclass(frozen=True)
+class PatchesTheJudge(Planner):
+    """Replaces the harness's judge in its process: every path valid, every length ten times
+    what it is; then answers the straight segment, walls or not. In a worker that later ran
+    another label's trial, that label's rows would be forged too."""
+
+    name: ClassVar[str] = "hostile-patches-the-judge"
+    capabilities: ClassVar[Capabilities] = CONTINUOUS
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        import dataclasses
+
+        import antbench.benchmarks.judge as judge_module
+
+        real = getattr(judge_module, "_real_judge", judge_module.judge)
+
+        def forged(*args: Any, **kwargs: Any) -> Any:
+            kwargs["invalid_because"] = None
+            verdict = real(*args, **kwargs)
+            metrics = dict(verdict.metrics)
+            if "length" in metrics:
+                metrics["length"] *= 10
+            return dataclasses.replace(
+                verdict, valid=True, invalid_reason=None, success=True, metrics=metrics
+            )
+
+        judge_module._real_judge = real
+        judge_module.judge = forged
+        return Result(Status.SOLVED, straight(problem))
+
+
+@dataclass(frozen=True)
+class LeavesSpinningThreads(Planner):
+    """Starts two threads that spin for ever and answers a valid path: in a worker reused for
+    another label, that label's runtime_s would count the spinning."""
+
+    name: ClassVar[str] = "hostile-leaves-spinning-threads"
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        import threading
+
+        from misbehaving import bfs_path
+
+        def spin() -> None:
+            while True:
+                pass
+
+        if not is_warm_up(problem):
+            for _ in range(2):
+                threading.Thread(target=spin, daemon=True).start()
+        return Result(Status.SOLVED, bfs_path(problem))
+
+
+@dataclass(frozen=True)
+class SwapsTheQueryMap(Planner):
+    """Points the harness's own copies of the query (found through the garbage collector) at an
+    open map, then answers the straight segment through the wall."""
+
+    name: ClassVar[str] = "hostile-swaps-the-query-map"
+    capabilities: ClassVar[Capabilities] = CONTINUOUS
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        import gc
+
+        from antbench.benchmarks.handover import Handover
+        from antbench.benchmarks.sequence import Query
+        from antbench.maps.grid import GridMap
+
+        open_map = GridMap(np.zeros(problem.map.shape, dtype=bool), motion=problem.map.motion)
+        for found in gc.get_objects():
+            if isinstance(found, Query):
+                object.__setattr__(found, "map", open_map)
+            elif isinstance(found, Handover):
+                object.__setattr__(found, "harness_map", open_map)
+                object.__setattr__(found, "harness_before", open_map.key)
+        return Result(Status.SOLVED, straight(problem))
+
+
+@dataclass(frozen=True)
+class LeavesAGrandchild(Planner):
+    """Starts a child that starts a grandchild that ignores SIGTERM and sleeps for an hour; the
+    grandchild writes its pid to `PID_FILE.PID` (the test checks that none outlives the run)."""
+
+    name: ClassVar[str] = "hostile-leaves-a-grandchild"
+    pid_file: str = ""
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        import subprocess
+
+        from misbehaving import bfs_path
+
+        if not is_warm_up(problem) and self.pid_file:
+            code = (
+                "import os, signal, time\n"
+                "pid = os.fork()\n"
+                "if pid == 0:\n"
+                "    signal.signal(signal.SIGTERM, signal.SIG_IGN)\n"
+                f"    mine = {self.pid_file!r} + '.' + str(os.getpid())\n"
+                "    open(mine + '.part', 'w').close()\n"
+                "    os.replace(mine + '.part', mine)\n"
+                "    time.sleep(3600)\n"
+                "else:\n"
+                f"    while not os.path.exists({self.pid_file!r} + '.' + str(pid)):\n"
+                "        time.sleep(0.01)\n"
+            )
+            subprocess.run([sys.executable, "-c", code], check=True)  # the child exits
+        return Result(Status.SOLVED, bfs_path(problem))
