@@ -102,9 +102,12 @@ def plugin_env(tmp_path_factory) -> tuple[Path, Path]:
 @pytest.mark.timeout(60)
 def test_plugin_is_listed_with_its_distribution(plugin_env):
     python, work = plugin_env
-    table = json.loads(
-        _run([str(python), "-m", "antbench.benchmarks.cli", "planners", "--json"], work).stdout
-    )
+    listing = ["planners", "--json"]  # from the metadata: nothing imported
+    table = json.loads(_run([str(python), "-m", "antbench.benchmarks.cli", *listing], work).stdout)
+    rows = {row["name"]: row for row in table}
+    assert rows["example-bfs"]["capabilities"] is None
+    checked = ["planners", "--strict", "--json"]  # imported, to check each
+    table = json.loads(_run([str(python), "-m", "antbench.benchmarks.cli", *checked], work).stdout)
     rows = {row["name"]: row for row in table}
     assert rows["example-bfs"] == {
         "name": "example-bfs",

@@ -293,7 +293,12 @@ def test_planners_command_lists_errors_on_their_row(installed, capsys):
         FakeDistribution("example-plugin", "1.0", {"example-bfs": BFS}),
         FakeDistribution("ghost-plugin", "2.0", {"ghost": "ghost_module_absent:Ghost"}),
     )
-    assert main(["planners"]) == 0
+    assert main(["planners"]) == 0  # the metadata only: nothing imported, no import error
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].split() == ["NAME", "CLASS", "FROM"]
+    ghost = next(line for line in lines if line.startswith("ghost "))
+    assert "ghost-plugin 2.0" in ghost and "ERROR" not in ghost
+    assert main(["planners", "--strict"]) == 1  # each imported, to check it
     lines = capsys.readouterr().out.splitlines()
     assert lines[0].split() == ["NAME", "CLASS", "FROM", "CAPABILITIES"]
     bfs = next(line for line in lines if line.startswith("example-bfs "))
@@ -301,7 +306,6 @@ def test_planners_command_lists_errors_on_their_row(installed, capsys):
     assert bfs.endswith("complete, grid, deterministic")
     ghost = next(line for line in lines if line.startswith("ghost "))
     assert "ghost-plugin 2.0" in ghost and "ERROR:" in ghost and "ModuleNotFoundError" in ghost
-    assert main(["planners", "--strict"]) == 1
 
 
 def test_planners_command_json_shows_duplicates(installed, capsys):
@@ -318,5 +322,7 @@ def test_planners_command_json_shows_duplicates(installed, capsys):
         ("bfs", "second-plugin"),
     ]
     assert "also registered by second-plugin 2.0" in rows[0]["error"]
-    assert rows[0]["capabilities"]["complete"] is True
+    assert rows[0]["capabilities"] is None  # the metadata only
     assert main(["planners", "--strict", "--json"]) == 1
+    rows = json.loads(capsys.readouterr().out)
+    assert rows[0]["capabilities"]["complete"] is True

@@ -6,6 +6,7 @@ benchmarks/speed)."""
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 
@@ -65,7 +66,7 @@ def test_planners_lists_every_builtin_without_importing_its_dependencies():
     found = imported_by("planners")
     assert found["status"] == 0 and found["heavy"] == []
     done = subprocess.run(
-        [sys.executable, "-m", "antbench.benchmarks.cli", "planners", "--json"],
+        [sys.executable, "-m", "antbench.benchmarks.cli", "planners", "--strict", "--json"],
         capture_output=True,
         text=True,
         timeout=120,
@@ -73,6 +74,65 @@ def test_planners_lists_every_builtin_without_importing_its_dependencies():
     rows = {row["name"]: row for row in json.loads(done.stdout)}
     for name in ("astar", "aco-classic", "aco-modified", "rrtstar"):
         assert rows[name]["capabilities"] is not None, rows[name]["error"]
+
+
+def test_the_list_imports_no_planner_module_with_plugins_installed(tmp_path):
+    """`antbench planners` imported every plugin's module (and a third-party plugin its numpy),
+    so installing any plugin broke the start-up checks (issue 25, case 16): the list is read from
+    the entry-point metadata, and only NAME (and --strict) import a planner."""
+    package = tmp_path / "heavy_probe_plugin"
+    package.mkdir()
+    (package / "__init__.py").write_text(
+        "import numpy  # heavy, and a mark that the module ran\n"
+        "open(__file__ + '.imported', 'w').close()\n"
+        "from antbench.planners.api import Planner\n"
+    )
+    info = tmp_path / "heavy_probe_plugin-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text(
+        "Metadata-Version: 2.1\nName: heavy-probe-plugin\nVersion: 1.0\n"
+    )
+    (info / "entry_points.txt").write_text(
+        "[antbench.planners]\nheavy-probe = heavy_probe_plugin:Nothing\n"
+    )
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")]),
+    }
+    probe = PROBE.replace("json.loads(HEAVY)", repr(list(HEAVY)))
+    for argv in (["planners"], ["planners", "--json"], ["planners", "astar"]):
+        done = subprocess.run(
+            [sys.executable, "-c", probe, *argv],
+            capture_output=True,
+            text=True,
+            timeout=120,
+            env=env,
+        )
+        assert done.returncode == 0, done.stderr
+        found = json.loads(done.stdout.strip().splitlines()[-1])
+        assert found["heavy"] == [] and found["printed"] > 0, (argv, found)
+        assert not (package / "__init__.py.imported").exists(), argv
+    listed = subprocess.run(
+        [sys.executable, "-m", "antbench.benchmarks.cli", "planners", "--json"],
+        capture_output=True, text=True, timeout=120, env=env,
+    )  # fmt: skip
+    rows = {row["name"]: row for row in json.loads(listed.stdout)}
+    assert rows["heavy-probe"] == {
+        "name": "heavy-probe",
+        "class": "heavy_probe_plugin:Nothing",
+        "distribution": "heavy-probe-plugin",
+        "version": "1.0",
+        "capabilities": None,
+        "error": None,
+    }
+    strict = subprocess.run(
+        [sys.executable, "-m", "antbench.benchmarks.cli", "planners", "--strict"],
+        capture_output=True, text=True, timeout=120, env=env,
+    )  # fmt: skip
+    assert strict.returncode == 1  # it is imported now, and has no class Nothing
+    line = next(line for line in strict.stdout.splitlines() if line.startswith("heavy-probe "))
+    assert "ERROR" in line and "Nothing" in line
+    assert (package / "__init__.py.imported").exists()
 
 
 def test_maps_list_needs_numpy_but_not_scipy_or_numba():

@@ -1,8 +1,9 @@
 """`antbench planners [NAME]`: the installed planners, where each comes from and what it promises.
 
-Names come from entry-point metadata; each planner is then imported to read its capabilities.
-A planner that fails to import (or a name two packages claim) is shown with its error on its row;
-the exit status stays 0 unless `--strict`.
+The list comes from entry-point metadata alone: name, class, distribution and version; nothing is
+imported to make it (a plugin's module runs code when imported, and may be heavy). A name two
+packages claim is shown with its error on its row. `--strict` imports every planner to check it
+(its capabilities then shown, or its import error on its row) and exits 1 when any fails.
 
 With NAME, one planner in full, from its own declarations: its parameters (name, type, default,
 allowed values, meaning: `antbench.planners.parameters`), capabilities, what one iteration is and
@@ -42,13 +43,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--strict",
         action="store_true",
-        help="exit with status 1 when a planner fails to import or a name is claimed twice",
+        help="import every planner to check it (and show its capabilities); exit with status 1 "
+        "when one fails to import or a name is claimed twice",
     )
     describe_exit_status(parser, EXIT_STATUS)
 
 
-def rows() -> list[dict[str, Any]]:
-    """One row per declaration: name, class, distribution, version, capabilities, error."""
+def rows(imported: bool = False) -> list[dict[str, Any]]:
+    """One row per declaration: name, class, distribution, version, capabilities, error. Without
+    `imported` from the metadata alone (capabilities None; only a contested name is an error);
+    with it, each planner is imported to read its capabilities or its import error."""
     declared = registry.discover()
     claims: dict[str, list[registry.PlannerInfo]] = {}
     for found in declared:
@@ -63,11 +67,12 @@ def rows() -> list[dict[str, Any]]:
             "capabilities": None,
             "error": None,
         }
-        try:
-            cls = registry.load_info(found)
-            row["capabilities"] = dataclasses.asdict(cls.capabilities)
-        except PlannerError as error:
-            row["error"] = str(error)
+        if imported:
+            try:
+                cls = registry.load_info(found)
+                row["capabilities"] = dataclasses.asdict(cls.capabilities)
+            except PlannerError as error:
+                row["error"] = str(error)
         others = [c for c in claims[found.name] if c is not found]
         if others:
             who = ", ".join(c.origin for c in others)
@@ -84,7 +89,9 @@ def describe_capabilities(capabilities: dict[str, bool]) -> str:
 
 
 def format_table(table: list[dict[str, Any]]) -> str:
-    header = ("NAME", "CLASS", "FROM", "CAPABILITIES")
+    """NAME, CLASS, FROM, and CAPABILITIES (or the row's error) when any row has them."""
+    shown = any(row["capabilities"] is not None or row["error"] for row in table)
+    header = ("NAME", "CLASS", "FROM", "CAPABILITIES")[: 4 if shown else 3]
     lines = [
         (
             row["name"],
@@ -92,15 +99,17 @@ def format_table(table: list[dict[str, Any]]) -> str:
             f"{row['distribution']} {row['version']}" if row["distribution"] else "-",
             f"ERROR: {row['error']}"
             if row["error"]
-            else describe_capabilities(row["capabilities"]),
-        )
+            else describe_capabilities(row["capabilities"])
+            if row["capabilities"] is not None
+            else "-",
+        )[: len(header)]
         for row in table
     ]
-    widths = [max(len(cells[i]) for cells in [header, *lines]) for i in range(3)]
+    widths = [max(len(cells[i]) for cells in [header, *lines]) for i in range(len(header) - 1)]
     return "\n".join(
-        "  ".join(cell.ljust(width) for cell, width in zip(cells[:3], widths, strict=True))
+        "  ".join(cell.ljust(width) for cell, width in zip(cells[:-1], widths, strict=True))
         + "  "
-        + cells[3]
+        + cells[-1]
         for cells in [header, *lines]
     )
 
@@ -189,12 +198,17 @@ def run(args: argparse.Namespace) -> int:
             facts = planner_facts(args.name)
         print(json.dumps(facts, indent=2, default=repr) if args.json else format_planner(facts))
         return 0
-    with planner_output_to_stderr():  # a plugin may print when it is imported
-        table = rows()
+    with planner_output_to_stderr():  # a plugin may print when it is imported (--strict)
+        table = rows(imported=args.strict)
     if args.json:
         print(json.dumps(table, indent=2))
     elif table:
         print(format_table(table))
+        if not args.strict:
+            print(
+                "(from the packages' metadata, nothing imported: `antbench planners NAME` shows "
+                "one in full, --strict imports each to check it)"
+            )
     else:
         print("no planners installed (none declares the 'antbench.planners' entry-point group)")
     failed = any(row["error"] for row in table)
