@@ -194,6 +194,7 @@ def judge_answer(
         peak_rss_mb=peak_rss_mb,
         setup_s=setup_s,
         invalid_because=tampering,
+        planner_class=type(planner),
     )
     return verdict, measured
 

@@ -17,7 +17,9 @@ from typing import Any
 
 import numpy as np
 
-from antbench.results.catalogue import BUILTIN
+from antbench.planners import registry
+from antbench.planners.errors import PlannerError
+from antbench.results.catalogue import catalogue, planner_metrics
 from antbench.results.fields import encode
 from antbench.results.schema import SCHEMA as STORE_SCHEMA
 from antbench.results.schema import SCHEMA_VERSION
@@ -71,6 +73,30 @@ class FixtureTrial:
     budget_iterations: int | None = 50
     budget_seconds: float | None = None  # set on every trial of a budget sweep
     fields: Mapping[str, np.ndarray] | None = None  # stored arrays (trial_fields), e.g. pheromone
+    # more metric rows (a planner's declared counters and diagnostics, e.g. ants_died)
+    extra_metrics: Mapping[str, float] | None = None
+
+
+def _installed(name: str) -> type | None:
+    """The installed planner class of a fixture's planner name, if there is one."""
+    try:
+        return registry.load(name)
+    except PlannerError:
+        return None
+
+
+def _declarations(names: Iterable[str], old: bool) -> list[dict[str, Any]]:
+    """What a writer declares: the harness's metrics and those of the installed planners among
+    `names`; `old`: as a writer did before planners declared their own (no role, source or
+    headline)."""
+    classes = [cls for cls in map(_installed, dict.fromkeys(names)) if cls is not None]
+    metrics = [*catalogue().values(), *planner_metrics(classes)]
+    out = [m.declaration() for m in metrics]
+    if old:
+        for values in out:
+            for key in ("role", "source", "headline"):
+                values.pop(key)
+    return out
 
 
 def wall_map(name: str = "wall-12", family: str = "trap", size: int = 12) -> FixtureMap:
@@ -136,19 +162,27 @@ def write_store(
     *,
     schema_version: str = str(SCHEMA_VERSION),
     suite_text: str = 'name = "fixture"\nseeds = 20\n',
+    old: bool = False,
+    report: Mapping[str, Any] | None = None,
+    label_order: Sequence[str] | None = None,
 ) -> Path:
-    """Write a complete store with one suite run holding `trials` (and their maps and problems)."""
+    """Write a complete store with one suite run per suite name holding `trials` (and their maps
+    and problems), each run's labels (`run_labels`, in the order of their first trial) and the
+    declarations of the harness's metrics and of the installed planners the trials name.
+    `old` writes a store as a writer before `run_labels` did (no label rows, no `[report]`, no
+    role, source or headline in the declarations); `report` is the suites' stored `[report]`;
+    `label_order` the suite's order of its labels (default: the order of their first trials)."""
     path = Path(path)
     conn = sqlite3.connect(path)
     conn.executescript(SCHEMA)
     conn.execute("INSERT INTO meta VALUES ('schema_version', ?)", (schema_version,))
     conn.execute("INSERT INTO meta VALUES ('created_at', '2026-12-14T12:00:00Z')")
-    for metric in BUILTIN:
+    trials = list(trials)
+    for values in _declarations((t.planner_name or t.label for t in trials), old):
         conn.execute(
             "INSERT INTO metrics VALUES (?, ?)",
-            (metric.name, json.dumps(metric.declaration(), sort_keys=True)),
+            (values["name"], json.dumps(values, sort_keys=True)),
         )
-    trials = list(trials)
     suites = sorted({t.suite_name for t in trials}) or ["fixture"]
     for run_id, suite in enumerate(suites, start=1):
         conn.execute(
@@ -173,6 +207,30 @@ def write_store(
             ),
         )
     run_of = {suite: i for i, suite in enumerate(suites, start=1)}
+    for run_id, suite in enumerate(suites, start=1):
+        if old:
+            continue
+        conn.execute(
+            "UPDATE suite_runs SET report_json = ? WHERE run_id = ?",
+            (json.dumps({"pheromone": "median", **(report or {})}), run_id),
+        )
+        firsts = {t.label: t for t in reversed([t for t in trials if t.suite_name == suite])}
+        order = list(dict.fromkeys(t.label for t in trials if t.suite_name == suite))
+        if label_order is not None:
+            order = [label for label in label_order if label in order]
+        for position, label in enumerate(order):
+            first = firsts[label]
+            name = first.planner_name or label
+            cls = _installed(name)
+            conn.execute(
+                "INSERT INTO run_labels VALUES (?,?,?,?,?,?,?,?,?)",
+                (
+                    run_id, position, label, name,
+                    getattr(cls, "family", ""), getattr(cls, "standing", ""),
+                    json.dumps(dict(first.params), sort_keys=True), int(not first.params),
+                    json.dumps([m.name for m in getattr(cls, "metrics", ())]),
+                ),
+            )  # fmt: skip
     seen_maps: set[str] = set()
     rng = np.random.default_rng(0)
     for t in trials:
@@ -267,6 +325,7 @@ def write_store(
             "cpu_s": t.wall_s * 0.95,
             "peak_rss_mb": 80.0,
             "ant_steps": t.ant_steps,
+            **(t.extra_metrics or {}),
         }
         if t.success:
             values |= {
@@ -347,4 +406,92 @@ def paired_trials(
                         **common,
                     )
                 )
+    return out
+
+
+DEFAULT_LIKE_SUITE = """
+name = "default-like"
+seeds = 10
+
+[[planners]]
+planner = "astar"
+
+[[planners]]
+planner = "aco-classic"
+
+[[planners]]
+planner = "aco-modified"
+
+[[planners]]
+planner = "rrtstar"
+"""
+
+
+def default_like_trials(seeds: int = 10) -> list[FixtureTrial]:
+    """A store shaped like the default suite's: `astar` once per problem (standing for every
+    seed), `aco-classic`, `aco-modified` and `rrtstar` per seed, on maps of three families, each
+    planner with the counters and diagnostics its class declares. The classic colony fails some
+    trap runs; the modified one is shorter with fewer turns and converges later."""
+    maps = [
+        wall_map("wall-12", "trap", 12),
+        wall_map("wall-14", "trap", 14),
+        open_map("open-10", "random", 10),
+        open_map("open-12", "random", 12),
+        open_map("paper-20", "paper", 20),
+    ]
+    out: list[FixtureTrial] = []
+    every = list(range(seeds))
+    for m in maps:
+        out.append(
+            FixtureTrial(
+                map=m, label="astar", seed=0, seeds=every, length=m.optimal_cost, turns=3,
+                wall_s=0.004, trace=end_of_run_trace(m.optimal_cost), iter_best=None,
+                extra_metrics={"expansions": 40 + int(m.optimal_cost)},
+            )
+        )  # fmt: skip
+        for seed in every:
+            rng = np.random.default_rng([seed, len(m.name)])
+            base = m.optimal_cost * (1.04 + 0.08 * rng.random())
+            trapped = m.family == "trap" and seed % 3 == 0
+            died = int(rng.integers(20, 60))
+            colony = {
+                "first_death_rate": 0.05 + 0.1 * rng.random(),
+                "death_rate": 0.01 + 0.02 * rng.random(),
+                "ants_died": died,
+                "backtracks": 0,
+                "marks_placed": 0,
+                "cells_marked": 0,
+            }
+            out.append(
+                FixtureTrial(
+                    map=m, label="aco-classic", seed=seed, success=not trapped, length=base,
+                    turns=int(rng.integers(8, 14)), wall_s=0.05 + 0.01 * rng.random(),
+                    iter_best=int(rng.integers(3, 12)), ant_steps=int(rng.integers(9000, 12000)),
+                    extra_metrics=colony | {"stagnation_iteration": int(rng.integers(30, 90))},
+                )
+            )  # fmt: skip
+            modified = colony | {
+                "first_death_rate": 0.0,
+                "death_rate": 0.0,
+                "ants_died": 0,
+                "backtracks": int(rng.integers(100, 400)),
+                "marks_placed": int(rng.integers(5, 30)),
+                "cells_marked": int(rng.integers(5, 30)),
+            }
+            out.append(
+                FixtureTrial(
+                    map=m, label="aco-modified", seed=seed, length=base - 0.4 - 0.2 * rng.random(),
+                    turns=int(rng.integers(4, 8)), wall_s=0.09 + 0.02 * rng.random(),
+                    iter_best=int(rng.integers(20, 60)), ant_steps=int(rng.integers(18000, 24000)),
+                    extra_metrics=modified,
+                )
+            )  # fmt: skip
+            out.append(
+                FixtureTrial(
+                    map=m, label="rrtstar", seed=seed, length=m.optimal_cost * 0.97,
+                    turns=int(rng.integers(5, 10)), wall_s=1.0 + 0.001 * rng.random(),
+                    trace=sliced_trace(m.optimal_cost * 0.97, 2000), iter_best=None,
+                    extra_metrics={"samples": 2000, "motion_checks": int(rng.integers(3000, 5000))},
+                )
+            )  # fmt: skip
     return out

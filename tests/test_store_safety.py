@@ -84,16 +84,14 @@ def run_held_open(
 ) -> Iterator[tuple[Any, list[str]]]:
     """A first `antbench run -o db` held in its first timed trial until the block ends: (its
     process, the command line of the run); at the end it must exit with `expect`. The test
-    synchronises on the trial's start and opens the gate itself (misbehaving:Gated), so no timing
+    synchronises on the trial's start and releases it itself (misbehaving:Held), so no timing
     decides who runs first."""
     gate = folder / f"{name}.gate"
-    suite = write_suite(
-        folder,
-        BODY.replace('"misbehaving:SeededGood"', '"misbehaving:Gated"').replace(
-            'label = "good"\n', f'label = "good"\nparams = {{ gate = "{gate}" }}\n'
-        ),
-        name=name,
-    )
+    good = 'planner = "misbehaving:SeededGood"\nlabel = "good"\n'
+    held = f'planner = "misbehaving:Held"\nlabel = "good"\nparams = {{ release = "{gate}" }}\n'
+    body = BODY.replace(good, held).replace("timeout = 10", "timeout = 400")
+    assert body != BODY
+    suite = write_suite(folder, body, name=name)
     command = [*ANTBENCH, "run", "--allow-module-targets", str(suite)]
     first = subprocess.Popen(
         [*command, "-o", str(db), "--workers", "1"],

@@ -20,8 +20,9 @@ from typing import ClassVar
 
 from antbench.maps.checks import Checker
 from antbench.maps.turning import PAPER_TURNING_OPERATOR
+from antbench.planners.aco.counters import METRICS
 from antbench.planners.aco.settings import UNLIMITED, ColonySettings
-from antbench.planners.api import Budget, Capabilities, Planner, Problem, Result
+from antbench.planners.api import Budget, Capabilities, MetricSpec, Planner, Problem, Result
 from antbench.planners.errors import InvalidParameterError
 from antbench.planners.parameters import Param, origin, param, parameters, targets
 
@@ -35,7 +36,9 @@ class ColonyPlanner(Planner):
     capabilities: ClassVar[Capabilities] = Capabilities(
         complete=False, optimal=False, continuous=False, stochastic=True
     )
+    family: ClassVar[str] = "ant colony"
     iteration: ClassVar[str] = "one colony iteration: all ants walk, then the pheromone update"
+    metrics: ClassVar[tuple[MetricSpec, ...]] = METRICS
 
     ants: int = param(
         25, "ants that walk from the start in each iteration", minimum=1, target="ants"
@@ -302,6 +305,7 @@ class ClassicACO(ColonyPlanner):
     """The Ant System of the paper's section 2: roulette on eq. 1, residue update, dead ants die."""
 
     name: ClassVar[str] = "aco-classic"
+    standing: ClassVar[str] = "reference"
 
 
 @dataclass(frozen=True)
@@ -309,6 +313,7 @@ class ModifiedACO(ColonyPlanner):
     """The paper's section 3: the four mechanisms on; each one can be switched off alone."""
 
     name: ClassVar[str] = "aco-modified"
+    standing: ClassVar[str] = "candidate"
 
     turning_operator: tuple[float, ...] | None = PAPER_TURNING_OPERATOR
     dead_end: str = "backtrack"
@@ -328,6 +333,7 @@ class MaxMinACO(ColonyPlanner):
     ants, iterations, alpha, beta and the heuristic are the shared ones (docs/aco.md)."""
 
     name: ClassVar[str] = "aco-mmas"
+    standing: ClassVar[str] = "standard"
 
     rho: float = 0.02
     rho_form: str = "evaporation"
@@ -347,6 +353,7 @@ class AntColonySystem(ColonyPlanner):
     iterations, alpha, beta and the heuristic are the shared ones (docs/aco.md)."""
 
     name: ClassVar[str] = "aco-acs"
+    standing: ClassVar[str] = "standard"
 
     rho: float = 0.1
     rho_form: str = "evaporation"

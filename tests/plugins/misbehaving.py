@@ -78,6 +78,29 @@ class SeededGood(Good):
         return Result(Status.SOLVED, path, trace, stats={"expanded": len(path), "seed": seed})
 
 
+RELEASE_WAIT_S = 300.0
+
+
+@dataclass(frozen=True)
+class Held(SeededGood):
+    """SeededGood that first waits until the file `release` exists (at most RELEASE_WAIT_S), so
+    that a test can hold a run in progress until it has done what it must. A held trial (not the
+    warm-up) creates `RELEASE.started` as it begins: the test's event that the run is under way
+    (its store open, its lock taken). `from_seed`: only trials of that seed or later wait."""
+
+    release: str = ""
+    from_seed: int = 0
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        if self.release and problem.map.name != "warm-up" and seed >= self.from_seed:
+            with open(self.release + ".started", "a"):
+                pass
+            waited = time.monotonic() + RELEASE_WAIT_S
+            while not os.path.exists(self.release) and time.monotonic() < waited:
+                time.sleep(0.02)
+        return super().solve(problem, budget, seed)
+
+
 @dataclass(frozen=True)
 class Straight(Planner):
     """A continuous planner that answers the straight segment start -> goal (valid on open maps)."""
@@ -149,25 +172,6 @@ class MemoryHog(Planner):
             block = np.empty(64 * 1024 * 1024, dtype=np.uint8)
             block[:4096] = 1
             hoard.append(block)
-
-
-@dataclass(frozen=True)
-class Gated(SeededGood):
-    """SeededGood that holds each timed trial until the test opens its gate: it creates
-    `GATE.started` as a trial begins, then waits until the file `gate` exists. A test that must
-    act while a run is under way (a second run on its store, an interrupt) synchronises on these
-    two events, not on how long anything takes."""
-
-    name: ClassVar[str] = "test-gated"
-    gate: str = ""
-
-    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
-        if self.gate and problem.map.name != "warm-up":
-            with open(self.gate + ".started", "a"):
-                pass
-            while not os.path.exists(self.gate):
-                time.sleep(0.01)
-        return super().solve(problem, budget, seed)
 
 
 @dataclass(frozen=True)
