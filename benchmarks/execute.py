@@ -134,9 +134,10 @@ def failure_row(
 
 
 # The phases of a trial in the worker, as `on_phase` reports them (the isolated worker tells its
-# parent, which bounds each phase on its own: the warm-up and `solve` by the trial's timeout, the
-# measurement by MEASURE_S; antbench.benchmarks.pool).
-WARMING, SOLVING, MEASURING = "warming", "solving", "measuring"
+# parent, which bounds each phase on its own: the warm-up and `solve` by the trial's timeout,
+# everything from `solve`'s return on by MEASURE_S; antbench.benchmarks.pool). RETURNED: `solve`
+# returned (its times; the answer not read yet); MEASURING: the answer was read, the judge is next.
+WARMING, SOLVING, RETURNED, MEASURING = "warming", "solving", "returned", "measuring"
 
 
 def answered(result: Any, wall: float, cpu: float, peak: float | None) -> dict[str, Any]:
@@ -192,11 +193,14 @@ class _WorkerObserver(Observer):
         self.notify(SOLVING, None)
         self.peak_reset = _reset_peak_rss()
 
-    def solved(self) -> float | None:
+    def solved(self, timing: Timing) -> float | None:
         try:
-            return peak_rss_mb()
+            peak = peak_rss_mb()
         except MemoryError:  # still under the trial's limit: the row says MemoryError anyway
-            return None
+            peak = None
+        # the planner's timeout stops now: reading its answer back is the harness's work
+        self.notify(RETURNED, answered(None, timing.wall_s, timing.cpu_s, peak))
+        return peak
 
     def measuring(self, result: Any, timing: Timing, peak_rss_mb: float | None) -> None:
         self.notify(MEASURING, answered(result, timing.wall_s, timing.cpu_s, peak_rss_mb))
@@ -209,8 +213,9 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
     The planner arrives built (and checked) with the trial; the worker imports nothing of its own.
     The keys are read from the trial's own copy before `solve`. `on_phase(phase, info)` is called
     as each phase begins: WARMING (only for a class this process has not run), SOLVING (just
-    before `solve`; the isolated worker starts the trial's timeout there), MEASURING (when
-    `solve` returned; info is `answered(...)`, and the timeout stops).
+    before `solve`; the isolated worker starts the trial's timeout there), RETURNED (as `solve`
+    returned: the timeout stops; info is `answered(...)` with its times), MEASURING (the answer
+    was read; info is `answered(...)` with its status and points).
     """
     from antbench.planners.api import Budget
 

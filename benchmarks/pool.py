@@ -45,6 +45,7 @@ from antbench.benchmarks.execute import (
     ERROR,
     MEASURING,
     MEMORY,
+    RETURNED,
     SOLVING,
     TIMEOUT,
     WARMING,
@@ -121,8 +122,11 @@ class MeasuringMark:
         self.values[0] = 0.0
 
     def mark(self, answer: dict[str, Any]) -> None:
+        """Mark (or, once the answer is read, complete) what `solve` returned; the time of the
+        first mark is when the harness's own bound began."""
         status = answer.get("status")
-        self.values[1] = time.monotonic()
+        if self.values[0] != 1.0:
+            self.values[1] = time.monotonic()
         self.values[2] = _STATUSES.index(status) if status in _STATUSES else -1
         for i, key in enumerate(("runtime_s", "cpu_s", "peak_rss_mb", "points"), start=3):
             self.values[i] = float(answer.get(key) or 0.0)
@@ -292,7 +296,7 @@ def _serve(conn: Any, send: Callable[[Any], None], mark: MeasuringMark) -> None:
         os.lseek(2, 0, os.SEEK_SET)
 
         def on_phase(phase: str, info: Any) -> None:
-            if phase == MEASURING:
+            if phase in (RETURNED, MEASURING):
                 set_memory_limit(None)  # the harness's measuring is not the planner's to pay
                 mark.mark(info)
             else:

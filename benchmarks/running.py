@@ -240,8 +240,12 @@ def run_suite(
     are stored and the run is marked `interrupted`; any other error marks it `failed`.
     """
     from antbench.benchmarks import fork_server
+    from antbench.results.store import ResultStore
 
     say = log if log is not None else (lambda line: None)
+    # a damaged or foreign store is its one line before anything else runs (reading the suite,
+    # the fork server's preload: either may print, a first compile for one)
+    ResultStore.check_existing(store)
     # the workers' fork server preloads numpy, networkx and the kernels in its own process while
     # this one reads the suite (about 0.5 s of a short run's wall time)
     early = not dask and fork_server.start_early()

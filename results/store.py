@@ -109,6 +109,31 @@ class ResultStore:
             self.lock.release()
             raise
 
+    @staticmethod
+    def check_existing(path: str | Path) -> None:
+        """Refuse, reading only, what opening `path` as a store would refuse (a damaged file,
+        another schema, an SQLite file that is no store), so that a run can say so before it
+        reads its suite; a missing or empty file passes (the store will create it)."""
+        from antbench.results.connection import connect
+
+        path = Path(path)
+        if not path.is_file() or path.stat().st_size == 0:
+            return
+        conn = connect(path)  # read-only; a damaged file is a StoreError here
+        try:
+            tables = {
+                r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")
+            }
+            if tables and "meta" not in tables:
+                raise StoreError(f"{path}: an SQLite file, but not an antbench results store")
+            mismatch = version_mismatch(conn, path) if "meta" in tables else None
+            if mismatch:
+                raise StoreError(mismatch)
+        except sqlite3.DatabaseError as error:
+            raise StoreError(damaged(path, str(error))) from None
+        finally:
+            conn.close()
+
     def _open(self) -> None:
         existed = self.path.is_file() and self.path.stat().st_size > 0
         self.conn = sqlite3.connect(self.path, timeout=30, isolation_level=None)

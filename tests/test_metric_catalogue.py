@@ -262,6 +262,10 @@ def test_a_store_of_schema_1_gets_one_line_with_what_to_do(tmp_path):
         conn.execute("INSERT INTO meta VALUES ('schema_version', '1')")
         conn.execute("CREATE TABLE trials (trial_key TEXT PRIMARY KEY)")
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    # an empty numba cache: reading the suite (or the workers' fork server) would compile and say
+    # so; `run --resume` checks the store first, so its one line is the only one (issue 25,
+    # case 16: a compile line came first on a loaded machine)
+    env["NUMBA_CACHE_DIR"] = str(tmp_path / "empty-numba-cache")
     for args in (["report", str(db), "-o", str(tmp_path / "o")], ["compare", str(db)],
                  ["export", str(db), "-o", str(tmp_path / "x.csv")],
                  ["run", "regression", "-o", str(db), "--resume"]):  # fmt: skip

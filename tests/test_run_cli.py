@@ -169,19 +169,35 @@ def test_a_suite_states_its_size_and_module_targets_need_the_flag(tmp_path):
 
 @pytest.fixture(scope="module")
 def slow_suite(tmp_path_factory):
-    """A suite whose good trials take 0.3 s each, and the table of its uninterrupted run."""
+    """A suite whose good trials from seed 3 on wait for a release file (misbehaving:Held), its
+    release file (present: the reference run is not held), and the table of its run."""
     folder = tmp_path_factory.mktemp("slow")
-    suite = small_suite(folder, delay=0.3, seeds=8)
+    release = folder / "release"
+    suite = write_suite(
+        folder,
+        "seeds = 8\ntimeout = 400\n"
+        + WALL_MAP
+        + OPEN_MAP
+        + '[[planners]]\nplanner = "misbehaving:Held"\nlabel = "good"\n'
+        + f'params = {{ release = "{release}", from_seed = 3 }}\n'
+        + '[[planners]]\nplanner = "misbehaving:WallWalker"\nlabel = "walker"\n',
+    )
+    release.touch()
     reference = folder / "reference.db"
     antbench("run", str(suite), "-o", str(reference), "--workers", "2")
-    return suite, results(reference)
+    release.unlink()
+    return suite, results(reference), release
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_interrupt_keeps_finished_trials_and_resume_completes(tmp_path, slow_suite, signum):
-    suite, reference = slow_suite
+    """The run is held (its good trials from seed 3 on wait for a release file that comes only
+    after the interrupt), so it is under way, with finished rows, whatever the machine's speed:
+    the test waits for those events, not for a time (issue 25, case 16)."""
+    suite, reference, release = slow_suite
     total = 2 * 8 * 2
     assert len(reference) == total
+    assert not release.exists()
 
     db = tmp_path / "interrupted.db"
     proc = subprocess.Popen(
@@ -190,10 +206,12 @@ def test_interrupt_keeps_finished_trials_and_resume_completes(tmp_path, slow_sui
         stderr=subprocess.PIPE,
         text=True,
     )
-    deadline = time.monotonic() + 120
+    held = Path(f"{release}.started")
+    held.unlink(missing_ok=True)
+    deadline = time.monotonic() + 300  # a bound on a hung run, not a timing assumption
     count = 0
     while time.monotonic() < deadline and proc.poll() is None:
-        if db.exists():
+        if db.exists() and held.exists():
             try:
                 conn = sqlite3.connect(db, timeout=5)
                 count = conn.execute("SELECT COUNT(*) FROM trials").fetchone()[0]
@@ -219,7 +237,11 @@ def test_interrupt_keeps_finished_trials_and_resume_completes(tmp_path, slow_sui
     assert bad == 0, odd  # trials cut short by the interrupt leave no row, not a failure row
     conn.close()
 
-    done = antbench("run", str(suite), "-o", str(db), "--resume", "--workers", "2")
+    release.touch()
+    try:
+        done = antbench("run", str(suite), "-o", str(db), "--resume", "--workers", "2")
+    finally:
+        release.unlink()
     assert f"{total - kept} trials run" in done.stderr
     assert results(db) == reference
 

@@ -62,7 +62,7 @@ class Noting(Observer):
     def solving(self) -> None:
         EVENTS.append("solving")
 
-    def solved(self) -> float | None:
+    def solved(self, timing) -> float | None:
         EVENTS.append("solved")
         return 12.5
 
