@@ -188,11 +188,72 @@ def test_start_equal_goal(planner):
     np.testing.assert_array_equal(result.path, [[3.0, 3.0]])
 
 
-def test_step_heuristic_runs_and_is_the_papers_literal_eta():
-    problem = Problem(diagonal_wall(MotionModel(8)), (0, 0), (11, 11))
+def test_step_heuristic_runs_and_is_the_papers_literal_eta(monkeypatch):
+    """heuristic="step" is the paper's eta = 1/d_ij: each legal move weighs (1/its length)^beta
+    (1 orthogonal, 2^(-beta/2) diagonal), wherever the goal is, 0 where illegal; and the colony
+    uses exactly those weights (issue 25, case 17: the test never checked the formula)."""
+    from antbench.maps.grid import step_cost
+    from antbench.planners.aco import setup_cache, tables
+
+    grid = diagonal_wall(MotionModel(8))
+    for beta in (6.0, 2.5):
+        weights = tables.heuristic_weight(grid, (11, 11), "step", beta)
+        per_move = weights.reshape(grid.height, grid.width, len(grid.motion.offsets))
+        legal = np.moveaxis(grid.move_mask, 0, -1)
+        expected = np.array([step_cost(dr, dc) ** -beta for dr, dc in grid.motion.offsets])
+        np.testing.assert_array_equal(per_move, np.where(legal, expected, 0.0))
+        assert expected[4] == pytest.approx(2 ** (-beta / 2))  # the first diagonal move
+        moved = tables.heuristic_weight(grid, (0, 11), "step", beta)
+        np.testing.assert_array_equal(moved, weights)  # the goal does not enter eta_ij
+    asked = []
+    real = setup_cache.heuristic_weight
+
+    def recording(grid, goal, kind, beta):
+        asked.append((kind, beta))
+        return real(grid, goal, kind, beta)
+
+    monkeypatch.setattr(setup_cache, "heuristic_weight", recording)
+    problem = Problem(grid, (0, 0), (11, 11))
     result = ClassicACO(heuristic="step", iterations=20).solve(problem, Budget(), 0)
     assert result.status in (Status.SOLVED, Status.EXHAUSTED)
     assert result.stats["iterations_run"] == 20
+    assert asked and set(asked) == {("step", 6.0)}
+
+
+# the medians over 20 seeds, measured 2026-12-24: aco-classic 0.10 and 0.23, aco-modified 0.018
+# and 0.047; with beta = 0 (the heuristic ignored) 1.16 and 1.11, 0.15 and 0.24
+GAP_BOUNDS = {
+    "paper-style-20a": {"aco-classic": 0.45, "aco-modified": 0.08},
+    "trap-20": {"aco-classic": 0.6, "aco-modified": 0.15},
+}
+
+
+@pytest.mark.parametrize("preset", sorted(GAP_BOUNDS))
+@pytest.mark.parametrize("planner", ["aco-classic", "aco-modified"])
+def test_the_colonies_come_near_the_optimum_on_small_maps(preset, planner):
+    """Over 20 seeds of the default colony (25 ants x 200 iterations) every run solves and the
+    median gap to the exact grid optimum stays below a bound that a colony ignoring its
+    heuristic (beta) misses by far (issue 25, case 17: ignoring beta entirely failed only a
+    `solved >= 10` check, by accident). Ignoring the pheromone (alpha = 0) stays within these
+    bounds on maps this small (medians 0.14 and 0.34 for the classic colony): the bound is the
+    heuristic's, not the pheromone's."""
+    from antbench.maps import presets
+    from antbench.maps.shortest import optimal_cost
+    from antbench.planners import registry
+
+    loaded = presets.load(preset)
+    start, goal = loaded.default_start, loaded.default_goal
+    optimum = optimal_cost(loaded.map, start, goal)
+    problem = Problem(loaded.map, start, goal, optimal_cost=optimum)
+    colony = registry.make(planner)
+    gaps = []
+    for seed in range(20):
+        result = colony.solve(problem, Budget(), seed)
+        assert result.solved and invalid_reason(loaded.map, result.path, start, goal,
+                                                grid_moves=True) is None  # fmt: skip
+        gaps.append(path_length(result.path) / optimum - 1)
+    assert min(gaps) >= -1e-9  # never shorter than the optimum
+    assert float(np.median(gaps)) <= GAP_BOUNDS[preset][planner], sorted(gaps)
 
 
 def test_max_steps_cuts_walks():

@@ -328,8 +328,6 @@ def test_has_iteration_axis_on_what_the_built_in_planners_record(planner, iterat
     from antbench.planners import registry
     from antbench.planners.api import Budget, Problem
 
-    if planner == "rrtstar":
-        pytest.importorskip("ompl")
     blocked = np.zeros((12, 12), dtype=bool)
     blocked[:9, 6] = True
     problem = Problem(GridMap(blocked, name="wall"), (0, 0), (0, 11))

@@ -202,13 +202,22 @@ def _antbench(env: dict[str, str], cwd: Path, *args: str, ok=(0,)) -> str:
     return done.stdout
 
 
-@pytest.mark.timeout(300)
-def test_an_added_metric_flows_everywhere(extra_metric):
+@pytest.fixture(scope="module")
+def store_with_the_metric(extra_metric) -> Path:
+    """The suite run into a store with the metric plugin installed: every test that needs the
+    store gets it from here, whichever runs first or alone."""
     root, env = extra_metric
     suite = root / "suite.toml"
     suite.write_text(SUITE)
     db = root / "r.db"
     _antbench(env, root, "run", str(suite), "-o", str(db), "--workers", "1")
+    return db
+
+
+@pytest.mark.timeout(300)
+def test_an_added_metric_flows_everywhere(extra_metric, store_with_the_metric):
+    root, env = extra_metric
+    db = store_with_the_metric
 
     with sqlite3.connect(db) as conn:
         declared = dict(conn.execute("SELECT name, declaration_json FROM metrics"))
@@ -241,12 +250,11 @@ def test_an_added_metric_flows_everywhere(extra_metric):
     assert "straightness REAL" in next(logs.glob("*.log")).read_text()
 
 
-def test_without_the_plugin_the_store_still_reads(extra_metric, tmp_path):
-    """A store written with a metric plugin reads (and compares) without the plugin installed."""
-    root, _ = extra_metric
-    db = root / "r.db"
-    if not db.exists():
-        pytest.skip("the end-to-end test did not write its store")
+@pytest.mark.timeout(300)
+def test_without_the_plugin_the_store_still_reads(store_with_the_metric, tmp_path):
+    """A store written with a metric plugin reads (and compares) without the plugin installed
+    (it skipped unless an earlier test had written its store: issue 25, case 17)."""
+    db = store_with_the_metric
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
     text = _antbench(
         env, tmp_path, "compare", str(db), "--baseline", "astar", "--candidate", "aco-classic",

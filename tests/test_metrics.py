@@ -75,6 +75,25 @@ def test_zero_length_segments_are_dropped_and_collinear_points_give_zero():
     assert len(heading_changes([(0, 0), (2, 2)])) == 0
 
 
+def test_float_noise_on_a_straight_line_is_no_turn():
+    """docs/metrics.md promises that heading changes below 1e-6 degrees are snapped to 0: a
+    collinear continuous path whose points carry rounding (here atan2 gives about 1e-14 degrees
+    at four of its vertices) scores no turn; a real turn of 1e-4 degrees still counts (issue 25,
+    case 17: removing the snap passed every test)."""
+    t = np.array([0.0, 0.1, 0.35, 0.6, 1.0, 1.3, 1.7])
+    path = np.column_stack([t * 7.3, t * 11.9])
+    steps = np.diff(path, axis=0)
+    a, b = steps[:-1], steps[1:]
+    raw = np.degrees(np.arctan2(a[:, 1] * b[:, 0] - a[:, 0] * b[:, 1], np.sum(a * b, axis=1)))
+    assert np.count_nonzero(raw) >= 3 and np.all(np.abs(raw) < 1e-9)  # the noise is there
+    assert heading_changes(path).tolist() == [0.0] * 5
+    m = measure(open_map(15, 25), path, (0, 0), (round(1.7 * 7.3), round(1.7 * 11.9)),
+                grid_moves=False)  # fmt: skip
+    assert (m.turns, m.total_turning_deg, m.weighted_turn_cost) == (0, 0.0, 0.0)
+    bent = np.array([(0.0, 0.0), (0.0, 5.0), (math.sin(math.radians(1e-4)) * 5, 10.0)])
+    assert np.count_nonzero(heading_changes(bent)) == 1
+
+
 def test_histogram_rounds_to_the_nearest_45_ties_up():
     changes = np.array([10.0, -22.5, 44.0, 67.5, -100.0, 112.5, 135.0, 170.0, 180.0])
     assert turn_histogram(changes) == {45: 2, 90: 2, 135: 2, 180: 2}

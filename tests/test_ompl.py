@@ -15,6 +15,10 @@ import textwrap
 from pathlib import Path
 
 import numpy as np
+
+# ompl is a hard dependency (pyproject.toml): a broken install must fail these tests, never skip
+# them (issue 25, case 17: importorskip hid it)
+import ompl  # noqa: F401
 import pytest
 
 from antbench.maps.grid import GridMap, MotionModel
@@ -22,8 +26,6 @@ from antbench.maps.validation import invalid_reason
 from antbench.planners.api import Budget, Problem, Status
 from antbench.planners.errors import InvalidParameterError
 from antbench.planners.ompl_planners import BITStar, InformedRRTStar, PRMStar, RRTConnect, RRTStar
-
-pytest.importorskip("ompl")
 
 REPO = Path(__file__).resolve().parents[1]
 PLANNERS = [RRTStar, InformedRRTStar, RRTConnect, PRMStar, BITStar]

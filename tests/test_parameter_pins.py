@@ -122,8 +122,6 @@ def test_colony_runs_are_unchanged(problem, name, settings, seed, length, steps,
 
 @pytest.mark.parametrize(("name", "settings", "seed", "length", "work", "last"), OTHER_RUNS)
 def test_ompl_and_astar_runs_are_unchanged(problem, name, settings, seed, length, work, last):
-    if name != "astar":
-        pytest.importorskip("ompl")
     result = registry.make(name, **SETTINGS[settings]).solve(problem, Budget(iterations=2000), seed)
     assert result.solved
     assert math.isclose(path_length(result.path), length, abs_tol=1e-6)
@@ -133,7 +131,6 @@ def test_ompl_and_astar_runs_are_unchanged(problem, name, settings, seed, length
 
 def test_the_pinned_ompl_settings_reach_ompl(problem):
     """The settings above change the run: their setters are called (else the pin proves little)."""
-    pytest.importorskip("ompl")
     for name, _, seed, length, _, _ in OTHER_RUNS:
         if name != "astar":
             default = registry.make(name).solve(problem, Budget(iterations=2000), seed)
