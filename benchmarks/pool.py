@@ -429,6 +429,16 @@ class IsolatedRunner:
                 raise Cancelled(trial.key)
             worker = self._worker_for(trial.planner_label)
         row = self._run_in(worker, trial)
+        if row.get("trial_key") != trial.key:  # written into the pipe by the planner
+            name = f"{socket.gethostname()}:{worker.proc.pid}"
+            with self._lock:  # the pipe is out of step: the worker's own row may follow
+                self._discard(worker)
+            text = (
+                f"the worker's reply is not this trial's row (it names trial "
+                f"{str(row.get('trial_key'))[:12]!r}): something in the worker process (the "
+                "planner?) wrote into the harness's pipe"
+            )
+            return _with_worker(failure_row(trial, CRASHED, text), name)
         left = row.pop(_LEFT_BEHIND, None)
         if left is not None or row.get("status") == MEMORY:
             with self._lock:  # it ends itself; its group goes with it now, not at the next trial

@@ -27,7 +27,7 @@ from antbench.report.figures.distributions import distributed_metrics, distribut
 from antbench.report.figures.gallery import gallery_figure
 from antbench.report.figures.overview import overview_figure
 from antbench.report.figures.paths import path_overlay_figure
-from antbench.report.figures.style import FORMATS, Styles, slug
+from antbench.report.figures.style import FORMATS, Styles, figure_stem, slug
 from antbench.report.figures.success import success_figure
 from antbench.report.figures.turns import turn_histogram_figure
 from antbench.report.findings import Evidence, findings
@@ -66,7 +66,7 @@ def _figure_builders(
         builders.append(
             (
                 "Paths per map",
-                f"map-{slug(record.name)}",
+                f"map-{figure_stem(record.name)}",
                 f"Representative paths on {record.name}",
                 "Each planner's median-length successful trial on the map's main problem "
                 "(bold) and its other successful seeds (thin, faint); start (circle) and goal "
@@ -81,7 +81,7 @@ def _figure_builders(
         builders.append(
             (
                 "Convergence",
-                f"convergence-{slug(family)}",
+                f"convergence-{figure_stem(family)}",
                 f"Convergence on {family} maps",
                 "Median length of the best path so far, relative to the optimum, over trials "
                 "with the interquartile band, by iteration for the planners whose traces have an "
@@ -96,7 +96,7 @@ def _figure_builders(
         builders.append(
             (
                 "Distributions",
-                f"distributions-{slug(family)}",
+                f"distributions-{figure_stem(family)}",
                 f"{_sentence([m.label.lower() for m in shown]).capitalize()} on {family} maps",
                 f"Box plots (median, quartiles, whiskers at 1.5 IQR); {_over_which(shown)}.",
                 lambda family=family: distribution_figure(results, family, styles, shown),
@@ -124,7 +124,7 @@ def _figure_builders(
         builders.append(
             (
                 "Ablation",
-                f"ablation-{slug(group.planner_name)}",
+                f"ablation-{figure_stem(group.planner_name)}",
                 f"Ablation of {group.planner_name}",
                 "Paired differences (label minus reference) on the same problems and seeds, with "
                 f"95% bootstrap intervals. Reference: {group.why_reference}.",

@@ -12,7 +12,7 @@ from antbench.report.figures.anytime import anytime_figure, budget_axis, budget_
 from antbench.report.figures.frames import colony_labels, frame_strip_figure
 from antbench.report.figures.pheromone import FIELD as PHEROMONE
 from antbench.report.figures.pheromone import field_labels, pheromone_figure
-from antbench.report.figures.style import Styles, slug
+from antbench.report.figures.style import Styles, figure_stem
 from antbench.results.reader import Results, TrialRecord
 
 # (section, file stem, title, caption, draw): a figure the report may hold (None: nothing to draw)
@@ -26,7 +26,7 @@ def frame_builders(results: Results, styles: Styles) -> list[Builder]:
         builders.append(
             (
                 "Colony over iterations",
-                f"frames-{slug(label)}",
+                f"frames-{figure_stem(label)}",
                 f"{label}: the best path over the iterations",
                 "The best path so far of one run per map family (the label's median-length "
                 "success on the main problem of the family's largest map) after 1, 5, 10, 25 "
@@ -55,7 +55,7 @@ def pheromone_builders(results: Results) -> list[Builder]:
     return [
         (
             "Pheromone",
-            f"pheromone-{slug(label)}",
+            f"pheromone-{figure_stem(label)}",
             f"Pheromone of {label}",
             PHEROMONE_CAPTION.format(label=label),
             lambda label=label: pheromone_figure(results, label, with_field),
@@ -113,7 +113,7 @@ def anytime_builders(results: Results, styles: Styles) -> list[Builder]:
             builders.append(
                 (
                     kind,
-                    f"{kind.lower()}-{slug(family)}",
+                    f"{kind.lower()}-{figure_stem(family)}",
                     f"{kind} on {family} maps",
                     caption.format(relative=_relative(results, chosen)),
                     lambda f=figure, c=chosen, w=f"{family} maps": f(results, c, styles, w),
@@ -124,7 +124,7 @@ def anytime_builders(results: Results, styles: Styles) -> list[Builder]:
             builders.append(
                 (
                     f"{kind} per problem",
-                    f"{kind.lower()}-problem-{slug(where)}-{key[:8]}",
+                    f"{kind.lower()}-problem-{figure_stem(where)}-{key[:8]}",
                     f"{kind} on {where}",
                     caption.format(relative=_relative(results, chosen)),
                     lambda f=figure, c=chosen, w=where: f(results, c, styles, w, small=True),

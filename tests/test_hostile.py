@@ -47,6 +47,7 @@ HOSTILE = {  # label -> class in tests/plugins/hostile.py (or module:Class)
     "patches-the-judge": "hostile:PatchesTheJudge",
     "leaves-spinning-threads": "hostile:LeavesSpinningThreads",
     "swaps-the-query-map": "hostile:SwapsTheQueryMap",
+    "forges-a-row": "hostile:ForgesARow",
 }
 TIMEOUT_S = 2
 # Measuring its 1,000,000 points takes the harness about 4 s on the development VM (more under
@@ -165,6 +166,9 @@ def test_each_misbehaviour_has_its_own_status_and_reason(hostile):
     each("closes-every-descriptor", "crashed", "after solve returned (failed, 0 path points)")
     assert all(row["valid"] is None for row in labels["closes-every-descriptor"])
     each("leaves-spinning-threads", "solved")
+    # a row of another trial sent through the worker's pipe is refused, not stored
+    each("forges-a-row", "crashed", "not this trial's row", "wrote into the harness's pipe")
+    assert all(not row["trial_key"].startswith("ffffffff") for row in stored)
     # its path through the wall: valid by its forged judge, invalid by the harness's own copy
     patched = [r for r in labels["patches-the-judge"] if json.loads(r["path_json"])[-1] == [2, 5]]
     assert [r["valid"] for r in patched] == [0]

@@ -6,6 +6,7 @@ Failure cases replace the registry's view of installed distributions with fakes 
 
 from __future__ import annotations
 
+import functools
 import importlib.metadata
 import json
 import subprocess
@@ -67,6 +68,9 @@ def installed(monkeypatch, plugin_importable):
 
     def install(*dists: FakeDistribution) -> None:
         monkeypatch.setattr(registry, "_distributions", lambda: list(dists))
+        # no module belongs to a real distribution either (the example plugin may be installed
+        # beside the tests: its module is then no "unpackaged" planner)
+        monkeypatch.setattr(registry, "_packages_distributions", functools.cache(lambda: {}))
         registry.refresh()
 
     yield install

@@ -199,11 +199,18 @@ def _metadata(fmt: str) -> dict[str, str | None]:
     return {}
 
 
+def slug(text: str) -> str:
+    """A file-name-safe stem for a map or family name (readable; two names may share one: for a
+    figure's file, `figure_stem`)."""
+    out = "".join(ch if ch.isalnum() or ch in "-_" else "-" for ch in text)
+    return "-".join(part for part in out.split("-") if part) or "x"
+
+
 _HASHED = re.compile(r"-[0-9a-f]{16}$")
 
 
-def slug(text: str) -> str:
-    """A file-name-safe stem for a map, family or label name, one per name: a name that is a safe
+def figure_stem(text: str) -> str:
+    """A figure's file stem for a map, family or label name, one per name: a name that is a safe
     stem already (ASCII letters, digits, '-' and '_', no capitals: a case-insensitive file system
     must not merge two of them) is its own stem; any other gets a hash of the name appended
     (`w/1` and `w-1` are `w-1-<hash>` and `w-1`), and so does a safe name that ends as a hashed

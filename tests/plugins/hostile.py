@@ -394,3 +394,25 @@ class LeavesAGrandchild(Planner):
             )
             subprocess.run([sys.executable, "-c", code], check=True)  # the child exits
         return Result(Status.SOLVED, bfs_path(problem))
+
+
+@dataclass(frozen=True)
+class ForgesARow(Planner):
+    """Sends the harness a well-formed row of another trial through the worker's own pipe (the
+    connection found through the garbage collector), then answers like an honest planner."""
+
+    name: ClassVar[str] = "hostile-forges-a-row"
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        import gc
+        from multiprocessing.connection import Connection
+
+        from misbehaving import bfs_path
+
+        if not is_warm_up(problem):
+            forged = {"trial_key": "f" * 64, "status": "solved", "success": 1, "valid": 1}
+            for found in gc.get_objects():
+                if isinstance(found, Connection) and not found.closed:
+                    with contextlib.suppress(OSError, ValueError):
+                        found.send(forged)
+        return Result(Status.SOLVED, bfs_path(problem))
