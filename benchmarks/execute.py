@@ -34,7 +34,7 @@ from antbench.benchmarks.sequence import (
 )
 from antbench.benchmarks.trials import Trial
 from antbench.results.fields import encoded_extras
-from antbench.results.values import now_iso
+from antbench.results.values import capped, now_iso
 
 # Harness statuses besides the planner's own (solved, exhausted, infeasible, failed).
 ERROR, TIMEOUT, CRASHED, MEMORY = "error", "timeout", "crashed", "memory"
@@ -127,14 +127,17 @@ def failure_row(
     from antbench.benchmarks.judge import unmeasured
 
     row = base_row(trial)
-    row.update(status=status, error=error, metrics=unmeasured(runtime_s=wall_s, setup_s=setup_s))
+    row.update(
+        status=status, error=capped(error), metrics=unmeasured(runtime_s=wall_s, setup_s=setup_s)
+    )
     return row
 
 
 # The phases of a trial in the worker, as `on_phase` reports them (the isolated worker tells its
-# parent, which bounds each phase on its own: the warm-up and `solve` by the trial's timeout, the
-# measurement by MEASURE_S; antbench.benchmarks.pool).
-WARMING, SOLVING, MEASURING = "warming", "solving", "measuring"
+# parent, which bounds each phase on its own: the warm-up and `solve` by the trial's timeout,
+# everything from `solve`'s return on by MEASURE_S; antbench.benchmarks.pool). RETURNED: `solve`
+# returned (its times; the answer not read yet); MEASURING: the answer was read, the judge is next.
+WARMING, SOLVING, RETURNED, MEASURING = "warming", "solving", "returned", "measuring"
 
 
 def answered(result: Any, wall: float, cpu: float, peak: float | None) -> dict[str, Any]:
@@ -190,11 +193,14 @@ class _WorkerObserver(Observer):
         self.notify(SOLVING, None)
         self.peak_reset = _reset_peak_rss()
 
-    def solved(self) -> float | None:
+    def solved(self, timing: Timing) -> float | None:
         try:
-            return peak_rss_mb()
+            peak = peak_rss_mb()
         except MemoryError:  # still under the trial's limit: the row says MemoryError anyway
-            return None
+            peak = None
+        # the planner's timeout stops now: reading its answer back is the harness's work
+        self.notify(RETURNED, answered(None, timing.wall_s, timing.cpu_s, peak))
+        return peak
 
     def measuring(self, result: Any, timing: Timing, peak_rss_mb: float | None) -> None:
         self.notify(MEASURING, answered(result, timing.wall_s, timing.cpu_s, peak_rss_mb))
@@ -207,8 +213,9 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
     The planner arrives built (and checked) with the trial; the worker imports nothing of its own.
     The keys are read from the trial's own copy before `solve`. `on_phase(phase, info)` is called
     as each phase begins: WARMING (only for a class this process has not run), SOLVING (just
-    before `solve`; the isolated worker starts the trial's timeout there), MEASURING (when
-    `solve` returned; info is `answered(...)`, and the timeout stops).
+    before `solve`; the isolated worker starts the trial's timeout there), RETURNED (as `solve`
+    returned: the timeout stops; info is `answered(...)` with its times), MEASURING (the answer
+    was read; info is `answered(...)` with its status and points).
     """
     from antbench.planners.api import Budget
 
@@ -228,6 +235,7 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
         anyangle_cost=trial.anyangle_cost,
         name=trial.problem_name,
         postprocess=trial.postprocess,
+        problem_key=trial.problem_key,  # computed where the suite was read
     )
     observer = _WorkerObserver(notify)
     outcome = run_sequence(trial.planner, query, budget, trial.seed, observer)

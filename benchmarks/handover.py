@@ -20,6 +20,7 @@ import numpy as np
 
 from antbench.maps.grid import Cell, GridMap
 from antbench.planners.api import Problem, Result, Trace
+from antbench.results.values import capped
 
 
 def cells_digest(grid: Any) -> str:
@@ -115,6 +116,11 @@ def taken_back(result: Any) -> Result:
         path=np.array(result.path, dtype=np.float64),
         trace=plain_trace,
         stats=dict(result.stats),
-        message=str(result.message),
+        message=_message(result.message),
         extras={str(k): np.array(v) for k, v in dict(getattr(result, "extras", {})).items()},
     )
+
+
+def _message(message: Any) -> str:
+    """The planner's message as a plain str, capped (a str is not copied whole to be cut)."""
+    return capped(str.__str__(message) if isinstance(message, str) else str(message))

@@ -5,13 +5,16 @@ trial committed so far and the file stays consistent. One writer per file: openi
 its lock (`antbench.results.lock`) for as long as it is open. Trial keys are primary
 keys: a second row for a stored key is an error naming the trial, never dropped in silence;
 `--resume` skips the keys already present. An existing file is checked (`PRAGMA quick_check`)
-before anything is written into it.
+before anything is written into it. A results file removed or replaced while it is written
+(`rm results.db` during a run) is noticed at the next row: the run fails, saying so, and the rows
+stored so far are saved to a new file beside it (`StoreGone`), never left in a deleted file.
 """
 
 from __future__ import annotations
 
 import contextlib
 import json
+import os
 import sqlite3
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -85,6 +88,10 @@ def _columns(conn: sqlite3.Connection, table: str) -> list[str]:
     return [row[1] for row in conn.execute(f"PRAGMA table_info({table})")]
 
 
+class StoreGone(StoreError):
+    """The results file was removed or replaced while this process wrote into it."""
+
+
 class ResultStore:
     """An open results file. Use as a context manager; every `add_trial` is its own commit."""
 
@@ -97,12 +104,38 @@ class ResultStore:
         # which trials keep their fields (`Result.extras`): the suite's `[report] pheromone`,
         # set by `begin_run`
         self.field_policy = DEFAULT_POLICY
+        self._gone: str | None = None  # set once the file is found removed (check_in_place)
         self.lock = StoreLock(self.path).acquire()
         try:
             self._open()
         except BaseException:
             self.lock.release()
             raise
+
+    @staticmethod
+    def check_existing(path: str | Path) -> None:
+        """Refuse, reading only, what opening `path` as a store would refuse (a damaged file,
+        another schema, an SQLite file that is no store), so that a run can say so before it
+        reads its suite; a missing or empty file passes (the store will create it)."""
+        from antbench.results.connection import connect
+
+        path = Path(path)
+        if not path.is_file() or path.stat().st_size == 0:
+            return
+        conn = connect(path)  # read-only; a damaged file is a StoreError here
+        try:
+            tables = {
+                r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")
+            }
+            if tables and "meta" not in tables:
+                raise StoreError(f"{path}: an SQLite file, but not an antbench results store")
+            mismatch = version_mismatch(conn, path) if "meta" in tables else None
+            if mismatch:
+                raise StoreError(mismatch)
+        except sqlite3.DatabaseError as error:
+            raise StoreError(damaged(path, str(error))) from None
+        finally:
+            conn.close()
 
     def _open(self) -> None:
         existed = self.path.is_file() and self.path.stat().st_size > 0
@@ -190,6 +223,17 @@ class ResultStore:
         dask task): no result, so `--resume` runs them again (`add_trial(supersede=True)`)."""
         query = f"SELECT trial_key FROM trials WHERE {_INFRASTRUCTURE_CRASHED}"
         return {r[0] for r in self.conn.execute(query, {"prefix": INFRASTRUCTURE_CRASH})}
+
+    def label_configurations(self, suite_name: str) -> list[tuple[str, str, str, str | None]]:
+        """Each (label, planner, params_json, postprocess) the suite's stored trials ran with."""
+        return [
+            tuple(row)
+            for row in self.conn.execute(
+                "SELECT DISTINCT planner_label, planner_name, params_json, postprocess "
+                "FROM trials WHERE suite_name = ? ORDER BY planner_label",
+                (suite_name,),
+            )
+        ]
 
     # -- writing -----------------------------------------------------------------------------------
     def begin_run(
@@ -318,6 +362,43 @@ class ResultStore:
                 f"({problem.optimal_source}); write this suite into another file with -o"
             )
 
+    def check_in_place(self) -> None:
+        """Raise StoreGone when the results file is no longer at its path (removed, or another
+        file put there): what is committed would go into a file nobody can open. The rows stored
+        so far are first saved beside it (`rescued`)."""
+        if self._gone is not None:
+            raise StoreGone(self._gone)
+        what = self.lock.replaced()
+        if what is None:
+            return
+        count = self.trial_count()
+        rows = f"the {count} trials stored so far" if count != 1 else "the 1 trial stored so far"
+        try:
+            saved = f"{rows} {'are' if count != 1 else 'is'} saved in {self.rescued()}"
+        except (OSError, sqlite3.Error) as error:
+            saved = f"{rows} could not be saved ({error})"
+        self._gone = f"{self.path} {what} while this run wrote into it; the run stops: {saved}"
+        raise StoreGone(self._gone)
+
+    def rescued(self) -> Path:
+        """A copy of the open store in a new file beside its path (`NAME.recovered.db`, or with a
+        number when that exists): the rows of a file that was removed under the writer."""
+        for number in range(1, 1000):
+            suffix = ".recovered" if number == 1 else f".recovered-{number}"
+            target = self.path.with_name(self.path.name + suffix + ".db")
+            try:
+                fd = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
+            except FileExistsError:
+                continue
+            os.close(fd)
+            copy = sqlite3.connect(target)
+            try:
+                self.conn.backup(copy)
+            finally:
+                copy.close()
+            return target
+        raise OSError(f"no free name for a copy beside {self.path}")
+
     def add_trial(self, run_id: int, row: Mapping[str, Any]) -> bool:
         """Commit one finished trial with its metrics. A trial whose key is stored already is an
         error naming it (the single writer never sends one twice: it would be a harness bug)."""
@@ -331,6 +412,8 @@ class ResultStore:
         return self._write_trial(run_id, row, supersede=True)
 
     def _write_trial(self, run_id: int, row: Mapping[str, Any], *, supersede: bool) -> bool:
+        """One trial's row, metrics, fields and seeds in one transaction. Raises StoreGone after
+        the commit when the file is no longer at its path."""
         values = {k: row[k] for k in self.trial_columns if k in row}
         values["run_id"] = run_id
         metrics = dict(row.get("metrics") or {})
@@ -363,6 +446,7 @@ class ResultStore:
                 "INSERT OR IGNORE INTO trial_seeds VALUES (?, ?)",
                 [(values["trial_key"], int(seed)) for seed in seeds if seed is not None],
             )
+        self.check_in_place()
         return True
 
     def _insert_trial(self, values: dict[str, Any], row: Mapping[str, Any]) -> None:
@@ -459,6 +543,7 @@ class ResultStore:
         return len(dropped)
 
     def end_run(self, run_id: int, status: str) -> None:
+        self.check_in_place()
         if self.field_policy == "median":
             self.keep_median_fields()
         with self.conn:

@@ -78,20 +78,26 @@ class SeededGood(Good):
         return Result(Status.SOLVED, path, trace, stats={"expanded": len(path), "seed": seed})
 
 
-RELEASE_WAIT_S = 100.0
+RELEASE_WAIT_S = 300.0
 
 
 @dataclass(frozen=True)
 class Held(SeededGood):
     """SeededGood that first waits until the file `release` exists (at most RELEASE_WAIT_S), so
-    that a test can hold a run in progress until it has done what it must."""
+    that a test can hold a run in progress until it has done what it must. A held trial (not the
+    warm-up) creates `RELEASE.started` as it begins: the test's event that the run is under way
+    (its store open, its lock taken). `from_seed`: only trials of that seed or later wait."""
 
     release: str = ""
+    from_seed: int = 0
 
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
-        waited = time.monotonic() + RELEASE_WAIT_S
-        while self.release and not os.path.exists(self.release) and time.monotonic() < waited:
-            time.sleep(0.02)
+        if self.release and problem.map.name != "warm-up" and seed >= self.from_seed:
+            with open(self.release + ".started", "a"):
+                pass
+            waited = time.monotonic() + RELEASE_WAIT_S
+            while not os.path.exists(self.release) and time.monotonic() < waited:
+                time.sleep(0.02)
         return super().solve(problem, budget, seed)
 
 
@@ -204,3 +210,18 @@ class MemoryHog(Planner):
             block = np.empty(64 * 1024 * 1024, dtype=np.uint8)
             block[:4096] = 1
             hoard.append(block)
+
+
+@dataclass(frozen=True)
+class Chatty(Planner):
+    """Answers with a message of `size` characters (`raises`: raises an exception that long)."""
+
+    name: ClassVar[str] = "test-chatty"
+    size: int = 1000
+    raises: bool = False
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        text = "blah " * (self.size // 5)
+        if self.raises and problem.map.name != "warm-up":
+            raise RuntimeError(text)
+        return Result(Status.FAILED, message=text)
