@@ -10,8 +10,11 @@ A* expansions) and the colony's iteration of its best path (the trace's last ite
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 
+import numpy as np
 import pytest
 
 from antbench.maps.loading import load
@@ -53,44 +56,46 @@ SETTINGS = {
     "astar": {"weight": 1.5},
 }
 
-# (planner, settings, seed, path length, ant steps, iteration of the best path)
+# (planner, settings, seed, path length, ant steps, iteration of the best path, digest of the
+# run's integer stats and of its trace's counting series, `run_digest`: the digest column was
+# computed on main at 47c2ba8, before run_colony was split into named steps)
 COLONY_RUNS = [
-    ("aco-classic", "defaults", 0, 35.899494937, 186638, 2),
-    ("aco-classic", "defaults", 1, 39.556349186, 196524, 2),
-    ("aco-classic", "defaults", 2, 34.727922061, 171761, 3),
-    ("aco-classic", "defaults", 3, 36.970562748, 186501, 7),
-    ("aco-classic", "defaults", 4, 34.485281374, 180561, 4),
-    ("aco-modified", "defaults", 0, 33.313708499, 355710, 43),
-    ("aco-modified", "defaults", 1, 33.313708499, 362497, 6),
-    ("aco-modified", "defaults", 2, 33.313708499, 338330, 4),
-    ("aco-modified", "defaults", 3, 33.313708499, 353342, 33),
-    ("aco-modified", "defaults", 4, 33.313708499, 331033, 22),
-    ("aco-mmas", "defaults", 0, 32.727922061, 208474, 149),
-    ("aco-mmas", "defaults", 1, 32.727922061, 210345, 133),
-    ("aco-mmas", "defaults", 2, 33.313708499, 212803, 126),
-    ("aco-mmas", "defaults", 3, 33.313708499, 212116, 155),
-    ("aco-mmas", "defaults", 4, 33.313708499, 212250, 115),
-    ("aco-acs", "defaults", 0, 32.727922061, 149349, 2),
-    ("aco-acs", "defaults", 1, 32.727922061, 149443, 13),
-    ("aco-acs", "defaults", 2, 32.727922061, 149371, 5),
-    ("aco-acs", "defaults", 3, 32.727922061, 150018, 24),
-    ("aco-acs", "defaults", 4, 32.727922061, 149565, 1),
-    ("aco-modified", "marks", 0, 35.899494937, 188552, 42),
-    ("aco-modified", "marks", 1, 34.142135624, 267634, 17),
-    ("aco-modified", "moves", 0, 33.313708499, 414260, 42),
-    ("aco-modified", "moves", 1, 32.727922061, 412030, 41),
-    ("aco-modified", "costs", 0, 36.828427125, 214183, 1),
-    ("aco-modified", "costs", 1, 45.414213562, 235644, 1),
-    ("aco-classic", "evaporation", 0, 47.213203436, 241364, 2),
-    ("aco-classic", "evaporation", 1, 44.142135624, 224873, 1),
-    ("aco-classic", "iteration-best", 0, 48.142135624, 220107, 2),
-    ("aco-classic", "iteration-best", 1, 49.556349186, 225228, 3),
-    ("aco-classic", "acs-rules", 0, 34.727922061, 156285, 19),
-    ("aco-classic", "acs-rules", 1, 33.899494937, 155419, 0),
-    ("aco-mmas", "bounds", 0, 35.313708499, 220955, 33),
-    ("aco-mmas", "bounds", 1, 37.313708499, 219627, 22),
-    ("aco-modified", "stages", 0, 34.485281374, 27341, 3),
-    ("aco-modified", "stages", 1, 33.313708499, 26953, 0),
+    ("aco-classic", "defaults", 0, 35.899494937, 186638, 2, "50865c0e6cfd"),
+    ("aco-classic", "defaults", 1, 39.556349186, 196524, 2, "f466fc5ec62f"),
+    ("aco-classic", "defaults", 2, 34.727922061, 171761, 3, "6b1bdcdadfea"),
+    ("aco-classic", "defaults", 3, 36.970562748, 186501, 7, "d3fa07b8588c"),
+    ("aco-classic", "defaults", 4, 34.485281374, 180561, 4, "7fa61b3e2e13"),
+    ("aco-modified", "defaults", 0, 33.313708499, 355710, 43, "abd1251cccc2"),
+    ("aco-modified", "defaults", 1, 33.313708499, 362497, 6, "7de3eed5fb19"),
+    ("aco-modified", "defaults", 2, 33.313708499, 338330, 4, "35466a165444"),
+    ("aco-modified", "defaults", 3, 33.313708499, 353342, 33, "9f451568b65b"),
+    ("aco-modified", "defaults", 4, 33.313708499, 331033, 22, "9943a8489336"),
+    ("aco-mmas", "defaults", 0, 32.727922061, 208474, 149, "8e5f0c40bc9f"),
+    ("aco-mmas", "defaults", 1, 32.727922061, 210345, 133, "f144900b4fb0"),
+    ("aco-mmas", "defaults", 2, 33.313708499, 212803, 126, "b8261aedeb11"),
+    ("aco-mmas", "defaults", 3, 33.313708499, 212116, 155, "dfb593512cc8"),
+    ("aco-mmas", "defaults", 4, 33.313708499, 212250, 115, "24272221452d"),
+    ("aco-acs", "defaults", 0, 32.727922061, 149349, 2, "3034fbcc7a39"),
+    ("aco-acs", "defaults", 1, 32.727922061, 149443, 13, "5be6671fe844"),
+    ("aco-acs", "defaults", 2, 32.727922061, 149371, 5, "42fb41e2be9b"),
+    ("aco-acs", "defaults", 3, 32.727922061, 150018, 24, "fc5950473af9"),
+    ("aco-acs", "defaults", 4, 32.727922061, 149565, 1, "fc29e5bc95f3"),
+    ("aco-modified", "marks", 0, 35.899494937, 188552, 42, "bca4f6d100b8"),
+    ("aco-modified", "marks", 1, 34.142135624, 267634, 17, "6b0405803277"),
+    ("aco-modified", "moves", 0, 33.313708499, 414260, 42, "2469d9970c68"),
+    ("aco-modified", "moves", 1, 32.727922061, 412030, 41, "6272df1dd95f"),
+    ("aco-modified", "costs", 0, 36.828427125, 214183, 1, "5257af71aa9f"),
+    ("aco-modified", "costs", 1, 45.414213562, 235644, 1, "cf24ffab0061"),
+    ("aco-classic", "evaporation", 0, 47.213203436, 241364, 2, "93dd3707d2ef"),
+    ("aco-classic", "evaporation", 1, 44.142135624, 224873, 1, "5354771be26b"),
+    ("aco-classic", "iteration-best", 0, 48.142135624, 220107, 2, "9550f7685463"),
+    ("aco-classic", "iteration-best", 1, 49.556349186, 225228, 3, "9c921391dcb0"),
+    ("aco-classic", "acs-rules", 0, 34.727922061, 156285, 19, "565aec3f5349"),
+    ("aco-classic", "acs-rules", 1, 33.899494937, 155419, 0, "188c3274f290"),
+    ("aco-mmas", "bounds", 0, 35.313708499, 220955, 33, "0c28522bbf61"),
+    ("aco-mmas", "bounds", 1, 37.313708499, 219627, 22, "c7bf896d6e13"),
+    ("aco-modified", "stages", 0, 34.485281374, 27341, 3, "82b55c706d2a"),
+    ("aco-modified", "stages", 1, 33.313708499, 26953, 0, "29d52bcc2f7f"),
 ]
 
 # (planner, settings, seed, path length, iterations or expansions, last trace iteration)
@@ -106,18 +111,37 @@ OTHER_RUNS = [
 ]
 
 
+# The trace series a digest covers: the best length and every count (no clock, no logarithm).
+DIGEST_SERIES = (
+    "best_length", "goal_share", "dead_ends", "ants_died", "backtracks", "marks_placed",
+    "random_moves", "roulette_moves", "greedy_moves",
+)  # fmt: skip
+
+
+def run_digest(result) -> str:
+    """12 hex digits of every whole-number stat and the trace's counting series: a change of any
+    count, of any iteration's best length or of the order of the random draws changes it."""
+    ints = {k: int(v) for k, v in sorted(result.stats.items()) if float(v).is_integer()}
+    series = {name: np.asarray(result.trace.extra[name]).tolist() for name in DIGEST_SERIES}
+    text = json.dumps([ints, series], sort_keys=True)
+    return hashlib.sha1(text.encode()).hexdigest()[:12]
+
+
 @pytest.fixture(scope="module")
 def problem() -> Problem:
     loaded = load("paper-style-20a")
     return Problem(loaded.map, loaded.default_start, loaded.default_goal, name="paper-style-20a")
 
 
-@pytest.mark.parametrize(("name", "settings", "seed", "length", "steps", "best_at"), COLONY_RUNS)
-def test_colony_runs_are_unchanged(problem, name, settings, seed, length, steps, best_at):
+@pytest.mark.parametrize(
+    ("name", "settings", "seed", "length", "steps", "best_at", "digest"), COLONY_RUNS
+)
+def test_colony_runs_are_unchanged(problem, name, settings, seed, length, steps, best_at, digest):
     result = registry.make(name, **SETTINGS[settings]).solve(problem, Budget(), seed)
     assert result.solved
     assert math.isclose(path_length(result.path), length, abs_tol=1e-9)
     assert (result.stats["ant_steps"], result.stats["iteration_of_best"]) == (steps, best_at)
+    assert run_digest(result) == digest
 
 
 @pytest.mark.parametrize(("name", "settings", "seed", "length", "work", "last"), OTHER_RUNS)

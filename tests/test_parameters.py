@@ -173,15 +173,11 @@ def test_deposit_codes_are_the_kernels():
 
 
 def test_the_colony_settings_fill_every_parameter_field_of_the_kernel():
-    """Every ColonyRun field is set by the settings or by the engine from the map and query."""
-    from_the_run = {
-        "legal", "move_delta", "reverse_move", "step_len", "eta_beta", "turn_beta", "turn_cost",
-        "tau_stored", "start", "goal", "iterations", "early_end", "late_start", "scale_floor",
-        "rng", "t0", "deadline", "best_path", "best_dir", "series", "stats",
-    }  # fmt: skip
+    """The settings are exactly the kernel's KernelSettings; the engine builds the rest of the
+    ColonyRun (the map's tables, the query, the outputs) from the map and the query."""
     settings = ModifiedACO().settings
-    assert set(settings.kernel) | from_the_run == set(kernel.ColonyRun._fields)
-    assert not set(settings.kernel) & from_the_run
+    assert set(settings.kernel) == set(kernel.KernelSettings._fields)
+    assert kernel.ColonyRun._fields == ("tables", "settings", "query", "outputs")
     # the types the compiled loop was compiled for (another type would compile it again)
     kinds = {
         bool: "backtrack mark mark_only_dead_ends staged stage_per_ant symmetric evaporate_all "

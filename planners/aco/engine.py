@@ -136,28 +136,31 @@ def _run(
     stop_at = time.perf_counter() + remaining if math.isfinite(remaining) else math.inf
 
     run = kernel.ColonyRun(
-        legal=legal,
-        move_delta=move_delta,
-        reverse_move=moves.reverse_move,
-        step_len=step_len,
-        eta_beta=eta_beta,
-        turn_beta=turn_beta,
-        turn_cost=turn_cost,
-        tau_stored=tau,
-        start=start,
-        goal=goal,
-        iterations=int(iterations),
-        early_end=early_end,
-        late_start=late_start,
-        scale_floor=10.0 ** (-100.0 / max(1.0, own["alpha"])),
-        rng=_seed_state(seed),
-        t0=t0,
-        deadline=stop_at,
-        best_path=best_path,
-        best_dir=best_dir,
-        series=series,
-        stats=stats,
-        **own,
+        tables=kernel.MapTables(
+            legal=legal,
+            move_delta=move_delta,
+            reverse_move=moves.reverse_move,
+            step_len=step_len,
+            eta_beta=eta_beta,
+            turn_beta=turn_beta,
+            turn_cost=turn_cost,
+        ),
+        settings=kernel.KernelSettings(**own),
+        query=kernel.RunQuery(
+            start=start,
+            goal=goal,
+            iterations=int(iterations),
+            early_end=early_end,
+            late_start=late_start,
+            scale_floor=10.0 ** (-100.0 / max(1.0, own["alpha"])),
+            rng=_seed_state(seed),
+            t0=t0,
+            deadline=stop_at,
+            tau_stored=tau,
+        ),
+        outputs=kernel.RunOutputs(
+            best_path=best_path, best_dir=best_dir, series=series, stats=stats
+        ),
     )
     best_len = kernel.run_colony(run)
 

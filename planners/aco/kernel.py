@@ -14,6 +14,13 @@ iteration is proportional to the ants' walks, never to the map's area:
 - move weights tau^alpha * eta^beta are cached per edge and refreshed only where pheromone was
   deposited (a common scale factor does not change a choice).
 
+A run is a sequence of named steps (`run_colony`): `_iteration` walks every ant (`_walk`, which
+calls `_choose_move` at every move and `_mark_dead_end` at a dead end), takes each path that
+reached the goal (`_take_path`), deposits the one path of MAX-MIN and ACS (`_deposit_one_path`),
+updates the trails (`_update_trails`) and writes the iteration's records (`_record_iteration`);
+`_finish` writes the run's last stats. What a run reads is one record, `ColonyRun`, grouped into
+the map's tables, the colony's settings, the query and the outputs.
+
 Randomness is a splitmix64 stream whose state is one uint64 passed in by the caller: nothing
 global, nothing kept between runs, the same seed gives the same walk in any process.
 """
@@ -69,10 +76,13 @@ MODE_ROULETTE = 0
 MODE_RANDOM = 1
 MODE_GREEDY = 2
 
-# Which ants deposit (ColonyRun.deposit).
+# Which ants deposit (KernelSettings.deposit).
 DEPOSIT_ALL = 0  # every ant that reached the goal (Ant System)
 DEPOSIT_ITERATION_BEST = 1  # the iteration's best ant, or the best so far every k-th (MAX-MIN)
 DEPOSIT_GLOBAL_BEST = 2  # the best ant so far (Ant Colony System)
+
+# A mark's stamp when it lasts the rest of the run.
+FOREVER = 1 << 62
 
 # Pheromone kept at or above this after a renormalisation, so that weights never underflow to 0.
 TAU_FLOOR = 1e-250
@@ -367,14 +377,10 @@ def count_free(legal: np.ndarray, n_moves: int) -> int:
     return n
 
 
-class ColonyRun(NamedTuple):
-    """Everything one colony run reads and writes, as one record (numba takes a named tuple).
+class MapTables(NamedTuple):
+    """The map's moves and the colony's static weights, flat: move k from cell c is entry
+    c * moves + k. Read-only (cached per map by `setup_cache`)."""
 
-    The engine builds it from a GridMap and a parameter set; the arrays marked "out" are written
-    in place, `tau_stored` and `rng` are updated in place.
-    """
-
-    # the map's moves, flat: move k from cell c is entry c * moves + k
     legal: np.ndarray  # uint8 (cells * moves): move k legal from cell c
     move_delta: np.ndarray  # int64 (moves): index offset of each move
     reverse_move: np.ndarray  # int64 (moves): the move that undoes move k
@@ -382,12 +388,13 @@ class ColonyRun(NamedTuple):
     eta_beta: np.ndarray  # float64 (cells * moves): static heuristic ** beta, 0 where illegal
     turn_beta: np.ndarray  # float64 (moves + 1, moves): turning operator ** beta by heading
     turn_cost: np.ndarray  # float64 (moves + 1, moves): 1 - h(theta) for the path cost
-    tau_stored: np.ndarray  # float64 (cells * moves): pheromone, updated in place
-    start: int
-    goal: int
-    # the colony's parameters
+
+
+class KernelSettings(NamedTuple):
+    """The colony's parameters as the compiled loop reads them (`ColonySettings.kernel`, built
+    from the planner's declarations; each field in the Python type the loop is compiled for)."""
+
     ants: int
-    iterations: int
     alpha: float
     keep: float  # the residue rho, or 1 - rho in the evaporation form
     q: float
@@ -403,8 +410,6 @@ class ColonyRun(NamedTuple):
     mark_lifetime: int  # iterations a mark lasts; <= 0: the rest of the run
     staged: bool
     stage_per_ant: bool  # one stage draw per walk instead of per move
-    early_end: int
-    late_start: int
     early_random: float
     late_greedy: float
     symmetric: bool  # deposits (and local updates) also go on the reverse edge
@@ -417,15 +422,92 @@ class ColonyRun(NamedTuple):
     q0: float  # ACS: probability of taking the most attractive move
     xi: float  # ACS local update tau <- (1 - xi) tau + xi tau0 after each move; 0 off
     max_steps: int
+
+
+class RunQuery(NamedTuple):
+    """This run: the query, its iteration count and stage bounds, the clock and the random state,
+    the pheromone it starts from."""
+
+    start: int
+    goal: int
+    iterations: int
+    early_end: int
+    late_start: int
     scale_floor: float
     rng: np.ndarray  # uint64 (1): splitmix64 state, updated in place
     t0: float
     deadline: float  # perf_counter() value to stop at; inf for none
-    # outputs
-    best_path: np.ndarray  # int64 (cells) out
-    best_dir: np.ndarray  # int64 (cells) out
-    series: np.ndarray  # float64 (N_SERIES, iterations) out
-    stats: np.ndarray  # int64 (N_STATS) out
+    tau_stored: np.ndarray  # float64 (cells * moves): pheromone, updated in place
+
+
+class RunOutputs(NamedTuple):
+    """What the run writes, in place."""
+
+    best_path: np.ndarray  # int64 (cells)
+    best_dir: np.ndarray  # int64 (cells)
+    series: np.ndarray  # float64 (N_SERIES, iterations)
+    stats: np.ndarray  # int64 (N_STATS)
+
+
+class ColonyRun(NamedTuple):
+    """Everything one colony run reads and writes, grouped by what it is (numba takes named
+    tuples, nested ones too). The engine builds it from a GridMap, a ColonySettings and a query."""
+
+    tables: MapTables
+    settings: KernelSettings
+    query: RunQuery
+    outputs: RunOutputs
+
+
+class Work(NamedTuple):
+    """The run's scratch arrays, allocated once per run (`_work`)."""
+
+    closed: np.ndarray  # int64 (cells): tabu stamps and marks, see `run_colony`
+    path: np.ndarray  # int64 (cells): the walking ant's cells
+    path_dir: np.ndarray  # int64 (cells): the move into each of them (no_heading first)
+    first_path: np.ndarray  # int64 (cells): the iteration's first path to the goal
+    ib_path: np.ndarray  # int64: the iteration's best path (iteration-best deposits only)
+    ib_dir: np.ndarray
+    delta: np.ndarray  # float64 (edges): the iteration's deposits
+    touched: np.ndarray  # int32 (edges): the edges with a deposit, n_touched of them
+    weight: np.ndarray  # float64 (edges): tau^alpha * eta^beta in stored units
+    cum: np.ndarray  # float64 (moves): running sum of the candidates' weights
+    cand_w: np.ndarray  # float64 (moves): each candidate's weight (0 if closed)
+    counts: np.ndarray  # int64 (N_COUNTS): this iteration's counters
+    floats: np.ndarray  # float64 (N_FLOATS): the run's changing numbers
+
+
+# Slots of Work.counts: the iteration's counters (reset each iteration) and the run's ints.
+C_DEAD = 0  # times an ant found no feasible move
+C_DIED = 1  # walks that ended in a dead end
+C_BACK = 2  # steps back
+C_MARKS = 3  # marks placed
+C_RANDOM = 4  # moves by each choice mode
+C_ROULETTE = 5
+C_GREEDY = 6
+C_REACHED = 7  # ants that reached the goal
+C_TOUCHED = 8  # edges with a deposit (Work.touched[:n])
+C_IB_LEN = 9  # cells of the iteration's best path (iteration-best deposits)
+C_FIRST_LEN = 10  # cells of the iteration's first path to the goal
+C_ONE_PATH = 11  # 1 while every path this iteration equals the first (tracked only if needed)
+C_BEST_LEN = 12  # cells of the best path so far (0 = none yet)
+C_LAST_CHANGE = 13  # iteration of the last better path or reset (MAX-MIN reinitialisation)
+C_ITERATION_COUNTS = 8  # slots 0..7 are reset at the start of every iteration
+N_COUNTS = 14
+
+# Slots of Work.floats.
+F_BEST_COST = 0  # planner cost of the best path so far
+F_BEST_LENGTH = 1
+F_BEST_DEPOSIT_COST = 2  # its cost as the deposit reads it
+F_IT_BEST = 3  # the iteration's best cost
+F_IT_BEST_DEPOSIT = 4  # the iteration's best deposit cost (iteration-best deposits)
+F_COST_SUM = 5  # sum of the costs of the iteration's paths
+F_SCALE = 6  # true pheromone = stored * scale
+F_TAU_MIN = 7  # MAX-MIN bounds (0 and inf without)
+F_TAU_MAX = 8
+F_FLOOR_W = 9  # tau_min ** alpha in stored units (the walk's lower bound on a weight); 0 none
+F_TAU0 = 10  # the initial pheromone (ACS's nearest-neighbour rule may set it)
+N_FLOATS = 11
 
 
 @njit(cache=True)
@@ -446,411 +528,591 @@ def _fill(tau_stored: np.ndarray, value: float) -> None:
 
 
 @njit(cache=True)
+def _work(tables: MapTables, settings: KernelSettings, tau_stored: np.ndarray) -> Work:
+    """The run's scratch arrays, and the weights of the starting pheromone."""
+    n_moves = tables.move_delta.size
+    n_cells = tables.legal.size // n_moves
+    ib_cells = n_cells if settings.deposit == DEPOSIT_ITERATION_BEST else 1
+    work = Work(
+        closed=np.zeros(n_cells, dtype=np.int64),
+        path=np.empty(n_cells, dtype=np.int64),
+        path_dir=np.empty(n_cells, dtype=np.int64),
+        first_path=np.empty(n_cells, dtype=np.int64),
+        ib_path=np.empty(ib_cells, dtype=np.int64),
+        ib_dir=np.empty(ib_cells, dtype=np.int64),
+        delta=np.zeros(tau_stored.size, dtype=np.float64),
+        touched=np.empty(tau_stored.size, dtype=np.int32),
+        weight=np.empty(tau_stored.size, dtype=np.float64),
+        cum=np.empty(n_moves, dtype=np.float64),
+        cand_w=np.empty(n_moves, dtype=np.float64),
+        counts=np.zeros(N_COUNTS, dtype=np.int64),
+        floats=np.zeros(N_FLOATS, dtype=np.float64),
+    )
+    refresh_all_weights(work.weight, tau_stored, tables.eta_beta, settings.alpha)
+    return work
+
+
+@njit(cache=True)
+def _initial_tau0(tables: MapTables, settings: KernelSettings, query: RunQuery) -> float:
+    """tau0, and with ACS's rule (tau0 = 1 / (free cells * L_nn)) every edge set to it."""
+    tau0 = settings.tau0
+    if settings.tau0_nearest_neighbour:
+        legal, move_delta = tables.legal, tables.move_delta
+        l_nn = nearest_neighbour_length(
+            legal, move_delta, tables.step_len, tables.eta_beta, query.start, query.goal
+        )
+        n_free = max(1, count_free(legal, move_delta.size))
+        if l_nn > 0.0:
+            tau0 = 1.0 / (n_free * l_nn)
+            _fill(query.tau_stored, tau0)
+    return tau0
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _choose_move(
+    state: np.uint64,
+    mode: int,
+    total: float,
+    count: int,
+    cur: int,
+    base: int,
+    walk: int,
+    closed: np.ndarray,
+    legal: np.ndarray,
+    move_delta: np.ndarray,
+    cum: np.ndarray,
+    cand_w: np.ndarray,
+) -> tuple[np.uint64, int]:
+    """The choice of one move among the candidates (count open, total weight), by `mode`:
+    the paper's roulette, a uniform draw among the open moves, or the most attractive move."""
+    n_moves = move_delta.size
+    state, u = next_uniform(state)
+    if mode == MODE_ROULETTE:
+        # The paper's roulette: subtract each probability from R until R <= 0, i.e. the first
+        # move whose running sum of weights exceeds R * total.
+        target = u * total
+        k = 0
+        while k < n_moves - 1 and cum[k] <= target:
+            k += 1
+    elif mode == MODE_RANDOM:
+        nth = min(int(u * count), count - 1)
+        k = 0
+        while True:
+            if closed[cur + move_delta[k] * legal[base + k]] < walk:
+                if nth == 0:
+                    break
+                nth -= 1
+            k += 1
+    else:
+        # The most probable move; ties broken uniformly by a second draw.
+        k = -1
+        ties = 0
+        for j in range(n_moves):
+            if closed[cur + move_delta[j] * legal[base + j]] >= walk:
+                continue
+            if k < 0 or cand_w[j] > cand_w[k]:
+                k = j
+                ties = 1
+            elif cand_w[j] == cand_w[k]:
+                ties += 1
+                state, u = next_uniform(state)
+                if u * ties < 1.0:
+                    k = j
+    return state, k
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _mark_dead_end(
+    cur: int, walk: int, mark_until: int, settings: KernelSettings, tables: MapTables, closed
+) -> bool:
+    """At a cell where an ant found no feasible move: mark it "not to go" for every ant by the
+    mark rule (never the start, which the caller excludes). Returns whether it was marked."""
+    if settings.mark_only_dead_ends:
+        # a dead end for every ant: at most one legal unmarked neighbour, the ant's own trail
+        # counting as open (visits are stamps <= walk)
+        legal, move_delta = tables.legal, tables.move_delta
+        n_moves = move_delta.size
+        base = cur * n_moves
+        exits = 0
+        for k in range(n_moves):
+            nxt = cur + move_delta[k] * legal[base + k]
+            exits += legal[base + k] != 0 and closed[nxt] <= walk
+        if exits > 1:
+            return False
+    closed[cur] = mark_until
+    return True
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _local_update(run: ColonyRun, work: Work, edge: int, tau0: float, scale: float) -> None:
+    """ACS: tau <- (1 - xi) tau + xi tau0 on the edge just walked, at once."""
+    tau_stored, alpha = run.query.tau_stored, run.settings.alpha
+    tau = (1.0 - run.settings.xi) * tau_stored[edge] + run.settings.xi * tau0 / scale
+    tau_stored[edge] = tau
+    work.weight[edge] = (tau if alpha == 1.0 else tau**alpha) * run.tables.eta_beta[edge]
+
+
+# How a walk ended (`_walk`).
+WALK_REACHED = 0
+WALK_DIED = 1  # no feasible move and no step back left
+WALK_CUT = 2  # max_steps
+WALK_ABORTED = 3  # the time budget, mid-walk
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _walk(
+    run: ColonyRun,
+    work: Work,
+    walk: int,
+    state: np.uint64,
+    clock_countdown: int,
+    mode_early: bool,
+    mode_late: bool,
+    mark_until: int,
+) -> tuple[np.uint64, int, int, int]:
+    """One ant's walk from the start: a move at a time by the transition rule (eq. 1 / eq. 4),
+    stepping back or dying at a dead end, until the goal, its step cap or the clock.
+
+    Returns (random state, clock countdown, cells on its path, how it ended: WALK_*); the path
+    is work.path[:cells] with the moves into them in work.path_dir. Adds its steps to
+    stats[ANT_STEPS] and its dead ends, deaths, steps back, marks and choice modes to
+    work.counts.
+    """
+    tables, settings, query = run.tables, run.settings, run.query
+    legal, move_delta, eta_beta = tables.legal, tables.move_delta, tables.eta_beta
+    turn_beta, reverse_move = tables.turn_beta, tables.reverse_move
+    closed, path, path_dir = work.closed, work.path, work.path_dir
+    weight, cum, cand_w = work.weight, work.cum, work.cand_w
+    use_turn, bounded, backtrack = settings.use_turn, settings.bounded, settings.backtrack
+    mark, stage_per_ant = settings.mark, settings.stage_per_ant
+    early_random, late_greedy, q0 = settings.early_random, settings.late_greedy, settings.q0
+    start, goal, deadline = query.start, query.goal, query.deadline
+    floor_w = work.floats[F_FLOOR_W]
+    scale = work.floats[F_SCALE]
+    tau0 = work.floats[F_TAU0]
+    n_moves = move_delta.size
+    timed = deadline < math.inf
+    use_q0 = q0 > 0.0
+    local_update = settings.xi > 0.0
+    symmetric = settings.symmetric
+    max_steps = settings.max_steps
+    stats = run.outputs.stats
+
+    cur = start
+    path[0] = start
+    path_dir[0] = n_moves  # no heading yet
+    plen = 1
+    closed[start] = walk
+    backs_left = settings.max_backtrack
+    steps = 0
+    outcome = WALK_REACHED
+    dead = died = back = marks = n_random = n_roulette = n_greedy = 0
+    ant_mode = MODE_ROULETTE
+    if stage_per_ant and (mode_early or mode_late):
+        state, u = next_uniform(state)
+        if mode_early and u < early_random:
+            ant_mode = MODE_RANDOM
+        elif mode_late and u < late_greedy:
+            ant_mode = MODE_GREEDY
+    while True:
+        if cur == goal:
+            break
+        if steps >= max_steps:
+            stats[WALKS_CUT] += 1
+            outcome = WALK_CUT
+            break
+        if timed:
+            clock_countdown -= 1
+            if clock_countdown <= 0:
+                clock_countdown = STEPS_PER_CLOCK_READ
+                if _clock() >= deadline:
+                    outcome = WALK_ABORTED
+                    break
+        # the candidates: every legal move to a cell not in the tabu list and not marked
+        heading = path_dir[plen - 1]
+        count = 0
+        total = 0.0
+        base = cur * n_moves
+        for k in range(n_moves):
+            edge = base + k
+            ok = closed[cur + move_delta[k] * legal[edge]] < walk
+            count += ok
+            w = weight[edge]
+            if bounded:
+                w = max(w, floor_w * eta_beta[edge])
+            w = w * turn_beta[heading, k] if use_turn else w
+            w = w if ok else 0.0
+            cand_w[k] = w
+            total += w
+            cum[k] = total
+        if count == 0:
+            dead += 1
+            if (
+                mark
+                and cur != start
+                and _mark_dead_end(cur, walk, mark_until, settings, tables, closed)
+            ):
+                marks += 1
+            if backtrack and plen > 1 and backs_left > 0:
+                plen -= 1
+                cur = path[plen - 1]
+                backs_left -= 1
+                back += 1
+                steps += 1
+                continue
+            died += 1
+            outcome = WALK_DIED
+            break
+        # the choice mode: the stage (per ant or per move), then ACS's q0
+        mode = MODE_ROULETTE
+        if stage_per_ant:
+            mode = ant_mode
+        elif mode_early:
+            state, u = next_uniform(state)
+            if u < early_random:
+                mode = MODE_RANDOM
+        elif mode_late:
+            state, u = next_uniform(state)
+            if u < late_greedy:
+                mode = MODE_GREEDY
+        if use_q0 and mode == MODE_ROULETTE:
+            state, u = next_uniform(state)
+            if u < q0:
+                mode = MODE_GREEDY
+        if mode == MODE_RANDOM:
+            n_random += 1
+        elif mode == MODE_GREEDY:
+            n_greedy += 1
+        else:
+            n_roulette += 1
+            if not (total > 0.0 and total < math.inf):
+                mode = MODE_RANDOM  # weights unusable: fall back to a uniform choice
+        state, k = _choose_move(
+            state, mode, total, count, cur, base, walk, closed, legal, move_delta, cum, cand_w
+        )
+        if local_update:
+            _local_update(run, work, base + k, tau0, scale)
+            if symmetric:
+                reverse_edge = (cur + move_delta[k]) * n_moves + reverse_move[k]
+                _local_update(run, work, reverse_edge, tau0, scale)
+        cur = cur + move_delta[k]
+        path[plen] = cur
+        path_dir[plen] = k
+        plen += 1
+        closed[cur] = walk
+        steps += 1
+    stats[ANT_STEPS] += steps
+    counts = work.counts
+    counts[C_DEAD] += dead
+    counts[C_DIED] += died
+    counts[C_BACK] += back
+    counts[C_MARKS] += marks
+    counts[C_RANDOM] += n_random
+    counts[C_ROULETTE] += n_roulette
+    counts[C_GREEDY] += n_greedy
+    return state, clock_countdown, plen, outcome
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _same_as_first(work: Work, plen: int) -> bool:
+    """Whether the walking ant's path (work.path[:plen]) is the iteration's first path."""
+    if plen != work.counts[C_FIRST_LEN]:
+        return False
+    for i in range(plen):  # noqa: SIM110 (a loop numba compiles, not a generator)
+        if work.path[i] != work.first_path[i]:
+            return False
+    return True
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _copy(source: np.ndarray, target: np.ndarray, n: int) -> None:
+    """target[:n] = source[:n], without the array views a slice makes."""
+    for i in range(n):
+        target[i] = source[i]
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _take_path(run: ColonyRun, work: Work, plen: int, it: int) -> None:
+    """An ant reached the goal with work.path[:plen]: its costs (length plus the weighted turn
+    cost, as the best-path choice and as the deposit read it), the iteration's and the run's
+    best, whether every path of the iteration is one, and its deposit (eq. 3) when every ant
+    deposits; with iteration-best deposits, the iteration's best path is kept."""
+    tables, settings, outputs = run.tables, run.settings, run.outputs
+    counts, floats = work.counts, work.floats
+    path, path_dir = work.path, work.path_dir
+    length, turns = _path_cost(path_dir, plen, tables.step_len, tables.turn_cost)
+    cost = length + settings.turn_weight_best * turns
+    deposit_cost = length + settings.turn_weight_deposit * turns
+    counts[C_REACHED] += 1
+    floats[F_COST_SUM] += cost
+    if cost < floats[F_IT_BEST]:
+        floats[F_IT_BEST] = cost
+    if counts[C_ONE_PATH]:
+        if counts[C_REACHED] == 1:
+            counts[C_FIRST_LEN] = plen
+            _copy(path, work.first_path, plen)
+        elif not _same_as_first(work, plen):
+            counts[C_ONE_PATH] = 0
+    if cost < floats[F_BEST_COST]:
+        floats[F_BEST_COST] = cost
+        floats[F_BEST_LENGTH] = length
+        floats[F_BEST_DEPOSIT_COST] = deposit_cost
+        counts[C_BEST_LEN] = plen
+        _copy(path, outputs.best_path, plen)
+        _copy(path_dir, outputs.best_dir, plen)
+        outputs.stats[ITERATION_OF_BEST] = it
+        counts[C_LAST_CHANGE] = it
+    if settings.deposit == DEPOSIT_ALL:
+        amount = settings.q / deposit_cost if deposit_cost > 0.0 else settings.q
+        counts[C_TOUCHED] = _deposit_path(
+            path, path_dir, plen, amount, tables.move_delta.size, tables.reverse_move,
+            settings.symmetric, work.delta, work.touched, counts[C_TOUCHED],
+        )  # fmt: skip
+    elif settings.deposit == DEPOSIT_ITERATION_BEST and deposit_cost < floats[F_IT_BEST_DEPOSIT]:
+        floats[F_IT_BEST_DEPOSIT] = deposit_cost
+        counts[C_IB_LEN] = plen
+        _copy(path, work.ib_path, plen)
+        _copy(path_dir, work.ib_dir, plen)
+
+
+@njit(cache=True, _nrt=False)
+def _deposit_one_path(run: ColonyRun, work: Work, it: int) -> None:
+    """MAX-MIN and ACS: the one path that deposits this iteration (eq. 3 on it): the best so far
+    (ACS; MAX-MIN every global_best_every-th iteration, or when no ant reached the goal), else
+    the iteration's best."""
+    settings, outputs, counts, floats = run.settings, run.outputs, work.counts, work.floats
+    use_best = settings.deposit == DEPOSIT_GLOBAL_BEST or counts[C_IB_LEN] == 0
+    if settings.global_best_every > 0 and (it + 1) % settings.global_best_every == 0:
+        use_best = True
+    if use_best:
+        cost, src, src_dir = floats[F_BEST_DEPOSIT_COST], outputs.best_path, outputs.best_dir
+        src_len = counts[C_BEST_LEN]
+    else:
+        cost, src, src_dir = floats[F_IT_BEST_DEPOSIT], work.ib_path, work.ib_dir
+        src_len = counts[C_IB_LEN]
+    amount = settings.q / cost if cost > 0.0 else settings.q
+    counts[C_TOUCHED] = _deposit_path(
+        src, src_dir, src_len, amount, run.tables.move_delta.size, run.tables.reverse_move,
+        settings.symmetric, work.delta, work.touched, counts[C_TOUCHED],
+    )  # fmt: skip
+
+
+@njit(cache=True, _nrt=False)
+def _update_trails(run: ColonyRun, work: Work, it: int, had_best: bool) -> None:
+    """The iteration's pheromone update (eq. 2) and the move weights it changes: ACS's update
+    of the deposited edges, MAX-MIN's bounded update (with its start at tau_max and its
+    reinitialisation), or every edge evaporating and the deposits added."""
+    settings, tables, query = run.settings, run.tables, run.query
+    counts, floats, stats = work.counts, work.floats, run.outputs.stats
+    tau_stored, delta, touched = query.tau_stored, work.delta, work.touched
+    n_touched = counts[C_TOUCHED]
+    keep, scale = settings.keep, floats[F_SCALE]
+    best_len = counts[C_BEST_LEN]
+    renormalised = False
+    if not settings.evaporate_all:
+        deposited_only_update(tau_stored, scale, delta, touched, n_touched, keep)
+    elif settings.bounded and best_len > 0:
+        tau_min_old = floats[F_TAU_MIN]
+        tau_max, tau_min = _mmas_bounds(
+            settings.q, keep, floats[F_BEST_DEPOSIT_COST], best_len - 1, tables.move_delta.size,
+            settings.p_best,
+        )  # fmt: skip
+        if not had_best:
+            # MAX-MIN starts every edge at tau_max; here from the first path on
+            for i in range(n_touched):
+                delta[touched[i]] = 0.0
+            _fill(tau_stored, tau_max)
+            scale = 1.0
+            renormalised = True
+        else:
+            scale, renormalised = bounded_update(
+                tau_stored, scale, delta, touched, n_touched, keep, query.scale_floor,
+                tau_min_old, tau_min, tau_max,
+            )  # fmt: skip
+        if settings.reinit_after > 0 and (
+            it - counts[C_LAST_CHANGE] >= settings.reinit_after
+            or (counts[C_ONE_PATH] and counts[C_REACHED] >= 2)
+        ):
+            _fill(tau_stored, tau_max)
+            scale = 1.0
+            renormalised = True
+            stats[REINITIALISATIONS] += 1
+            counts[C_LAST_CHANGE] = it
+        floats[F_TAU_MIN] = tau_min
+        floats[F_TAU_MAX] = tau_max
+        floats[F_FLOOR_W] = (tau_min / scale) ** settings.alpha
+    else:
+        scale, renormalised = pheromone_update(
+            tau_stored, scale, delta, touched, n_touched, keep, query.scale_floor
+        )
+    floats[F_SCALE] = scale
+    if renormalised:
+        stats[RENORMALISATIONS] += 1
+        refresh_all_weights(work.weight, tau_stored, tables.eta_beta, settings.alpha)
+    else:
+        refresh_weights(
+            work.weight, tau_stored, tables.eta_beta, settings.alpha, touched, n_touched
+        )
+
+
+@njit(cache=True, _nrt=False)
+def _record_iteration(run: ColonyRun, work: Work, it: int, walk: int) -> None:
+    """The iteration's counters into the run's stats, and its column of the trace's series."""
+    settings, tables, outputs = run.settings, run.tables, run.outputs
+    counts, floats, stats, series = work.counts, work.floats, outputs.stats, outputs.series
+    reached = counts[C_REACHED]
+    if stats[STAGNATION_ITERATION] == 0 and counts[C_ONE_PATH] and reached >= 2:
+        stats[STAGNATION_ITERATION] = it + 1
+    stats[MARKS_PLACED] += counts[C_MARKS]
+    stats[ANTS_DIED] += counts[C_DIED]
+    stats[DEAD_ENDS] += counts[C_DEAD]
+    stats[BACKTRACKS] += counts[C_BACK]
+    stats[RANDOM_MOVES] += counts[C_RANDOM]
+    stats[ROULETTE_MOVES] += counts[C_ROULETTE]
+    stats[GREEDY_MOVES] += counts[C_GREEDY]
+    stats[ANTS_AT_GOAL] += reached
+
+    best_len = counts[C_BEST_LEN]
+    series[S_SECONDS, it] = _clock() - run.query.t0
+    series[S_BEST_COST, it] = floats[F_BEST_COST]
+    series[S_BEST_LENGTH, it] = floats[F_BEST_LENGTH]
+    series[S_ITERATION_BEST, it] = floats[F_IT_BEST]
+    series[S_MEAN_ANT_COST, it] = floats[F_COST_SUM] / reached if reached > 0 else math.nan
+    series[S_GOAL_SHARE, it] = reached / settings.ants
+    series[S_DEAD_ENDS, it] = counts[C_DEAD]
+    series[S_ANTS_DIED, it] = counts[C_DIED]
+    series[S_BACKTRACKS, it] = counts[C_BACK]
+    series[S_MARKS_PLACED, it] = stats[MARKS_PLACED]
+    series[S_STAGNATION, it] = (
+        _stagnation(
+            outputs.best_path, outputs.best_dir, best_len, tables.legal, tables.move_delta,
+            work.closed, walk + 1, work.weight, tables.turn_beta, settings.use_turn,
+            floats[F_FLOOR_W], tables.eta_beta,
+        )
+        if best_len > 0
+        else math.nan
+    )  # fmt: skip
+    series[S_RANDOM_MOVES, it] = counts[C_RANDOM]
+    series[S_ROULETTE_MOVES, it] = counts[C_ROULETTE]
+    series[S_GREEDY_MOVES, it] = counts[C_GREEDY]
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _iteration(
+    run: ColonyRun, work: Work, it: int, walk: int, state: np.uint64, clock_countdown: int
+) -> tuple[int, np.uint64, int, bool]:
+    """One colony iteration: every ant walks, then the deposits and the pheromone update, then
+    the iteration's records. Returns (last walk number, random state, clock countdown, whether
+    the clock stopped it mid-walk: then it leaves no pheromone and no record)."""
+    settings, query = run.settings, run.query
+    counts, floats = work.counts, work.floats
+    staged = settings.staged
+    mode_early = staged and it < query.early_end
+    mode_late = staged and it >= query.late_start
+    lifetime = settings.mark_lifetime
+    mark_until = (it + lifetime) * settings.ants if lifetime > 0 else FOREVER
+    for slot in range(C_ITERATION_COUNTS):
+        counts[slot] = 0
+    counts[C_TOUCHED] = 0
+    counts[C_IB_LEN] = 0
+    counts[C_FIRST_LEN] = 0
+    # all successful ants on one path: needed until the first stagnation, and every iteration
+    # for MAX-MIN's reinitialisation
+    track_one_path = run.outputs.stats[STAGNATION_ITERATION] == 0 or settings.reinit_after > 0
+    counts[C_ONE_PATH] = 1 if track_one_path else 0
+    floats[F_IT_BEST] = math.inf
+    floats[F_IT_BEST_DEPOSIT] = math.inf
+    floats[F_COST_SUM] = 0.0
+    had_best = counts[C_BEST_LEN] > 0
+
+    for _ant in range(settings.ants):
+        walk += 1
+        state, clock_countdown, plen, outcome = _walk(
+            run, work, walk, state, clock_countdown, mode_early, mode_late, mark_until
+        )
+        if outcome == WALK_ABORTED:
+            for i in range(counts[C_TOUCHED]):  # an unfinished iteration leaves no pheromone
+                work.delta[work.touched[i]] = 0.0
+            return walk, state, clock_countdown, True
+        if outcome == WALK_REACHED:
+            _take_path(run, work, plen, it)
+
+    if settings.deposit != DEPOSIT_ALL and counts[C_BEST_LEN] > 0:
+        _deposit_one_path(run, work, it)
+    _update_trails(run, work, it, had_best)
+    _record_iteration(run, work, it, walk)
+    return walk, state, clock_countdown, False
+
+
+@njit(cache=True, _nrt=False)
+def _iterations(run: ColonyRun, work: Work) -> tuple[int, int, bool]:
+    """The run's iterations, until its count or the clock; returns (the last walk number, the
+    iterations done, whether the clock stopped the run). The random state lives in a register
+    here and goes back to query.rng at the end."""
+    query = run.query
+    state = query.rng[0]
+    timed = query.deadline < math.inf
+    walk = 0
+    clock_countdown = STEPS_PER_CLOCK_READ
+    stopped = False
+    done = 0
+    for it in range(query.iterations):
+        if timed and _clock() >= query.deadline:
+            stopped = True
+            break
+        walk, state, clock_countdown, stopped = _iteration(
+            run, work, it, walk, state, clock_countdown
+        )
+        if stopped:
+            break
+        done = it + 1
+    query.rng[0] = state
+    return walk, done, stopped
+
+
+@njit(cache=True)
+def _finish(run: ColonyRun, work: Work, walk: int, done: int, stopped: bool) -> None:
+    """The run's last stats, and tau_stored left holding true values (MAX-MIN's lower bound
+    written in), so that a caller or a test can read them directly."""
+    stats, tau_stored, floats = run.outputs.stats, run.query.tau_stored, work.floats
+    stats[ITERATIONS_RUN] = done
+    still_marked = 0
+    if stats[MARKS_PLACED] > 0:
+        for cell in range(work.closed.size):
+            if work.closed[cell] > walk:
+                still_marked += 1
+    stats[CELLS_MARKED] = still_marked
+    stats[STOPPED_BY_TIME] = 1 if stopped else 0
+    scale, tau_min = floats[F_SCALE], floats[F_TAU_MIN]
+    if scale != 1.0:
+        renormalise(tau_stored, scale)
+    if run.settings.bounded and tau_min > 0.0:
+        eta_beta = run.tables.eta_beta
+        for edge in range(tau_stored.size):
+            if eta_beta[edge] > 0.0 and tau_stored[edge] < tau_min:
+                tau_stored[edge] = tau_min
+
+
+@njit(cache=True)
 def run_colony(run: ColonyRun) -> int:
     """Run the colony; returns the best path's length in cells (0 when no ant reached the goal).
 
     `closed[cell]` merges the tabu list and the dead-end marks into one stamp compared with the
     walk number: a cell is open to walk w when closed[cell] < w. Visiting stamps it with w; a mark
-    stamps it with the last walk number of the mark's last iteration (or "forever"). Illegal
+    stamps it with the last walk number of the mark's last iteration (or FOREVER). Illegal
     moves point back at the ant's own cell, which is always closed, so the candidate loop has no
     branch on legality.
     """
-    legal, move_delta, step_len, eta_beta = run.legal, run.move_delta, run.step_len, run.eta_beta
-    reverse_move, symmetric = run.reverse_move, run.symmetric
-    turn_beta, turn_cost, tau_stored = run.turn_beta, run.turn_cost, run.tau_stored
-    start, goal, ants, iterations = run.start, run.goal, run.ants, run.iterations
-    alpha, keep, q, tau0 = run.alpha, run.keep, run.q, run.tau0
-    tw_deposit, tw_best = run.turn_weight_deposit, run.turn_weight_best
-    use_turn, backtrack, max_backtrack = run.use_turn, run.backtrack, run.max_backtrack
-    mark, mark_only_dead_ends, mark_lifetime = run.mark, run.mark_only_dead_ends, run.mark_lifetime
-    staged, early_end, late_start = run.staged, run.early_end, run.late_start
-    stage_per_ant = run.stage_per_ant
-    early_random, late_greedy, max_steps = run.early_random, run.late_greedy, run.max_steps
-    deposit_mode, global_best_every, evaporate_all = (
-        run.deposit,
-        run.global_best_every,
-        run.evaporate_all,
-    )
-    bounded, p_best, reinit_after = run.bounded, run.p_best, run.reinit_after
-    q0, xi = run.q0, run.xi
-    scale_floor, rng, t0, deadline = run.scale_floor, run.rng, run.t0, run.deadline
-    best_path, best_dir, series, stats = run.best_path, run.best_dir, run.series, run.stats
-    n_moves = move_delta.size
-    n_cells = legal.size // n_moves
-    no_heading = n_moves
-    timed = deadline < math.inf
-    forever = 1 << 62
-    use_q0 = q0 > 0.0
-    local_update = xi > 0.0
-
-    if run.tau0_nearest_neighbour:
-        l_nn = nearest_neighbour_length(legal, move_delta, step_len, eta_beta, start, goal)
-        n_free = max(1, count_free(legal, n_moves))
-        if l_nn > 0.0:
-            tau0 = 1.0 / (n_free * l_nn)
-            _fill(tau_stored, tau0)
-
-    closed = np.zeros(n_cells, dtype=np.int64)
-    path = np.empty(n_cells, dtype=np.int64)
-    path_dir = np.empty(n_cells, dtype=np.int64)
-    first_path = np.empty(n_cells, dtype=np.int64)  # the iteration's first path to the goal
-    ib_path = np.empty(n_cells if deposit_mode == DEPOSIT_ITERATION_BEST else 1, dtype=np.int64)
-    ib_dir = np.empty(ib_path.size, dtype=np.int64)
-    delta = np.zeros(tau_stored.size, dtype=np.float64)
-    touched = np.empty(tau_stored.size, dtype=np.int32)
-    weight = np.empty(tau_stored.size, dtype=np.float64)
-    refresh_all_weights(weight, tau_stored, eta_beta, alpha)
-    cum = np.empty(n_moves, dtype=np.float64)
-    cand_w = np.empty(n_moves, dtype=np.float64)
-    state = rng[0]
-
-    scale = 1.0
-    walk = 0
-    best_cost = math.inf
-    best_length = math.inf
-    best_deposit_cost = math.inf
-    best_len = 0
-    marks_total = 0
-    died_total = 0
-    stagnation_it = 0
-    reinits = 0
-    last_change = 0  # iteration of the last better path or reset (MAX-MIN reinitialisation)
-    tau_min = 0.0
-    tau_max = math.inf
-    floor_w = 0.0  # tau_min ** alpha in stored units; 0 without bounds
-    clock_countdown = STEPS_PER_CLOCK_READ
-    stopped = False
-    done = 0
-
-    for it in range(iterations):
-        if timed and _clock() >= deadline:
-            stopped = True
-            break
-        mode_early = staged and it < early_end
-        mode_late = staged and it >= late_start
-        mark_until = (it + mark_lifetime) * ants if mark_lifetime > 0 else forever
-        n_touched = 0
-        it_best = math.inf
-        it_best_deposit = math.inf
-        ib_len = 0
-        cost_sum = 0.0
-        reached_count = 0
-        first_len = 0
-        # all successful ants on one path: needed until the first stagnation, and every
-        # iteration for MAX-MIN's reinitialisation
-        one_path = stagnation_it == 0 or reinit_after > 0
-        had_best = best_len > 0
-        it_dead = 0
-        it_died = 0
-        it_back = 0
-        it_marks = 0
-        it_random = 0
-        it_roulette = 0
-        it_greedy = 0
-        aborted = False
-
-        for _ant in range(ants):
-            walk += 1
-            cur = start
-            path[0] = start
-            path_dir[0] = no_heading
-            plen = 1
-            closed[start] = walk
-            backs_left = max_backtrack
-            steps = 0
-            reached = False
-            ant_mode = MODE_ROULETTE
-            if stage_per_ant and (mode_early or mode_late):
-                state, u = next_uniform(state)
-                if mode_early and u < early_random:
-                    ant_mode = MODE_RANDOM
-                elif mode_late and u < late_greedy:
-                    ant_mode = MODE_GREEDY
-            while True:
-                if cur == goal:
-                    reached = True
-                    break
-                if steps >= max_steps:
-                    stats[WALKS_CUT] += 1
-                    break
-                if timed:
-                    clock_countdown -= 1
-                    if clock_countdown <= 0:
-                        clock_countdown = STEPS_PER_CLOCK_READ
-                        if _clock() >= deadline:
-                            aborted = True
-                            break
-                heading = path_dir[plen - 1]
-                count = 0
-                total = 0.0
-                base = cur * n_moves
-                for k in range(n_moves):
-                    edge = base + k
-                    ok = closed[cur + move_delta[k] * legal[edge]] < walk
-                    count += ok
-                    w = weight[edge]
-                    if bounded:
-                        w = max(w, floor_w * eta_beta[edge])
-                    w = w * turn_beta[heading, k] if use_turn else w
-                    w = w if ok else 0.0
-                    cand_w[k] = w
-                    total += w
-                    cum[k] = total
-                if count == 0:
-                    it_dead += 1
-                    if mark and cur != start:
-                        if mark_only_dead_ends:
-                            # a dead end for every ant: at most one legal unmarked neighbour,
-                            # the ant's own trail counting as open (visits are stamps <= walk)
-                            exits = 0
-                            for k in range(n_moves):
-                                nxt = cur + move_delta[k] * legal[base + k]
-                                exits += legal[base + k] != 0 and closed[nxt] <= walk
-                            do_mark = exits <= 1
-                        else:
-                            do_mark = True
-                        if do_mark:
-                            closed[cur] = mark_until
-                            it_marks += 1
-                    if backtrack and plen > 1 and backs_left > 0:
-                        plen -= 1
-                        cur = path[plen - 1]
-                        backs_left -= 1
-                        it_back += 1
-                        steps += 1
-                        continue
-                    it_died += 1
-                    break
-                mode = MODE_ROULETTE
-                if stage_per_ant:
-                    mode = ant_mode
-                elif mode_early:
-                    state, u = next_uniform(state)
-                    if u < early_random:
-                        mode = MODE_RANDOM
-                elif mode_late:
-                    state, u = next_uniform(state)
-                    if u < late_greedy:
-                        mode = MODE_GREEDY
-                if use_q0 and mode == MODE_ROULETTE:
-                    state, u = next_uniform(state)
-                    if u < q0:
-                        mode = MODE_GREEDY
-                if mode == MODE_RANDOM:
-                    it_random += 1
-                elif mode == MODE_GREEDY:
-                    it_greedy += 1
-                else:
-                    it_roulette += 1
-                    if not (total > 0.0 and total < math.inf):
-                        mode = MODE_RANDOM  # weights unusable: fall back to a uniform choice
-                # The choice, written out here: the hot path (a call with array arguments costs
-                # more than the choice itself).
-                state, u = next_uniform(state)
-                if mode == MODE_ROULETTE:
-                    # The paper's roulette: subtract each probability from R until R <= 0, i.e.
-                    # the first move whose running sum of weights exceeds R * total.
-                    target = u * total
-                    k = 0
-                    while k < n_moves - 1 and cum[k] <= target:
-                        k += 1
-                elif mode == MODE_RANDOM:
-                    nth = min(int(u * count), count - 1)
-                    k = 0
-                    while True:
-                        if closed[cur + move_delta[k] * legal[base + k]] < walk:
-                            if nth == 0:
-                                break
-                            nth -= 1
-                        k += 1
-                else:
-                    # The most probable move; ties broken uniformly by a second draw.
-                    k = -1
-                    ties = 0
-                    for j in range(n_moves):
-                        if closed[cur + move_delta[j] * legal[base + j]] >= walk:
-                            continue
-                        if k < 0 or cand_w[j] > cand_w[k]:
-                            k = j
-                            ties = 1
-                        elif cand_w[j] == cand_w[k]:
-                            ties += 1
-                            state, u = next_uniform(state)
-                            if u * ties < 1.0:
-                                k = j
-                if local_update:
-                    # ACS: tau <- (1 - xi) tau + xi tau0 on the edge just walked, at once
-                    edge = base + k
-                    tau = (1.0 - xi) * tau_stored[edge] + xi * tau0 / scale
-                    tau_stored[edge] = tau
-                    weight[edge] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[edge]
-                    if symmetric:
-                        back = (cur + move_delta[k]) * n_moves + reverse_move[k]
-                        tau = (1.0 - xi) * tau_stored[back] + xi * tau0 / scale
-                        tau_stored[back] = tau
-                        weight[back] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[back]
-                cur = cur + move_delta[k]
-                path[plen] = cur
-                path_dir[plen] = k
-                plen += 1
-                closed[cur] = walk
-                steps += 1
-            stats[ANT_STEPS] += steps
-            if aborted:
-                break
-            if not reached:
-                continue
-            length, turns = _path_cost(path_dir, plen, step_len, turn_cost)
-            cost = length + tw_best * turns
-            deposit_cost = length + tw_deposit * turns
-            reached_count += 1
-            cost_sum += cost
-            if cost < it_best:
-                it_best = cost
-            if not one_path:
-                pass
-            elif reached_count == 1:
-                first_len = plen
-                first_path[:plen] = path[:plen]
-            else:
-                if plen != first_len:
-                    one_path = False
-                else:
-                    for i in range(plen):
-                        if path[i] != first_path[i]:
-                            one_path = False
-                            break
-            if cost < best_cost:
-                best_cost = cost
-                best_length = length
-                best_deposit_cost = deposit_cost
-                best_len = plen
-                best_path[:plen] = path[:plen]
-                best_dir[:plen] = path_dir[:plen]
-                stats[ITERATION_OF_BEST] = it
-                last_change = it
-            if deposit_mode == DEPOSIT_ALL:
-                amount = q / deposit_cost if deposit_cost > 0.0 else q
-                n_touched = _deposit_path(
-                    path, path_dir, plen, amount, n_moves, reverse_move, symmetric, delta,
-                    touched, n_touched,
-                )  # fmt: skip
-            elif deposit_mode == DEPOSIT_ITERATION_BEST and deposit_cost < it_best_deposit:
-                it_best_deposit = deposit_cost
-                ib_len = plen
-                ib_path[:plen] = path[:plen]
-                ib_dir[:plen] = path_dir[:plen]
-
-        if aborted:
-            for i in range(n_touched):  # an unfinished iteration leaves no pheromone
-                delta[touched[i]] = 0.0
-            stopped = True
-            break
-
-        if deposit_mode != DEPOSIT_ALL and best_len > 0:
-            use_best = deposit_mode == DEPOSIT_GLOBAL_BEST or ib_len == 0
-            if global_best_every > 0 and (it + 1) % global_best_every == 0:
-                use_best = True
-            if use_best:
-                cost, src, src_dir, src_len = best_deposit_cost, best_path, best_dir, best_len
-            else:
-                cost, src, src_dir, src_len = it_best_deposit, ib_path, ib_dir, ib_len
-            amount = q / cost if cost > 0.0 else q
-            n_touched = _deposit_path(
-                src, src_dir, src_len, amount, n_moves, reverse_move, symmetric, delta,
-                touched, n_touched,
-            )  # fmt: skip
-
-        renormalised = False
-        if not evaporate_all:
-            deposited_only_update(tau_stored, scale, delta, touched, n_touched, keep)
-        elif bounded and best_len > 0:
-            tau_min_old = tau_min
-            tau_max, tau_min = _mmas_bounds(
-                q, keep, best_deposit_cost, best_len - 1, n_moves, p_best
-            )
-            if not had_best:
-                # MAX-MIN starts every edge at tau_max; here from the first path on
-                for i in range(n_touched):
-                    delta[touched[i]] = 0.0
-                _fill(tau_stored, tau_max)
-                scale = 1.0
-                renormalised = True
-            else:
-                scale, renormalised = bounded_update(
-                    tau_stored, scale, delta, touched, n_touched, keep, scale_floor,
-                    tau_min_old, tau_min, tau_max,
-                )  # fmt: skip
-            if reinit_after > 0 and (
-                it - last_change >= reinit_after or (one_path and reached_count >= 2)
-            ):
-                _fill(tau_stored, tau_max)
-                scale = 1.0
-                renormalised = True
-                reinits += 1
-                last_change = it
-            floor_w = (tau_min / scale) ** alpha
-        else:
-            scale, renormalised = pheromone_update(
-                tau_stored, scale, delta, touched, n_touched, keep, scale_floor
-            )
-        if renormalised:
-            stats[RENORMALISATIONS] += 1
-            refresh_all_weights(weight, tau_stored, eta_beta, alpha)
-        else:
-            refresh_weights(weight, tau_stored, eta_beta, alpha, touched, n_touched)
-        if stagnation_it == 0 and one_path and reached_count >= 2:
-            stagnation_it = it + 1
-        marks_total += it_marks
-        died_total += it_died
-        stats[DEAD_ENDS] += it_dead
-        stats[BACKTRACKS] += it_back
-        stats[RANDOM_MOVES] += it_random
-        stats[ROULETTE_MOVES] += it_roulette
-        stats[GREEDY_MOVES] += it_greedy
-        stats[ANTS_AT_GOAL] += reached_count
-
-        series[S_SECONDS, it] = _clock() - t0
-        series[S_BEST_COST, it] = best_cost
-        series[S_BEST_LENGTH, it] = best_length
-        series[S_ITERATION_BEST, it] = it_best
-        series[S_MEAN_ANT_COST, it] = cost_sum / reached_count if reached_count > 0 else math.nan
-        series[S_GOAL_SHARE, it] = reached_count / ants
-        series[S_DEAD_ENDS, it] = it_dead
-        series[S_ANTS_DIED, it] = it_died
-        series[S_BACKTRACKS, it] = it_back
-        series[S_MARKS_PLACED, it] = marks_total
-        series[S_STAGNATION, it] = (
-            _stagnation(
-                best_path, best_dir, best_len, legal, move_delta, closed, walk + 1, weight,
-                turn_beta, use_turn, floor_w, eta_beta,
-            )
-            if best_len > 0
-            else math.nan
-        )  # fmt: skip
-        series[S_RANDOM_MOVES, it] = it_random
-        series[S_ROULETTE_MOVES, it] = it_roulette
-        series[S_GREEDY_MOVES, it] = it_greedy
-        done = it + 1
-
-    rng[0] = state
-    stats[ITERATIONS_RUN] = done
-    stats[MARKS_PLACED] = marks_total
-    still_marked = 0
-    if marks_total > 0:
-        for cell in range(n_cells):
-            if closed[cell] > walk:
-                still_marked += 1
-    stats[CELLS_MARKED] = still_marked
-    stats[ANTS_DIED] = died_total
-    stats[STAGNATION_ITERATION] = stagnation_it
-    stats[REINITIALISATIONS] = reinits
-    stats[STOPPED_BY_TIME] = 1 if stopped else 0
-    # leave tau_stored holding true values, so a caller (or a test) can read them directly
-    if scale != 1.0:
-        renormalise(tau_stored, scale)
-    if bounded and tau_min > 0.0:
-        for edge in range(tau_stored.size):
-            if eta_beta[edge] > 0.0 and tau_stored[edge] < tau_min:
-                tau_stored[edge] = tau_min
-    return best_len
+    query = run.query
+    tau0 = _initial_tau0(run.tables, run.settings, query)
+    work = _work(run.tables, run.settings, query.tau_stored)
+    floats = work.floats
+    floats[F_BEST_COST] = math.inf
+    floats[F_BEST_LENGTH] = math.inf
+    floats[F_BEST_DEPOSIT_COST] = math.inf
+    floats[F_SCALE] = 1.0
+    floats[F_TAU_MAX] = math.inf
+    floats[F_TAU0] = tau0
+    walk, done, stopped = _iterations(run, work)
+    _finish(run, work, walk, done, stopped)
+    return int(work.counts[C_BEST_LEN])
