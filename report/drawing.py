@@ -25,7 +25,8 @@ Job = tuple[str, Callable[[], Figure | None]]
 
 # the jobs of the pool being started: set before the fork, so that the workers inherit them
 _JOBS: Sequence[Job] = ()
-# figures that cost several times a plain one (the frame strips run a planner): started first
+# figures that cost several times a plain one (a frame strip draws a map per frame): started
+# first
 HEAVY_PREFIXES = ("frames-",)
 
 

@@ -9,34 +9,39 @@ from collections.abc import Callable, Sequence
 from matplotlib.figure import Figure
 
 from antbench.report.figures.anytime import anytime_figure, budget_axis, budget_figure
-from antbench.report.figures.frames import colony_labels, frame_strip_figure
-from antbench.report.figures.pheromone import FIELD as PHEROMONE
+from antbench.report.figures.frames import frame_labels, frame_strip_figure
 from antbench.report.figures.pheromone import field_labels, pheromone_figure
 from antbench.report.figures.style import Styles, slug
+from antbench.results.fields import FRAMES, PHEROMONE
 from antbench.results.reader import Results, TrialRecord
 
 # (section, file stem, title, caption, draw): a figure the report may hold (None: nothing to draw)
 Builder = tuple[str, str, str, str, Callable[[], Figure | None]]
 
 
+FRAMES_CAPTION = (
+    "The best path so far of one run per map family (the label's median-length success on the "
+    "main problem of the family's largest map, when its frames are stored) after 1, 5, 10, 25 "
+    "and 50 iterations and at the end of the run, as the run recorded them: the colony keeps "
+    "its best path after those iterations, stored beside its pheromone field for the trials the "
+    "suite's `[report] pheromone` keeps. A store written before the colonies recorded their "
+    "frames has none, and its colonies draw no strip."
+)
+
+
 def frame_builders(results: Results, styles: Styles) -> list[Builder]:
-    """One frame strip per label whose planner is a colony."""
-    builders: list[Builder] = []
-    for label in colony_labels(results):
-        builders.append(
-            (
-                "Colony over iterations",
-                f"frames-{slug(label)}",
-                f"{label}: the best path over the iterations",
-                "The best path so far of one run per map family (the label's median-length "
-                "success on the main problem of the family's largest map) after 1, 5, 10, 25 "
-                "and 50 iterations and at the end of the run. The frames come from replaying "
-                "the stored run's first iterations (same parameters and seed); a replay is "
-                "drawn only when its best length equals the stored trace's at that iteration.",
-                lambda label=label: frame_strip_figure(results, label, styles),
-            )
+    """One frame strip per label with stored frames."""
+    with_frames = results.field_trials(FRAMES)
+    return [
+        (
+            "Colony over iterations",
+            f"frames-{slug(label)}",
+            f"{label}: the best path over the iterations",
+            FRAMES_CAPTION,
+            lambda label=label: frame_strip_figure(results, label, styles, with_frames),
         )
-    return builders
+        for label in (frame_labels(results, with_frames) if with_frames else [])
+    ]
 
 
 PHEROMONE_CAPTION = (

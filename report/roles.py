@@ -23,7 +23,6 @@ stored planner names (a planner not installed has no family and no standing).
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -31,6 +30,7 @@ from typing import Any
 from antbench.report.comparable import SUCCESS, headline_metrics
 from antbench.report.suite_labels import SuiteLabels, suite_labels
 from antbench.results.catalogue import Catalogue, Metric
+from antbench.results.labels import installed_class_facts
 from antbench.results.reader import Results
 
 STANDARD = ("reference", "standard")  # the standings a candidate is measured against
@@ -153,7 +153,7 @@ def report_roles(results: Results) -> Roles:
             facts[record.label] = (record.family, record.standing, record.metrics)
     for label in labels.order:
         if label not in facts:  # a store written before `run_labels`
-            facts[label] = _installed_class_facts(names[label])
+            facts[label] = installed_class_facts(names[label])
     settings: dict[str, Any] = {}
     for run in sorted(results.runs, key=lambda r: r.run_id):  # a later run's keys stand
         settings.update(run.report)
@@ -164,20 +164,3 @@ def report_roles(results: Results) -> Roles:
         declared={label: f[2] for label, f in facts.items()},
         settings=settings,
     )
-
-
-@functools.cache
-def _installed_class_facts(planner_name: str) -> tuple[str, str, tuple[str, ...]]:
-    """(family, standing, metric names) the installed class of a stored planner name declares;
-    nothing when it is not installed or is a module:Class target (reading a store imports no
-    module by path)."""
-    if ":" in planner_name:
-        return "", "", ()
-    from antbench.planners import registry
-    from antbench.planners.errors import PlannerError
-
-    try:
-        cls = registry.load(planner_name)
-    except PlannerError:
-        return "", "", ()
-    return str(cls.family or ""), str(cls.standing or ""), tuple(m.name for m in cls.metrics)

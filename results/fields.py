@@ -1,8 +1,9 @@
 """Arrays stored beside a trial (a planner's `Result.extras`, such as the ACO pheromone field).
 
 One row of `trial_fields` per (trial, name): the array's dtype and shape and its bytes compressed
-with zlib. Light on purpose (numpy and the standard library): the worker encodes, the store writes
-the bytes as they come, and the report decodes without importing the harness.
+with zlib. Light on purpose (numpy, the standard library and the colony's names of its extras):
+the worker encodes, the store writes the bytes as they come, and the report decodes without
+importing the harness or a planner.
 """
 
 from __future__ import annotations
@@ -14,13 +15,22 @@ from typing import Any
 
 import numpy as np
 
-# The name the ACO planners give their final pheromone per cell (`Result.extras`).
-PHEROMONE = "pheromone"
+# The names the ACO planners give their extras (`Result.extras`, declared where they are made):
+# the final pheromone per cell, the best path after a few early iterations (the report's frame
+# strip) and the marks that hold at the end.
+from antbench.planners.aco.fields import FRAME_ITERATIONS, FRAMES, MARKS, PHEROMONE
+
 # The suite's `[report] pheromone` choices: which trials keep their fields (docs/suites.md).
 POLICIES = ("median", "all", "none")
 DEFAULT_POLICY = "median"
 # An array with more elements is not stored (a 2,000 x 2,000 map's field is 4 million).
 MAX_ELEMENTS = 4_000_000
+
+
+__all__ = [
+    "DEFAULT_POLICY", "FRAMES", "FRAME_ITERATIONS", "MARKS", "MAX_ELEMENTS", "PHEROMONE",
+    "POLICIES", "decode", "encode", "encoded_extras",
+]  # fmt: skip
 
 
 def encode(array: Any) -> tuple[str, str, bytes]:

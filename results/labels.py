@@ -13,6 +13,7 @@ planners the store names), the only case in which reading a store imports a plan
 
 from __future__ import annotations
 
+import functools
 import json
 import sqlite3
 from collections.abc import Iterable, Mapping
@@ -118,3 +119,20 @@ def _installed(planner_names: Iterable[str]) -> dict[str, dict[str, Any]]:
         for metric in metrics:
             out.setdefault(metric.name, metric.declaration())
     return out
+
+
+@functools.cache
+def installed_class_facts(planner_name: str) -> tuple[str, str, tuple[str, ...]]:
+    """(family, standing, metric names) the installed class of a stored planner name declares,
+    for a store written before `run_labels`; nothing when it is not installed or is a
+    module:Class target (reading a store imports no module by path)."""
+    if ":" in planner_name:
+        return "", "", ()
+    from antbench.planners import registry
+    from antbench.planners.errors import PlannerError
+
+    try:
+        cls = registry.load(planner_name)
+    except PlannerError:
+        return "", "", ()
+    return str(cls.family or ""), str(cls.standing or ""), tuple(m.name for m in cls.metrics)

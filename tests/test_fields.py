@@ -115,7 +115,8 @@ def stored(path) -> list[tuple[str, str, int, float]]:
         return conn.execute(
             "SELECT t.trial_key, t.planner_label, t.seed, m.value FROM trial_fields f "
             "JOIN trials t USING (trial_key) LEFT JOIN trial_metrics m "
-            "ON m.trial_key = t.trial_key AND m.metric = 'length' ORDER BY t.seed"
+            "ON m.trial_key = t.trial_key AND m.metric = 'length' WHERE f.name = 'pheromone' "
+            "ORDER BY t.seed"
         ).fetchall()
 
 
@@ -179,21 +180,28 @@ def test_a_store_without_the_fields_table_still_reports_and_a_writer_adds_it(tmp
     assert "trial_fields" in tables
 
 
-def test_the_frame_strip_replays_the_stored_run_and_refuses_a_trace_it_does_not_match(
-    all_fields, tmp_path
-):
-    import json
+def test_the_frame_strip_draws_the_frames_the_run_stored(all_fields, tmp_path):
     import shutil
 
-    from antbench.report.figures.frames import colony_labels, frame_strip_figure, strip_runs
+    from antbench.report.figures.frames import frame_labels, frame_strip_figure, strip_runs
     from antbench.report.figures.style import Styles
+    from antbench.results.fields import FRAME_ITERATIONS, FRAMES
 
-    path, _ = all_fields
+    path, suite = all_fields
     results = load_results(path)
-    assert colony_labels(results) == ["aco-classic"]  # A* is not a colony
-    ((_, trial),) = strip_runs(results, "aco-classic")
+    with_frames = results.field_trials(FRAMES)
+    assert frame_labels(results, with_frames) == ["aco-classic"]  # A* stores none
+    ((record, trial),) = strip_runs(results, "aco-classic", with_frames)
+    stored_frames = results.fields(trial.trial_key)
+    assert stored_frames[FRAME_ITERATIONS].tolist() == [1, 5, 10]  # before the run's 20
+    # the stored frames are the run's own: the same trial solved again gives them
+    again = next(t for t in suite.trials() if t.key == trial.trial_key)
+    result = again.planner.solve(
+        Problem(again.map, again.start, again.goal), Budget(iterations=20), again.seed
+    )
+    assert np.array_equal(stored_frames[FRAMES], result.extras[FRAMES])
     curve = results.length_curves([trial.trial_key])[trial.trial_key]
-    figure = frame_strip_figure(results, "aco-classic", Styles(results.labels))
+    figure = frame_strip_figure(results, "aco-classic", Styles(results.labels), with_frames)
     titles = [ax.get_title() for ax in figure.axes if ax.get_title()]
     assert [t.split("\n")[0] for t in titles] == [
         "iteration 1", "iteration 5", "iteration 10", "final: iteration 20"
@@ -201,23 +209,31 @@ def test_the_frame_strip_replays_the_stored_run_and_refuses_a_trace_it_does_not_
     for title, k in zip(titles, (1, 5, 10, 20), strict=True):
         expected = curve.best_length[k - 1]
         assert title.endswith(f"length {expected:.1f}" if np.isfinite(expected) else "no path yet")
-    # a stored trace the replay does not reproduce: that frame is left out, and the figure says so
-    tampered = shutil.copy(path, tmp_path / "tampered.db")
-    with sqlite3.connect(tampered) as conn:
-        (text,) = conn.execute(
-            "SELECT trace_json FROM trials WHERE trial_key = ?", (trial.trial_key,)
-        ).fetchone()
-        trace = json.loads(text)
-        trace["best_length"][4] = 1.0
-        conn.execute(
-            "UPDATE trials SET trace_json = ? WHERE trial_key = ?",
-            (json.dumps(trace), trial.trial_key),
-        )
-    tampered_results = load_results(tampered)
-    figure = frame_strip_figure(tampered_results, "aco-classic", Styles(results.labels))
-    titles = [ax.get_title().split("\n")[0] for ax in figure.axes if ax.get_title()]
-    assert "iteration 5" not in titles and "iteration 10" in titles
-    assert "iteration(s) 5 differed from the stored trace" in figure.get_suptitle()
+    # the drawn lines are the stored frames' cells
+    width = record.blocked.shape[1]
+    for ax, row in zip(figure.axes, stored_frames[FRAMES], strict=False):
+        flat = row[row >= 0]
+        if len(flat):
+            xs, ys = _path_line(ax)
+            assert list(ys * width + xs) == flat.tolist()
+    # a store written before the colonies recorded frames: no strip
+    old = shutil.copy(path, tmp_path / "old.db")
+    with sqlite3.connect(old) as conn:
+        conn.execute("DELETE FROM trial_fields WHERE name != 'pheromone'")
+    old_results = load_results(old)
+    assert old_results.field_trials(FRAMES) == set()
+    names = {p.name for p in build_report(old, tmp_path / "old-report")}
+    assert not any(n.startswith("frames-") for n in names)
+    assert any(n.startswith("pheromone-") for n in names)
+
+
+def _path_line(ax):
+    """(columns, rows) of the frame's path: the one line of more than two points."""
+    for line in ax.get_lines():
+        xs, ys = line.get_data()
+        if len(xs) >= 2 and line.get_marker() in ("None", "", None):
+            return np.asarray(xs, dtype=float).astype(int), np.asarray(ys, dtype=float).astype(int)
+    raise AssertionError("no path line")
 
 
 def test_a_bad_pheromone_choice_is_one_line_naming_the_key():

@@ -172,3 +172,10 @@ def test_the_studies_import_antbench_by_its_installed_names() -> None:
     assert imported and all(
         t in modules or any(m.startswith(t + ".") for m in modules) for t in imported
     ), sorted(imported)
+
+
+def test_the_report_never_imports_a_planner() -> None:
+    """The report draws from the store: what it shows of a planner (a colony's frames, its
+    pheromone, its declarations) was stored by the run, never rebuilt or replayed."""
+    graph = import_graph()
+    assert _offenders(graph, "antbench.report", "antbench.planners") == []

@@ -55,7 +55,7 @@ def test_report_files_exist(built):
                 "turn-angles", "ablation-aco-modified", "anytime-random",
                 "anytime-trap"}  # fmt: skip
     # one anytime figure per problem; no budget figure (no sweep), no pheromone (none stored),
-    # no frame strip (the fixture's traces are not a colony's: every replay differs)
+    # no frame strip (the fixture stores no colony frames)
     per_problem = {p for p in pngs if p.startswith("anytime-problem-")}
     assert {p.rsplit("-", 1)[0] for p in per_problem} == {
         "anytime-problem-open-10", "anytime-problem-wall-12"

@@ -15,9 +15,8 @@ import numpy as np
 
 from antbench.maps.grid import GridMap
 from antbench.maps.turning import PAPER_TURNING_OPERATOR
-from antbench.planners.aco import kernel, setup_cache
+from antbench.planners.aco import fields, kernel, setup_cache
 from antbench.planners.aco.counters import COUNTERS
-from antbench.planners.aco.fields import incoming_pheromone
 from antbench.planners.aco.settings import ColonySettings
 from antbench.planners.api import Budget, Problem, Result, Status, Trace
 
@@ -132,6 +131,9 @@ def _run(
     stats = np.zeros(kernel.N_STATS, dtype=np.int64)
     best_path = np.zeros(h * w, dtype=np.int64)
     best_dir = np.zeros(h * w, dtype=np.int64)
+    frame_at = np.asarray([k for k in fields.FRAME_AT if k <= iterations], dtype=np.int64)
+    frames = np.empty((frame_at.size, h * w), dtype=np.int64)  # only the paths' cells are touched
+    frame_len = np.zeros(frame_at.size, dtype=np.int64)
     remaining = deadline.remaining_seconds()
     stop_at = time.perf_counter() + remaining if math.isfinite(remaining) else math.inf
 
@@ -157,9 +159,15 @@ def _run(
             t0=t0,
             deadline=stop_at,
             tau_stored=tau,
+            frame_at=frame_at,
         ),
         outputs=kernel.RunOutputs(
-            best_path=best_path, best_dir=best_dir, series=series, stats=stats
+            best_path=best_path,
+            best_dir=best_dir,
+            series=series,
+            stats=stats,
+            frames=frames,
+            frame_len=frame_len,
         ),
     )
     best_len = kernel.run_colony(run)
@@ -178,7 +186,12 @@ def _run(
     for name, i in ZERO_IS_ABSENT.items():  # absent when it never happened (no stagnation)
         if stats[i] > 0:
             out_stats[name] = int(stats[i])
-    extras = {"pheromone": incoming_pheromone(tau, grid)}
+    frame_cells, frame_iterations = fields.frame_paths(frames, frame_len, frame_at, done)
+    extras = {
+        fields.PHEROMONE: fields.incoming_pheromone(tau, grid),
+        fields.FRAMES: frame_cells,
+        fields.FRAME_ITERATIONS: frame_iterations,
+    }
     if best_len == 0:
         why = "time budget" if stats[kernel.STOPPED_BY_TIME] else f"{done} iterations"
         message = f"no ant reached the goal in {why}"

@@ -1,4 +1,5 @@
-"""The colony's pheromone as a per-cell field, for drawing over the map.
+"""What a colony run returns beside its path, for the report (`Result.extras`): the final
+pheromone as a per-cell field, and the best path so far after a few early iterations.
 
 The colony keeps pheromone on directed edges (a cell and one of its legal moves). A picture wants
 one number per cell: here the sum of the pheromone on every legal edge *into* the cell, which is
@@ -12,6 +13,15 @@ from __future__ import annotations
 import numpy as np
 
 from antbench.maps.grid import GridMap
+
+# The names of the extras, read by the store's fields (`antbench.results.fields`) and the report.
+PHEROMONE = "pheromone"  # (height, width) float32: the final pheromone into each cell
+FRAMES = "best_path_frames"  # (frames, cells) int32: flat cell indices, -1 after the path's end
+FRAME_ITERATIONS = "best_path_frame_iterations"  # (frames,) int32: the 1-based iterations
+MARKS = "marks"  # (height, width) uint8: 1 where a "not to go" mark holds at the end
+# The iterations after which the colony keeps its best path so far (the report's frame strip);
+# those at or past the run's last iteration are left out (the path itself is the last frame).
+FRAME_AT = (1, 5, 10, 25, 50)
 
 
 def incoming_pheromone(tau: np.ndarray, grid: GridMap) -> np.ndarray:
@@ -30,3 +40,15 @@ def incoming_pheromone(tau: np.ndarray, grid: GridMap) -> np.ndarray:
     for k, (dr, dc) in enumerate(offsets):
         padded[1 + dr : 1 + dr + h, 1 + dc : 1 + dc + w] += walked[k]
     return padded[1:-1, 1:-1].astype(np.float32)
+
+
+def frame_paths(frames: np.ndarray, frame_len: np.ndarray, frame_at: np.ndarray, done: int):
+    """(FRAMES, FRAME_ITERATIONS) as stored: the frames before the run's last iteration, each
+    row a best path's flat cell indices padded with -1 to the longest (0 columns when no frame
+    has a path)."""
+    keep = [f for f in range(len(frame_at)) if frame_at[f] < done]
+    width = max((int(frame_len[f]) for f in keep), default=0)
+    cells = np.full((len(keep), width), -1, dtype=np.int32)
+    for row, f in enumerate(keep):
+        cells[row, : frame_len[f]] = frames[f, : frame_len[f]]
+    return cells, np.asarray([frame_at[f] for f in keep], dtype=np.int32)

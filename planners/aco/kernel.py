@@ -438,6 +438,7 @@ class RunQuery(NamedTuple):
     t0: float
     deadline: float  # perf_counter() value to stop at; inf for none
     tau_stored: np.ndarray  # float64 (cells * moves): pheromone, updated in place
+    frame_at: np.ndarray  # int64 (frames): 1-based iterations after which the best path is kept
 
 
 class RunOutputs(NamedTuple):
@@ -447,6 +448,8 @@ class RunOutputs(NamedTuple):
     best_dir: np.ndarray  # int64 (cells)
     series: np.ndarray  # float64 (N_SERIES, iterations)
     stats: np.ndarray  # int64 (N_STATS)
+    frames: np.ndarray  # int64 (frames, cells): the best path after each frame_at iteration
+    frame_len: np.ndarray  # int64 (frames): its cells (0: no path yet, or never reached)
 
 
 class ColonyRun(NamedTuple):
@@ -995,6 +998,12 @@ def _record_iteration(run: ColonyRun, work: Work, it: int, walk: int) -> None:
     series[S_RANDOM_MOVES, it] = counts[C_RANDOM]
     series[S_ROULETTE_MOVES, it] = counts[C_ROULETTE]
     series[S_GREEDY_MOVES, it] = counts[C_GREEDY]
+    frame_at = run.query.frame_at
+    for f in range(frame_at.size):  # the frames of the report's strip: a copy of the best path
+        if frame_at[f] == it + 1:
+            for i in range(best_len):
+                outputs.frames[f, i] = outputs.best_path[i]
+            outputs.frame_len[f] = best_len
 
 
 @njit(cache=True, inline="always", _nrt=False)

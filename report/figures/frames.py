@@ -1,116 +1,77 @@
 """A frame strip of a colony's best path over its iterations (after 1, 5, 10, 25, 50 and all).
 
 One row per map family: the label's representative run (median-length success) on the main problem
-of the family's largest map. The frames are the best path so far after those iterations, obtained
-by replaying the stored run's first k iterations (`antbench.planners.aco.replay`: same parameters,
-seed and stage bounds); a replay is drawn only when its best length equals the stored trace's at
-iteration k, so what is drawn is the stored run. The last frame is the stored path itself.
-
-This is the one figure that runs a planner: the planner named by the trial, built from its stored
-parameters (`antbench.planners.registry.make`); a label whose planner is not a colony, or is not
-installed, has no strip.
+of the family's largest map. The frames are what the run itself recorded: the colony keeps its best
+path so far after those iterations (`Result.extras`, stored beside the pheromone field for the
+trials the suite's `[report] pheromone` keeps); the last frame is the stored path. A trial without
+stored frames (a store written before the colonies recorded them, or `pheromone = "none"`) draws no
+strip. Nothing here runs a planner.
 """
 
 from __future__ import annotations
 
-import json
 import math
-from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from antbench.report.figures.paths import largest_per_family, representative_trials
+from antbench.report.figures.paths import largest_per_family
+from antbench.report.figures.pheromone import shown_trial
 from antbench.report.figures.style import Styles, new_figure
 from antbench.report.mapplot import draw_map
+from antbench.results.fields import FRAME_ITERATIONS, FRAMES
 from antbench.results.reader import MapRecord, Results, TrialRecord
 
-FRAME_ITERATIONS = (1, 5, 10, 25, 50)
+
+def frame_labels(results: Results, with_frames: set[str]) -> list[str]:
+    """Labels (report order) with at least one trial whose frames are stored."""
+    labels = {t.planner_label for t in results.trials if t.trial_key in with_frames}
+    return [label for label in results.labels if label in labels]
 
 
-def colony_planner(trial: TrialRecord) -> Any | None:
-    """The trial's planner built from its stored parameters when it is a colony, else None."""
-    try:
-        from antbench.planners import registry
-        from antbench.planners.aco.configs import ColonyPlanner
-
-        params = {
-            k: tuple(v) if isinstance(v, list) else v
-            for k, v in json.loads(trial.params_json or "{}").items()
-        }
-        planner = registry.make(trial.planner_name, **params)
-    except Exception:  # not installed, or parameters this version does not take: no strip
-        return None
-    return planner if isinstance(planner, ColonyPlanner) else None
-
-
-def colony_labels(results: Results) -> list[str]:
-    """Labels (report order) whose planner is a colony that this installation can replay."""
-    first: dict[str, TrialRecord] = {}
-    for t in results.trials:
-        first.setdefault(t.planner_label, t)
-    return [label for label in results.labels if colony_planner(first[label]) is not None]
-
-
-def strip_runs(results: Results, label: str) -> list[tuple[MapRecord, TrialRecord]]:
-    """Per family (sorted): the family's largest map with a success of `label` on its main
-    problem, and that representative trial."""
+def strip_runs(
+    results: Results, label: str, with_frames: set[str]
+) -> list[tuple[MapRecord, TrialRecord]]:
+    """Per family (sorted): the family's largest map on whose main problem `label` has a trial
+    with stored frames, and that trial (the representative one when its frames are stored)."""
     return largest_per_family(
-        results, lambda problem_key: representative_trials(results, problem_key).get(label)
+        results, lambda problem_key: shown_trial(results, label, problem_key, with_frames)
     )
 
 
-def _frames(
-    results: Results, record: MapRecord, trial: TrialRecord
-) -> tuple[list[tuple[int, np.ndarray, float]], str]:
-    """(iteration, best path, best length) per frame, the stored end last, and a note ("" when
-    every replay matched the stored trace)."""
-    from antbench.planners.aco.replay import replay
-    from antbench.planners.api import Problem
-
-    planner = colony_planner(trial)
+def frames_of(results: Results, trial: TrialRecord, width: int) -> list[tuple[int, np.ndarray]]:
+    """(iteration, best path as (N, 2) rows and columns) per stored frame, then the stored end."""
+    stored = results.fields(trial.trial_key)
+    cells, iterations = stored.get(FRAMES), stored.get(FRAME_ITERATIONS)
+    out: list[tuple[int, np.ndarray]] = []
+    if cells is not None and iterations is not None and len(cells) == len(iterations):
+        for row, k in zip(cells, iterations, strict=True):
+            flat = row[row >= 0].astype(np.int64)
+            out.append((int(k), np.stack([flat // width, flat % width], axis=1).astype(float)))
     curve = results.length_curves([trial.trial_key]).get(trial.trial_key)
-    final_path = results.paths([trial.trial_key]).get(trial.trial_key, np.zeros((0, 2)))
-    if planner is None or curve is None or len(curve.iteration) == 0:
-        return [], "no trace stored"
-    done = int(curve.iteration[-1])
-    stored = dict(
-        zip(curve.iteration.astype(int).tolist(), curve.best_length.tolist(), strict=True)
-    )
-    problem_record = results.problems[trial.problem_key]
-    problem = Problem(record.grid(), problem_record.start, problem_record.goal)
-    budget = None if math.isnan(trial.budget_iterations) else int(trial.budget_iterations)
-    wanted = [k for k in FRAME_ITERATIONS if k < done]
-    replays = replay(planner, problem, trial.seed, wanted, budget_iterations=budget)
-    frames, mismatched = [], []
-    for k in wanted:
-        result = replays.get(k)
-        length = float(result.trace.extra["best_length"][-1]) if result is not None else math.nan
-        length = math.inf if math.isnan(length) else length
-        if result is None or length != stored.get(k):
-            mismatched.append(k)
-            continue
-        frames.append((k, np.asarray(result.path), length))
-    frames.append((done, final_path, float(curve.best_length[-1])))
-    note = (
-        f"the replay of iteration(s) {', '.join(map(str, mismatched))} differed from the "
-        "stored trace: not drawn"
-        if mismatched
-        else ""
-    )
-    return frames, note
+    done = int(curve.iteration[-1]) if curve is not None and len(curve.iteration) else 0
+    final = results.paths([trial.trial_key]).get(trial.trial_key, np.zeros((0, 2)))
+    out.append((done, np.asarray(final, dtype=float).reshape(-1, 2)))
+    return out
 
 
-def frame_strip_figure(results: Results, label: str, styles: Styles) -> Figure | None:
-    runs = strip_runs(results, label)
-    if not runs:
-        return None
-    drawn, notes = [], []
-    for record, trial in runs:
-        frames, note = _frames(results, record, trial)
-        if note:
-            notes.append(f"{record.name}: {note}")
-        if len(frames) > 1 or (frames and not note):  # more than the stored end, or all of it
+def _best_length(results: Results, trial: TrialRecord, k: int) -> float:
+    """The stored trace's best length after iteration k (inf before a first path)."""
+    curve = results.length_curves([trial.trial_key]).get(trial.trial_key)
+    if curve is None or not len(curve.iteration):
+        return math.nan
+    at = dict(zip(curve.iteration.astype(int).tolist(), curve.best_length.tolist(), strict=True))
+    value = at.get(k, math.nan)
+    return math.inf if math.isnan(value) and k in at else value
+
+
+def frame_strip_figure(
+    results: Results, label: str, styles: Styles, with_frames: set[str]
+) -> Figure | None:
+    drawn = []
+    for record, trial in strip_runs(results, label, with_frames):
+        frames = frames_of(results, trial, record.blocked.shape[1])
+        if len(frames) > 1:
             drawn.append((record, trial, frames))
     if not drawn:
         return None
@@ -121,8 +82,9 @@ def frame_strip_figure(results: Results, label: str, styles: Styles) -> Figure |
         problem = results.problems[trial.problem_key]
         for ax in row[len(frames) :]:
             ax.set_axis_off()
-        for ax, (k, path, length) in zip(row, frames, strict=False):
-            last = k == frames[-1][0]
+        for index, (ax, (k, path)) in enumerate(zip(row, frames, strict=False)):
+            last = index == len(frames) - 1
+            length = _best_length(results, trial, k)
             draw_map(ax, record.grid(), start=problem.start, goal=problem.goal)
             if len(path):
                 ax.plot(path[:, 1], path[:, 0], linewidth=1.6, zorder=3, **styles.line(label))
@@ -136,6 +98,5 @@ def frame_strip_figure(results: Results, label: str, styles: Styles) -> Figure |
                 if line.get_marker() in ("o", "*"):
                     line.set_markersize(line.get_markersize() * 0.6)
         row[0].set_ylabel(f"{record.name}\nseed {trial.seed}", fontsize=8)
-    title = f"{label}: best path so far over the iterations"
-    figure.suptitle("\n".join([title, *notes]), fontsize=10 if not notes else 8)
+    figure.suptitle(f"{label}: best path so far over the iterations", fontsize=10)
     return figure
