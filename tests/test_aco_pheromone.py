@@ -96,7 +96,7 @@ def test_deposit_uses_the_turn_aware_cost_when_turn_weight_is_set():
     blocked[:, 2] = False
     grid = GridMap(blocked, name="ell", motion=MotionModel(4))
     problem = Problem(grid, (0, 0), (2, 2))
-    planner = ModifiedACO(ants=1, staged=False, turn_weight=2.0)
+    planner = ModifiedACO(ants=1, staged=False, turn_weight=2.0, turn_cost_in="both")
     result = planner.solve(problem, Budget(iterations=1), seed=0)
     cost = 4.0 + 2.0 * 0.3
     assert result.trace.best_cost[-1] == pytest.approx(cost)

@@ -209,7 +209,7 @@ def test_classic_and_modified_differ_only_in_defaults():
     differ = {k for k in classic if classic[k] != modified[k]}
     assert differ == {
         "turning_operator", "dead_end", "mark_dead_ends", "mark_rule", "staged", "stage_draw",
-        "turn_weight",
+        "turn_weight", "turn_cost_in",
     }  # fmt: skip
     assert (ClassicACO.name, ModifiedACO.name) == ("aco-classic", "aco-modified")
     assert type(ModifiedACO(**classic).solve) is type(ClassicACO().solve)
@@ -225,10 +225,13 @@ def test_the_papers_defaults():
 
 def test_the_standard_variants_papers_parameters():
     mmas, acs = MaxMinACO(), AntColonySystem()
+    # MAX-MIN adapted to 200 iterations: rho by the N/8 rule, the branching reset, the schedule
     assert (mmas.rho, mmas.rho_form, mmas.p_best, mmas.deposit) == (
-        0.02, "evaporation", 0.05, "iteration_best",
+        0.1, "evaporation", 0.05, "iteration_best",
     )  # fmt: skip
-    assert mmas.pheromone_bounds == "mmas" and mmas.reinit_after is not None
+    assert mmas.pheromone_bounds == "mmas" and mmas.reinit_after == 10
+    assert (mmas.reinit_branching, mmas.global_best_schedule) == (1.05, "stutzle")
+    assert mmas.global_best_every is None and mmas.trail_smoothing == 1.0
     assert (acs.q0, acs.local_update, acs.rho, acs.deposit) == (0.9, 0.1, 0.1, "global_best")
     assert acs.evaporation_on == "deposited" and acs.tau0_rule == "nearest_neighbour"
     # the shared budget, heuristic and motion handling: only the pheromone rules differ

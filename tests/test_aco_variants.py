@@ -138,7 +138,7 @@ def test_max_min_pheromone_stays_between_its_bounds(pockets):
         assert result.solved
         tau = pheromone_after(planner.settings, pockets, Budget(), seed)[legal]
         cost = result.trace.best_cost[-1]
-        tau_max = 1.0 / (0.02 * cost)  # Q / ((1 - keep) L_best), Q = 1, keep = 0.98
+        tau_max = 1.0 / (planner.rho * cost)  # Q / ((1 - keep) L_best), Q = 1, keep = 1 - rho
         root = 0.05 ** (1.0 / (len(result.path) - 1))
         tau_min = tau_max * (1 - root) / ((n_moves / 2 - 1) * root)
         assert tau.max() <= tau_max * (1 + 1e-9)

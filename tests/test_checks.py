@@ -102,7 +102,7 @@ def test_did_you_mean_has_one_wording():
         (
             lambda: ModifiedACO(mark_rule="stuk"),
             InvalidParameterError,
-            "mark_rule = 'stuk': must be 'stuck' or 'dead_end'; did you mean",
+            "mark_rule = 'stuk': must be one of 'stuck', 'dead_end', 'pocket'; did you mean",
         ),
         (
             lambda: RRTStar(goal_bias=1.5),

@@ -60,7 +60,9 @@ def test_every_kernel_counter_is_listed_once_with_its_index():
     metrics = {c.metric for c in COUNTERS if c.metric is not None}
     # the colonies' metrics: the counters that are metrics and the two rates worked out of them
     assert metrics <= set(METRICS)
-    assert {m.name for m in set(METRICS) - metrics} == {"death_rate", "first_death_rate"}
+    assert {m.name for m in set(METRICS) - metrics} == {
+        "death_rate", "first_death_rate", "branching_min", "branching_final"
+    }  # fmt: skip
 
 
 def test_every_builtin_planner_declares_its_family_and_its_work_counters():

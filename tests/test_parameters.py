@@ -180,11 +180,12 @@ def test_the_colony_settings_fill_every_parameter_field_of_the_kernel():
     assert kernel.ColonyRun._fields == ("tables", "settings", "query", "outputs")
     # the types the compiled loop was compiled for (another type would compile it again)
     kinds = {
-        bool: "backtrack mark mark_only_dead_ends staged stage_per_ant symmetric evaporate_all "
-        "bounded tau0_nearest_neighbour use_turn",
-        int: "ants max_backtrack mark_lifetime deposit global_best_every reinit_after max_steps",
+        bool: "backtrack mark staged stage_per_ant symmetric evaporate_all bounded "
+        "tau0_nearest_neighbour use_turn gb_schedule",
+        int: "ants max_backtrack mark_rule mark_lifetime deposit global_best_every reinit_after "
+        "max_steps",
         float: "alpha keep q tau0 turn_weight_deposit turn_weight_best early_random late_greedy "
-        "p_best q0 xi",
+        "p_best q0 xi reinit_branching trail_smoothing",
     }
     typed = {name: kind for kind, names in kinds.items() for name in names.split()}
     other = ModifiedACO(alpha=2, max_steps=9, ants=3, mark_lifetime=2, turning_operator=None)

@@ -73,8 +73,9 @@ class ColonyPlanner(Planner):
     )
     heuristic: str = param(
         "goal",
-        "eta = 1 / d with d the distance from the candidate cell to the goal ('goal') "
-        "or the move's length d_ij ('step', the paper's text)",
+        "eta = 1 / d with d the move's length d_ij ('step': the paper's eq. 1) or the distance "
+        "from the candidate cell to the goal ('goal': this project's choice, measured better for "
+        "every colony)",
         choices=("goal", "step"),
     )
     turning_operator: tuple[float, ...] | None = param(
@@ -87,14 +88,15 @@ class ColonyPlanner(Planner):
     )
     dead_end: str = param(
         "die",
-        "an ant with no feasible move: 'die' ends its walk (classic), "
-        "'backtrack' steps back to its previous cell",
+        "an ant with no feasible move: 'die' ends its walk (Ant System, ACS, MAX-MIN as "
+        "published), 'backtrack' steps back to its previous cell (our reading of the paper's "
+        "'go back to the last point'; the cell left stays in the ant's tabu list)",
         choices={"die": False, "backtrack": True},
         target="backtrack",
     )
     max_backtrack: int | None = param(
         None,
-        "steps back allowed per walk",
+        "steps back allowed per walk, then the ant dies (the bounded reading of stepping back)",
         type=int,
         minimum=1,
         none="as many as needed",
@@ -109,10 +111,13 @@ class ColonyPlanner(Planner):
     )
     mark_rule: str = param(
         "stuck",
-        "which such cells are marked: 'stuck' every one (the paper's words), 'dead_end' only a "
-        "cell with at most one open neighbour, the ant's own trail counting as open",
-        choices={"stuck": False, "dead_end": True},
-        target="mark_only_dead_ends",
+        "which such cells are marked: 'stuck' every one (the paper's words; with backtrack, the "
+        "literal step back: the cell left behind is marked), 'dead_end' only a cell with at most "
+        "one open neighbour, 'pocket' a cell whose marking lengthens no route (pockets fill "
+        "from their end; never cuts start from goal); the ant's own trail counts as open",
+        # kernel.MARK_STUCK, MARK_DEAD_END, MARK_POCKET
+        choices={"stuck": 0, "dead_end": 1, "pocket": 2},
+        target="mark_rule",
     )
     mark_lifetime: int | None = param(
         None,
@@ -199,6 +204,14 @@ class ColonyPlanner(Planner):
         none_code=0,
         target="global_best_every",
     )
+    global_best_schedule: str = param(
+        "fixed",
+        "deposit 'iteration_best' only: 'fixed' (global_best_every), or 'stutzle': the best path "
+        "since the last reset deposits every u-th iteration, u = 25, 5, 3, 2, 1 from 0, 25, 75, "
+        "125, 250 iterations after it (Stutzle and Hoos)",
+        choices={"fixed": False, "stutzle": True},
+        target="gb_schedule",
+    )
     evaporation_on: str = param(
         "all",
         "which edges evaporate: 'all', or only the 'deposited' ones (ACS's global update)",
@@ -217,13 +230,32 @@ class ColonyPlanner(Planner):
     )
     reinit_after: int | None = param(
         None,
-        "MAX-MIN (pheromone_bounds 'mmas'): every edge back to tau_max after this many "
-        "iterations without a better path, or when all successful ants took one path",
+        "MAX-MIN (pheromone_bounds 'mmas'): reset the trails after this many iterations without "
+        "a better path; without reinit_branching also when all successful ants took one path",
         type=int,
         minimum=1,
         none="never",
         none_code=0,
         target="reinit_after",
+    )
+    reinit_branching: float | None = param(
+        None,
+        "MAX-MIN: reset only once the lambda-branching factor (lambda 0.05) on the best path is "
+        "at most this and reinit_after iterations passed without a better path (Stutzle and "
+        "Hoos's convergence test)",
+        type=float,
+        minimum=1,
+        none="the clock of reinit_after alone",
+        none_code=0.0,
+        target="reinit_branching",
+    )
+    trail_smoothing: float = param(
+        1.0,
+        "MAX-MIN: a reset moves every trail this share of the way to tau_max (1: all the way; "
+        "Stutzle and Hoos's trail smoothing below 1)",
+        above=0,
+        maximum=1,
+        target="trail_smoothing",
     )
     q0: float = param(
         0.0,
@@ -255,15 +287,25 @@ class ColonyPlanner(Planner):
         if early > late:
             rule = "must be [early_end, late_start] with early_end <= late_start"
             raise check.fail("stage_bounds", given_bounds, rule)
-        if self.reinit_after is not None and self.pheromone_bounds != "mmas":
-            rule = 'needs pheromone_bounds="mmas" (it resets to tau_max)'
-            raise check.fail("reinit_after", self.reinit_after, rule)
+        for name, unset in (("reinit_after", None), ("reinit_branching", None),
+                            ("trail_smoothing", 1.0)):  # fmt: skip
+            if getattr(self, name) != unset and self.pheromone_bounds != "mmas":
+                rule = 'needs pheromone_bounds="mmas" (it resets to tau_max)'
+                raise check.fail(name, getattr(self, name), rule)
+        if self.reinit_branching is not None and self.reinit_after is None:
+            rule = "needs reinit_after (the iterations without a better path before a reset)"
+            raise check.fail("reinit_branching", self.reinit_branching, rule)
         if self.pheromone_bounds == "mmas" and self.evaporation_on != "all":
             rule = 'needs evaporation_on="all" (the bounds follow every edge)'
             raise check.fail("pheromone_bounds", self.pheromone_bounds, rule)
         if self.global_best_every is not None and self.deposit != "iteration_best":
             rule = 'applies to deposit="iteration_best" only'
             raise check.fail("global_best_every", self.global_best_every, rule)
+        if self.global_best_schedule == "stutzle" and (
+            self.deposit != "iteration_best" or self.global_best_every is not None
+        ):
+            rule = 'needs deposit="iteration_best" and global_best_every=None (it is the schedule)'
+            raise check.fail("global_best_schedule", self.global_best_schedule, rule)
         object.__setattr__(self, "_settings", self._colony_settings())
 
     def _colony_settings(self) -> ColonySettings:
@@ -302,7 +344,10 @@ def _declared(cls: type, name: str) -> Param:
 
 @dataclass(frozen=True)
 class ClassicACO(ColonyPlanner):
-    """The Ant System of the paper's section 2: roulette on eq. 1, residue update, dead ants die."""
+    """Ant System as the paper's section 2 gives it: the roulette on eq. 1's weights, eqs. 2-3 with
+    rho the residue, ants that find no move die. One choice is this project's, not the paper's:
+    the heuristic is the goal distance (`heuristic="goal"`; eq. 1's eta = 1/d_ij is "step",
+    measured worse for every colony: docs/aco.md)."""
 
     name: ClassVar[str] = "aco-classic"
     standing: ClassVar[str] = "reference"
@@ -310,7 +355,11 @@ class ClassicACO(ColonyPlanner):
 
 @dataclass(frozen=True)
 class ModifiedACO(ColonyPlanner):
-    """The paper's section 3: the four mechanisms on; each one can be switched off alone."""
+    """The paper's section 3: the turning operator (eq. 5), stepping back with shared "not to go"
+    marks, the staged choice and the turn-aware length that picks the best path; each one can be
+    switched off alone. Where the text leaves a choice open the defaults are this project's
+    measured readings (docs/aco.md, "Readings of the paper"): unlimited steps back with the
+    `pocket` mark rule, the stage drawn once per ant, the goal-distance heuristic."""
 
     name: ClassVar[str] = "aco-modified"
     standing: ClassVar[str] = "candidate"
@@ -318,30 +367,36 @@ class ModifiedACO(ColonyPlanner):
     turning_operator: tuple[float, ...] | None = PAPER_TURNING_OPERATOR
     dead_end: str = "backtrack"
     mark_dead_ends: bool = True
-    mark_rule: str = "dead_end"
+    mark_rule: str = "pocket"
     staged: bool = True
     stage_draw: str = "ant"
     turn_weight: float = 1.0
+    turn_cost_in: str = "best"
 
 
 @dataclass(frozen=True)
 class MaxMinACO(ColonyPlanner):
-    """MAX-MIN Ant System (Stutzle and Hoos 2000) on the same colony: only the iteration's best
-    ant deposits (the best so far every 5th iteration), pheromone held in [tau_min, tau_max]
-    with tau_max = Q / ((1 - keep) L_best) and tau_min from p_best = 0.05, started at tau_max and
-    reset to it after 50 iterations without a better path. Evaporation 0.02, the paper's value;
-    ants, iterations, alpha, beta and the heuristic are the shared ones (docs/aco.md)."""
+    """MAX-MIN Ant System (Stutzle and Hoos 2000) on the same colony, adapted to a 200-iteration
+    run: the iteration's best ant deposits, and the best since the last reset on their growing
+    schedule (every 25th iteration, then 5th, 3rd, 2nd, every); pheromone held in [tau_min,
+    tau_max] with tau_max = Q / ((1 - keep) L_best) and tau_min from p_best = 0.05, started at
+    tau_max and reset to it once the lambda-branching factor on the best path is at most 1.05
+    and 10 iterations brought no better path. Evaporation 0.1 by the rule that an unreinforced
+    trail falls below the lambda cut-off within an eighth of the run (their 0.02 suits runs of
+    thousands of iterations); ants, iterations, alpha, beta and the heuristic are the shared
+    ones (docs/aco.md)."""
 
     name: ClassVar[str] = "aco-mmas"
     standing: ClassVar[str] = "standard"
 
-    rho: float = 0.02
+    rho: float = 0.1
     rho_form: str = "evaporation"
     q: float = 1.0
     deposit: str = "iteration_best"
-    global_best_every: int | None = 5
+    global_best_schedule: str = "stutzle"
     pheromone_bounds: str = "mmas"
-    reinit_after: int | None = 50
+    reinit_after: int | None = 10
+    reinit_branching: float | None = 1.05
 
 
 @dataclass(frozen=True)

@@ -65,6 +65,21 @@ STAGNATION_ITERATION = MetricSpec(
 )
 
 
+BRANCHING_MIN = MetricSpec(
+    "branching_min",
+    "Lowest branching",
+    "branches",
+    "the lowest lambda-branching factor (lambda 0.05) on the best path over the run's iterations; "
+    "1 = one branch stands out at every cell, converged (ACO)",
+)
+BRANCHING_FINAL = MetricSpec(
+    "branching_final",
+    "Final branching",
+    "branches",
+    "the lambda-branching factor (lambda 0.05) on the returned path after the last iteration (ACO)",
+)
+
+
 @dataclass(frozen=True)
 class Counter:
     """One entry of the kernel's `stats` array, reported under `name`."""
@@ -100,8 +115,8 @@ COUNTERS: tuple[Counter, ...] = (
 )
 
 # The metrics of a colony's trials, in the order the report shows them: the work counter, then
-# the mechanism diagnostics (the two death rates are worked out by the engine from the counters
-# and the trace).
+# the mechanism diagnostics (the two death rates and the two branching factors are worked out by
+# the engine from the counters and the trace; docs/aco.md, "The lambda-branching factor").
 METRICS: tuple[MetricSpec, ...] = (
     ANT_STEPS,
     FIRST_DEATH_RATE,
@@ -111,4 +126,6 @@ METRICS: tuple[MetricSpec, ...] = (
     MARKS_PLACED,
     CELLS_MARKED,
     STAGNATION_ITERATION,
+    BRANCHING_MIN,
+    BRANCHING_FINAL,
 )

@@ -34,6 +34,7 @@ EXTRA_SERIES = {
     "random_moves": kernel.S_RANDOM_MOVES,
     "roulette_moves": kernel.S_ROULETTE_MOVES,
     "greedy_moves": kernel.S_GREEDY_MOVES,
+    "branching": kernel.S_BRANCHING,
 }
 
 # Stats reported from the kernel's counters: name -> index in its `stats` array (counters.py).
@@ -92,6 +93,17 @@ def _death_rates(stats: np.ndarray, series: np.ndarray, ants: int) -> dict[str, 
     }
 
 
+def _branching_stats(branching: np.ndarray) -> dict[str, float]:
+    """branching_min and branching_final from the trace's row (nan before a first path): absent
+    when the run never had a path."""
+    if not np.isfinite(branching).any():
+        return {}
+    return {
+        "branching_min": float(np.nanmin(branching)),
+        "branching_final": float(branching[-1]),
+    }
+
+
 def _run(
     settings: ColonySettings, problem: Problem, budget: Budget, seed: int
 ) -> tuple[Result, np.ndarray]:
@@ -134,6 +146,7 @@ def _run(
     frame_at = np.asarray([k for k in fields.FRAME_AT if k <= iterations], dtype=np.int64)
     frames = np.empty((frame_at.size, h * w), dtype=np.int64)  # only the paths' cells are touched
     frame_len = np.zeros(frame_at.size, dtype=np.int64)
+    marked = np.zeros(h * w, dtype=np.uint8)
     remaining = deadline.remaining_seconds()
     stop_at = time.perf_counter() + remaining if math.isfinite(remaining) else math.inf
 
@@ -146,6 +159,8 @@ def _run(
             eta_beta=eta_beta,
             turn_beta=turn_beta,
             turn_cost=turn_cost,
+            move_rc=moves.move_rc,
+            width=w,
         ),
         settings=kernel.KernelSettings(**own),
         query=kernel.RunQuery(
@@ -168,6 +183,7 @@ def _run(
             stats=stats,
             frames=frames,
             frame_len=frame_len,
+            marked=marked,
         ),
     )
     best_len = kernel.run_colony(run)
@@ -186,12 +202,15 @@ def _run(
     for name, i in ZERO_IS_ABSENT.items():  # absent when it never happened (no stagnation)
         if stats[i] > 0:
             out_stats[name] = int(stats[i])
+    out_stats.update(_branching_stats(series[kernel.S_BRANCHING, :done]))
     frame_cells, frame_iterations = fields.frame_paths(frames, frame_len, frame_at, done)
     extras = {
         fields.PHEROMONE: fields.incoming_pheromone(tau, grid),
         fields.FRAMES: frame_cells,
         fields.FRAME_ITERATIONS: frame_iterations,
     }
+    if stats[kernel.MARKS_PLACED] > 0:
+        extras[fields.MARKS] = marked.reshape(h, w)
     if best_len == 0:
         why = "time budget" if stats[kernel.STOPPED_BY_TIME] else f"{done} iterations"
         message = f"no ant reached the goal in {why}"

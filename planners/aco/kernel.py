@@ -69,7 +69,18 @@ S_RANDOM_MOVES = 10
 S_ROULETTE_MOVES = 11
 S_GREEDY_MOVES = 12
 S_ANTS_DIED = 13
-N_SERIES = 14
+# The lambda-branching factor (lambda = BRANCHING_LAMBDA) averaged over the cells of the best path
+# so far, the goal excluded (`_branching`; docs/aco.md, "The lambda-branching factor").
+S_BRANCHING = 14
+N_SERIES = 15
+
+# Stutzle and Hoos's lambda for the lambda-branching factor.
+BRANCHING_LAMBDA = 0.05
+
+# Which stuck cells are marked "not to go" (KernelSettings.mark_rule).
+MARK_STUCK = 0  # every one (the paper's words)
+MARK_DEAD_END = 1  # a cell with at most one open neighbour
+MARK_POCKET = 2  # a cell whose marking can lengthen no route (`_pocket_mark_ok`)
 
 # Choice modes of the staged rule.
 MODE_ROULETTE = 0
@@ -240,6 +251,65 @@ def _stagnation(
 
 
 @njit(cache=True)
+def _branching(
+    best_path: np.ndarray,
+    best_len: int,
+    legal: np.ndarray,
+    tau_stored: np.ndarray,
+    scale: float,
+    tau_floor: float,
+    n_moves: int,
+) -> float:
+    """The lambda-branching factor (lambda = BRANCHING_LAMBDA) averaged over the cells of a path,
+    the goal excluded; nan for no path.
+
+    At cell i the branches are i's legal moves (the map's: marks and tabu lists do not count)
+    with their true pheromone tau_ij = max(stored * scale, tau_floor);
+    b(i) = #{j : tau_ij >= tau_floor + lambda (max_j tau_ij - tau_floor)}. tau_floor is the
+    colony's lower trail limit: MAX-MIN's tau_min, ACS's tau0 (its local update pulls every
+    walked edge back to it), 0 for Ant System and the modified colony. Where an edge of i rests
+    on the floor this is Stutzle and Hoos's tau_min_i + lambda (tau_max_i - tau_min_i). 1 = one
+    branch stands out at every cell (converged); the number of legal moves = uniform. Costs the
+    path's cells times the moves.
+    """
+    total = 0.0
+    counted = 0
+    for i in range(best_len - 1):
+        base = best_path[i] * n_moves
+        hi = -math.inf
+        for k in range(n_moves):
+            if legal[base + k]:
+                hi = max(hi, tau_stored[base + k] * scale, tau_floor)
+        if hi == -math.inf:
+            continue
+        cutoff = tau_floor + BRANCHING_LAMBDA * (hi - tau_floor)
+        b = 0
+        for k in range(n_moves):
+            if legal[base + k] and max(tau_stored[base + k] * scale, tau_floor) >= cutoff:
+                b += 1
+        total += b
+        counted += 1
+    return total / counted if counted > 0 else math.nan
+
+
+@njit(cache=True)
+def _smooth(
+    tau_stored: np.ndarray,
+    scale: float,
+    tau_floor: float,
+    tau_max: float,
+    share: float,
+    legal: np.ndarray,
+) -> None:
+    """MAX-MIN's trail smoothing, tau <- tau + share (tau_max - tau) on every legal edge, with
+    the lazy lower bound folded in (share 0 folds it in alone); stores true values (the caller
+    sets the scale to 1)."""
+    for edge in range(tau_stored.size):
+        t = max(tau_stored[edge] * scale, tau_floor)
+        tau_stored[edge] = t + share * (tau_max - t) if legal[edge] else t
+
+
+@njit(cache=True)
 def _deposit_path(
     path: np.ndarray,
     path_dir: np.ndarray,
@@ -388,6 +458,8 @@ class MapTables(NamedTuple):
     eta_beta: np.ndarray  # float64 (cells * moves): static heuristic ** beta, 0 where illegal
     turn_beta: np.ndarray  # float64 (moves + 1, moves): turning operator ** beta by heading
     turn_cost: np.ndarray  # float64 (moves + 1, moves): 1 - h(theta) for the path cost
+    move_rc: np.ndarray  # int64 (moves, 2): (row, column) step of each move
+    width: int  # the map's columns (a cell is row * width + column)
 
 
 class KernelSettings(NamedTuple):
@@ -406,7 +478,7 @@ class KernelSettings(NamedTuple):
     backtrack: bool
     max_backtrack: int
     mark: bool
-    mark_only_dead_ends: bool  # False: mark every cell an ant got stuck in (the paper's words)
+    mark_rule: int  # MARK_STUCK, MARK_DEAD_END or MARK_POCKET
     mark_lifetime: int  # iterations a mark lasts; <= 0: the rest of the run
     staged: bool
     stage_per_ant: bool  # one stage draw per walk instead of per move
@@ -419,6 +491,12 @@ class KernelSettings(NamedTuple):
     bounded: bool  # MAX-MIN pheromone bounds
     p_best: float
     reinit_after: int  # MAX-MIN: reset after this many iterations without a better path; 0 none
+    # MAX-MIN as Stutzle and Hoos: reset only once the lambda-branching factor on the best path is
+    # at most this (and reinit_after iterations passed without a better path; the "all ants on
+    # one path" trigger is then off); 0 = the clock of reinit_after alone
+    reinit_branching: float
+    trail_smoothing: float  # a reset moves tau by this share towards tau_max; 1 = to tau_max
+    gb_schedule: bool  # Stutzle and Hoos's schedule of restart-best deposits (25/5/3/2/1)
     q0: float  # ACS: probability of taking the most attractive move
     xi: float  # ACS local update tau <- (1 - xi) tau + xi tau0 after each move; 0 off
     max_steps: int
@@ -450,6 +528,7 @@ class RunOutputs(NamedTuple):
     stats: np.ndarray  # int64 (N_STATS)
     frames: np.ndarray  # int64 (frames, cells): the best path after each frame_at iteration
     frame_len: np.ndarray  # int64 (frames): its cells (0: no path yet, or never reached)
+    marked: np.ndarray  # uint8 (cells): 1 where a mark holds at the end (written if any was placed)
 
 
 class ColonyRun(NamedTuple):
@@ -478,6 +557,12 @@ class Work(NamedTuple):
     cand_w: np.ndarray  # float64 (moves): each candidate's weight (0 if closed)
     counts: np.ndarray  # int64 (N_COUNTS): this iteration's counters
     floats: np.ndarray  # float64 (N_FLOATS): the run's changing numbers
+    rb_path: np.ndarray  # int64: the best path since the last reset (Stutzle and Hoos's schedule)
+    rb_dir: np.ndarray
+    pocket_no: np.ndarray  # uint8 (cells): the pocket rule's cached "no" verdicts
+    ring_cell: np.ndarray  # int64 (9): the pocket rule's scratch over a cell's 3x3 ring
+    ring_via: np.ndarray  # float64 (9)
+    ring_dist: np.ndarray  # float64 (9, 9)
 
 
 # Slots of Work.counts: the iteration's counters (reset each iteration) and the run's ints.
@@ -495,8 +580,10 @@ C_FIRST_LEN = 10  # cells of the iteration's first path to the goal
 C_ONE_PATH = 11  # 1 while every path this iteration equals the first (tracked only if needed)
 C_BEST_LEN = 12  # cells of the best path so far (0 = none yet)
 C_LAST_CHANGE = 13  # iteration of the last better path or reset (MAX-MIN reinitialisation)
+C_RB_LEN = 14  # cells of the best path since the last reset (0 = none)
+C_LAST_RESET = 15  # iteration of the last reset (0 before any)
 C_ITERATION_COUNTS = 8  # slots 0..7 are reset at the start of every iteration
-N_COUNTS = 14
+N_COUNTS = 16
 
 # Slots of Work.floats.
 F_BEST_COST = 0  # planner cost of the best path so far
@@ -510,7 +597,8 @@ F_TAU_MIN = 7  # MAX-MIN bounds (0 and inf without)
 F_TAU_MAX = 8
 F_FLOOR_W = 9  # tau_min ** alpha in stored units (the walk's lower bound on a weight); 0 none
 F_TAU0 = 10  # the initial pheromone (ACS's nearest-neighbour rule may set it)
-N_FLOATS = 11
+F_RB_COST = 11  # deposit cost of the best path since the last reset
+N_FLOATS = 12
 
 
 @njit(cache=True)
@@ -536,6 +624,8 @@ def _work(tables: MapTables, settings: KernelSettings, tau_stored: np.ndarray) -
     n_moves = tables.move_delta.size
     n_cells = tables.legal.size // n_moves
     ib_cells = n_cells if settings.deposit == DEPOSIT_ITERATION_BEST else 1
+    rb_cells = n_cells if settings.gb_schedule else 1
+    pocket_cells = n_cells if settings.mark_rule == MARK_POCKET else 1
     work = Work(
         closed=np.zeros(n_cells, dtype=np.int64),
         path=np.empty(n_cells, dtype=np.int64),
@@ -550,6 +640,12 @@ def _work(tables: MapTables, settings: KernelSettings, tau_stored: np.ndarray) -
         cand_w=np.empty(n_moves, dtype=np.float64),
         counts=np.zeros(N_COUNTS, dtype=np.int64),
         floats=np.zeros(N_FLOATS, dtype=np.float64),
+        rb_path=np.empty(rb_cells, dtype=np.int64),
+        rb_dir=np.empty(rb_cells, dtype=np.int64),
+        pocket_no=np.zeros(pocket_cells, dtype=np.uint8),
+        ring_cell=np.empty(9, dtype=np.int64),
+        ring_via=np.empty(9, dtype=np.float64),
+        ring_dist=np.empty((9, 9), dtype=np.float64),
     )
     refresh_all_weights(work.weight, tau_stored, tables.eta_beta, settings.alpha)
     return work
@@ -624,13 +720,102 @@ def _choose_move(
     return state, k
 
 
+@njit(cache=True, _nrt=False)
+def _pocket_mark_ok(cur: int, walk: int, tables: MapTables, work: Work) -> bool:
+    """May `cur` become "not to go" for every ant (mark_rule "pocket")? Yes when every two open
+    cells one legal move from `cur` are joined inside its 3x3 ring (through open cells, by the
+    map's own legal moves) by a detour no longer than the two moves through `cur`.
+
+    Open = a free cell not marked: marks by any ant count as blocked, any ant's trail (stamps
+    <= walk) as open. Then every route through `cur` has a detour as short, so marking it never
+    lengthens the shortest path between two open cells; by induction over the marks (each judged
+    on the marks standing), no sequence of such marks cuts the start from the goal or lengthens
+    the optimum. A pocket's end and its corners pass, so a pocket of any width fills from its end
+    to its mouth as ants keep getting stuck in it; a cell on a straight wall or in open space does
+    not. Local (the ring only), so it costs a constant, paid only when an ant is stuck; it needs
+    no optimum and no start-goal bookkeeping. Tests: tests/test_aco_pocket_marks.py; docs/aco.md,
+    "Marks".
+    """
+    legal, move_delta, move_rc = tables.legal, tables.move_delta, tables.move_rc
+    step_len, reverse_move, closed = tables.step_len, tables.reverse_move, work.closed
+    ring_cell, via, dist = work.ring_cell, work.ring_via, work.ring_dist
+    n_moves = move_delta.size
+    base = cur * n_moves
+    # quick reject: two open neighbours on opposite sides have no detour as short inside the
+    # ring (2 against 2.83 orthogonally, 2.83 against 3.41 diagonally), under every motion
+    # model; most cells of open space and of straight walls stop here
+    for k in range(n_moves):
+        if legal[base + k] and closed[cur + move_delta[k]] <= walk:
+            back = reverse_move[k]
+            if legal[base + back] and closed[cur + move_delta[back]] <= walk:
+                return False
+    # ring slots (dr + 1) * 3 + (dc + 1); slot 4 is cur itself
+    for slot in range(9):
+        ring_cell[slot] = -1
+        via[slot] = math.inf  # length of the move cur -> slot, for open neighbours
+    n_need = 0
+    for k in range(n_moves):
+        if legal[base + k]:
+            nxt = cur + move_delta[k]
+            if closed[nxt] <= walk:
+                slot = (move_rc[k, 0] + 1) * 3 + (move_rc[k, 1] + 1)
+                ring_cell[slot] = nxt
+                via[slot] = step_len[k]
+                n_need += 1
+    if n_need <= 1:
+        return True
+    # ring cells that are no move of cur (4-connected diagonals, blocked corners) can still carry
+    # a detour: found from the open ring cells' own legal moves, then all-pairs shortest paths
+    for i in range(9):
+        for j in range(9):
+            dist[i, j] = math.inf
+    grown = True
+    while grown:
+        grown = False
+        for slot in range(9):
+            cell = ring_cell[slot]
+            if cell < 0:
+                continue
+            sr = slot // 3 - 1
+            sc = slot % 3 - 1
+            for k in range(n_moves):
+                if not legal[cell * n_moves + k]:
+                    continue
+                tr = sr + move_rc[k, 0]
+                tc = sc + move_rc[k, 1]
+                if tr < -1 or tr > 1 or tc < -1 or tc > 1 or (tr == 0 and tc == 0):
+                    continue
+                target = cell + move_delta[k]
+                if closed[target] > walk:
+                    continue
+                t = (tr + 1) * 3 + (tc + 1)
+                if ring_cell[t] < 0:
+                    ring_cell[t] = target
+                    grown = True
+                dist[slot, t] = min(dist[slot, t], step_len[k])
+    for m in range(9):
+        for i in range(9):
+            for j in range(9):
+                if dist[i, m] + dist[m, j] < dist[i, j]:
+                    dist[i, j] = dist[i, m] + dist[m, j]
+    for i in range(9):
+        if via[i] == math.inf:
+            continue
+        for j in range(i + 1, 9):
+            if via[j] != math.inf and dist[i, j] > via[i] + via[j] + 1e-9:
+                return False
+    return True
+
+
 @njit(cache=True, inline="always", _nrt=False)
 def _mark_dead_end(
-    cur: int, walk: int, mark_until: int, settings: KernelSettings, tables: MapTables, closed
+    cur: int, walk: int, mark_until: int, settings: KernelSettings, tables: MapTables, work: Work
 ) -> bool:
     """At a cell where an ant found no feasible move: mark it "not to go" for every ant by the
     mark rule (never the start, which the caller excludes). Returns whether it was marked."""
-    if settings.mark_only_dead_ends:
+    closed = work.closed
+    rule = settings.mark_rule
+    if rule == MARK_DEAD_END:
         # a dead end for every ant: at most one legal unmarked neighbour, the ant's own trail
         # counting as open (visits are stamps <= walk)
         legal, move_delta = tables.legal, tables.move_delta
@@ -642,6 +827,23 @@ def _mark_dead_end(
             exits += legal[base + k] != 0 and closed[nxt] <= walk
         if exits > 1:
             return False
+    elif rule == MARK_POCKET:
+        # the verdict depends on the map and the marks only (any trail counts as open), so a
+        # "no" holds until a mark lands in cur's ring, while marks are permanent
+        cache = settings.mark_lifetime <= 0
+        if cache and work.pocket_no[cur]:
+            return False
+        if not _pocket_mark_ok(cur, walk, tables, work):
+            if cache:
+                work.pocket_no[cur] = 1
+            return False
+        if cache:
+            width, n_cells = tables.width, closed.size
+            for dr in range(-1, 2):
+                for dc in range(-1, 2):
+                    near = cur + dr * width + dc
+                    if 0 <= near < n_cells:
+                        work.pocket_no[near] = 0
     closed[cur] = mark_until
     return True
 
@@ -753,7 +955,7 @@ def _walk(
             if (
                 mark
                 and cur != start
-                and _mark_dead_end(cur, walk, mark_until, settings, tables, closed)
+                and _mark_dead_end(cur, walk, mark_until, settings, tables, work)
             ):
                 marks += 1
             if backtrack and plen > 1 and backs_left > 0:
@@ -876,18 +1078,34 @@ def _take_path(run: ColonyRun, work: Work, plen: int, it: int) -> None:
         counts[C_IB_LEN] = plen
         _copy(path, work.ib_path, plen)
         _copy(path_dir, work.ib_dir, plen)
+    if settings.gb_schedule and deposit_cost < floats[F_RB_COST]:
+        # the best path since the last reset (Stutzle and Hoos's restart-best)
+        floats[F_RB_COST] = deposit_cost
+        counts[C_RB_LEN] = plen
+        _copy(path, work.rb_path, plen)
+        _copy(path_dir, work.rb_dir, plen)
 
 
 @njit(cache=True, _nrt=False)
 def _deposit_one_path(run: ColonyRun, work: Work, it: int) -> None:
     """MAX-MIN and ACS: the one path that deposits this iteration (eq. 3 on it): the best so far
     (ACS; MAX-MIN every global_best_every-th iteration, or when no ant reached the goal), else
-    the iteration's best."""
+    the iteration's best. With Stutzle and Hoos's schedule (gb_schedule; their ACOTSP's
+    mmas_update) the best path since the last reset deposits every u-th iteration, u = 25, 5,
+    3, 2, 1 from 0, 25, 75, 125 and 250 iterations after the reset, else the iteration's best."""
     settings, outputs, counts, floats = run.settings, run.outputs, work.counts, work.floats
     use_best = settings.deposit == DEPOSIT_GLOBAL_BEST or counts[C_IB_LEN] == 0
     if settings.global_best_every > 0 and (it + 1) % settings.global_best_every == 0:
         use_best = True
-    if use_best:
+    if settings.gb_schedule:
+        since = it - counts[C_LAST_RESET]
+        period = 25 if since < 25 else 5 if since < 75 else 3 if since < 125 else 2
+        period = 1 if since >= 250 else period
+        use_best = counts[C_IB_LEN] == 0 or since % period == 0
+    if use_best and settings.gb_schedule and counts[C_RB_LEN] > 0:
+        cost, src, src_dir = floats[F_RB_COST], work.rb_path, work.rb_dir
+        src_len = counts[C_RB_LEN]
+    elif use_best:
         cost, src, src_dir = floats[F_BEST_DEPOSIT_COST], outputs.best_path, outputs.best_dir
         src_len = counts[C_BEST_LEN]
     else:
@@ -928,19 +1146,46 @@ def _update_trails(run: ColonyRun, work: Work, it: int, had_best: bool) -> None:
             scale = 1.0
             renormalised = True
         else:
-            scale, renormalised = bounded_update(
+            if tau_min < tau_min_old:
+                # tau_min falls when a better path has more moves (it follows the best path's
+                # cost and its number of decisions): the lazy lower bound would then under-read
+                # every edge resting on the old one, so the old bound is written in first
+                _smooth(tau_stored, scale, tau_min_old, 0.0, 0.0, tables.legal)
+                scale = 1.0
+                renormalised = True
+            scale, folded = bounded_update(
                 tau_stored, scale, delta, touched, n_touched, keep, query.scale_floor,
                 tau_min_old, tau_min, tau_max,
             )  # fmt: skip
-        if settings.reinit_after > 0 and (
-            it - counts[C_LAST_CHANGE] >= settings.reinit_after
-            or (counts[C_ONE_PATH] and counts[C_REACHED] >= 2)
-        ):
-            _fill(tau_stored, tau_max)
+            renormalised = renormalised or folded
+        if settings.reinit_branching > 0.0:
+            # Stutzle and Hoos: reset once the trails have converged (the lambda-branching factor
+            # on the best path at most reinit_branching) and no better path came for a while
+            converged = _branching(
+                run.outputs.best_path, best_len, tables.legal, tau_stored, scale, tau_min,
+                tables.move_delta.size,
+            )  # fmt: skip
+            reset = (
+                converged <= settings.reinit_branching
+                and it - counts[C_LAST_CHANGE] >= settings.reinit_after
+            )
+        else:
+            reset = settings.reinit_after > 0 and (
+                it - counts[C_LAST_CHANGE] >= settings.reinit_after
+                or (counts[C_ONE_PATH] and counts[C_REACHED] >= 2)
+            )
+        if reset:
+            if settings.trail_smoothing >= 1.0:
+                _fill(tau_stored, tau_max)
+            else:
+                _smooth(tau_stored, scale, tau_min, tau_max, settings.trail_smoothing, tables.legal)
             scale = 1.0
             renormalised = True
             stats[REINITIALISATIONS] += 1
             counts[C_LAST_CHANGE] = it
+            counts[C_LAST_RESET] = it
+            counts[C_RB_LEN] = 0
+            floats[F_RB_COST] = math.inf
         floats[F_TAU_MIN] = tau_min
         floats[F_TAU_MAX] = tau_max
         floats[F_FLOOR_W] = (tau_min / scale) ** settings.alpha
@@ -998,6 +1243,12 @@ def _record_iteration(run: ColonyRun, work: Work, it: int, walk: int) -> None:
     series[S_RANDOM_MOVES, it] = counts[C_RANDOM]
     series[S_ROULETTE_MOVES, it] = counts[C_ROULETTE]
     series[S_GREEDY_MOVES, it] = counts[C_GREEDY]
+    # the colony's lower trail limit: MAX-MIN's tau_min, ACS's tau0, 0 for Ant System
+    floor = floats[F_TAU_MIN] if settings.bounded else (floats[F_TAU0] if settings.xi > 0 else 0.0)
+    series[S_BRANCHING, it] = _branching(
+        outputs.best_path, best_len, tables.legal, run.query.tau_stored, floats[F_SCALE], floor,
+        tables.move_delta.size,
+    )  # fmt: skip
     frame_at = run.query.frame_at
     for f in range(frame_at.size):  # the frames of the report's strip: a copy of the best path
         if frame_at[f] == it + 1:
@@ -1026,8 +1277,9 @@ def _iteration(
     counts[C_IB_LEN] = 0
     counts[C_FIRST_LEN] = 0
     # all successful ants on one path: needed until the first stagnation, and every iteration
-    # for MAX-MIN's reinitialisation
-    track_one_path = run.outputs.stats[STAGNATION_ITERATION] == 0 or settings.reinit_after > 0
+    # for MAX-MIN's reinitialisation by the clock
+    clock_reset = settings.reinit_after > 0 and settings.reinit_branching <= 0.0
+    track_one_path = run.outputs.stats[STAGNATION_ITERATION] == 0 or clock_reset
     counts[C_ONE_PATH] = 1 if track_one_path else 0
     floats[F_IT_BEST] = math.inf
     floats[F_IT_BEST_DEPOSIT] = math.inf
@@ -1087,9 +1339,10 @@ def _finish(run: ColonyRun, work: Work, walk: int, done: int, stopped: bool) -> 
     stats[ITERATIONS_RUN] = done
     still_marked = 0
     if stats[MARKS_PLACED] > 0:
+        marked = run.outputs.marked
         for cell in range(work.closed.size):
-            if work.closed[cell] > walk:
-                still_marked += 1
+            marked[cell] = 1 if work.closed[cell] > walk else 0
+            still_marked += marked[cell]
     stats[CELLS_MARKED] = still_marked
     stats[STOPPED_BY_TIME] = 1 if stopped else 0
     scale, tau_min = floats[F_SCALE], floats[F_TAU_MIN]
@@ -1122,6 +1375,7 @@ def run_colony(run: ColonyRun) -> int:
     floats[F_SCALE] = 1.0
     floats[F_TAU_MAX] = math.inf
     floats[F_TAU0] = tau0
+    floats[F_RB_COST] = math.inf
     walk, done, stopped = _iterations(run, work)
     _finish(run, work, walk, done, stopped)
     return int(work.counts[C_BEST_LEN])

@@ -36,10 +36,11 @@ class MoveTables:
     move_delta: np.ndarray  # int64 (moves,): flat index offset of move k
     step_len: np.ndarray  # float64 (moves,): length of move k
     reverse_move: np.ndarray  # int64 (moves,): the move that undoes move k
+    move_rc: np.ndarray  # int64 (moves, 2): the (row, column) step of move k
 
     @property
     def nbytes(self) -> int:
-        arrays = (self.legal, self.move_delta, self.step_len, self.reverse_move)
+        arrays = (self.legal, self.move_delta, self.step_len, self.reverse_move, self.move_rc)
         return sum(a.nbytes for a in arrays)
 
 
@@ -69,6 +70,7 @@ def move_tables(grid: GridMap) -> MoveTables:
             reverse_move=_read_only(
                 np.array([offsets.index((-dr, -dc)) for dr, dc in offsets], np.int64)
             ),
+            move_rc=_read_only(np.array(offsets, np.int64).reshape(len(offsets), 2)),
         )
 
     found, _cached = _cache.get_or_build(("moves", grid.key), build, _nbytes)
