@@ -268,8 +268,11 @@ def pooled(found: list[Row], pairs: list[tuple[str, str]], maps: Sequence[str]) 
                 c_sets.append([c[s] for s in seeds])
             out = pooled_over_problems(b_sets, c_sets, rate=metric == "success")
             scale = 100.0 if metric == "success" else 1.0
-            cells.append(f"{scale * out.difference:+.1f} [{scale * out.ci_low:+.1f}, "
-                         f"{scale * out.ci_high:+.1f}] p={out.pvalue:.2g} n={out.n_problems}")  # fmt: skip
+            low, high = scale * out.ci_low, scale * out.ci_high
+            cells.append(
+                f"{scale * out.difference:+.1f} [{low:+.1f}, {high:+.1f}] "
+                f"p={out.pvalue:.2g} n={out.n_problems}"
+            )
         lines.append(f"| {base} | {cand} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 

@@ -4,8 +4,9 @@ Figures computed on main at commit 6941054 (the hand-written checks and the engi
 of each parameter to the kernel) and again at 47c2ba8 (the digests), on paper-style-20a's default
 query: the four colonies on seeds 0-4 with their defaults, then settings that reach every field
 the declarations hand the kernel (each choice's code, each None's code, the derived keep and turn
-weights); for the OMPL planners and A*, settings that go through the declared setters. Length, work (ant steps; OMPL iterations;
-A* expansions) and the colony's iteration of its best path (the trace's last iteration else).
+weights); for the OMPL planners and A*, settings that go through the declared setters. Length,
+work (ant steps; OMPL iterations; A* expansions) and the colony's iteration of its best path (the
+trace's last iteration else).
 """
 
 from __future__ import annotations
