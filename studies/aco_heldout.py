@@ -278,7 +278,9 @@ def pooled(found: list[Row], pairs: list[tuple[str, str]], maps: Sequence[str]) 
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m studies.aco_heldout", description=__doc__.split("\n")[0]
+    )
     parser.add_argument("--group", choices=sorted(GROUPS), action="append")
     parser.add_argument("--maps", nargs="*", help="map names (default: every held-out map)")
     parser.add_argument("--seeds", type=int, default=5)

@@ -10,7 +10,9 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-SCRIPTS = ("aco_quality", "trap_difficulty", "ompl_range", "doc_facts", "parameter_tables")
+SCRIPTS = (
+    "aco_quality", "trap_difficulty", "ompl_range", "doc_facts", "parameter_tables", "aco_heldout",
+)  # fmt: skip
 
 
 @pytest.mark.parametrize("name", SCRIPTS)

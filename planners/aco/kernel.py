@@ -70,7 +70,8 @@ S_ROULETTE_MOVES = 11
 S_GREEDY_MOVES = 12
 S_ANTS_DIED = 13
 # The lambda-branching factor (lambda = BRANCHING_LAMBDA) averaged over the cells of the best path
-# so far, the goal excluded (`_branching`; docs/aco.md, "The lambda-branching factor").
+# so far, the goal excluded, on the trails the iteration's update left (before a MAX-MIN reset:
+# the state its convergence test reads); `_branching`; docs/aco.md, "The lambda-branching factor".
 S_BRANCHING = 14
 N_SERIES = 15
 
@@ -598,7 +599,8 @@ F_TAU_MAX = 8
 F_FLOOR_W = 9  # tau_min ** alpha in stored units (the walk's lower bound on a weight); 0 none
 F_TAU0 = 10  # the initial pheromone (ACS's nearest-neighbour rule may set it)
 F_RB_COST = 11  # deposit cost of the best path since the last reset
-N_FLOATS = 12
+F_BRANCHING = 12  # the iteration's lambda-branching factor (before a reset; nan before a path)
+N_FLOATS = 13
 
 
 @njit(cache=True)
@@ -1158,15 +1160,16 @@ def _update_trails(run: ColonyRun, work: Work, it: int, had_best: bool) -> None:
                 tau_min_old, tau_min, tau_max,
             )  # fmt: skip
             renormalised = renormalised or folded
+        # the trails this update left, before any reset (what the convergence test reads)
+        floats[F_BRANCHING] = _branching(
+            run.outputs.best_path, best_len, tables.legal, tau_stored, scale, tau_min,
+            tables.move_delta.size,
+        )  # fmt: skip
         if settings.reinit_branching > 0.0:
             # Stutzle and Hoos: reset once the trails have converged (the lambda-branching factor
             # on the best path at most reinit_branching) and no better path came for a while
-            converged = _branching(
-                run.outputs.best_path, best_len, tables.legal, tau_stored, scale, tau_min,
-                tables.move_delta.size,
-            )  # fmt: skip
             reset = (
-                converged <= settings.reinit_branching
+                floats[F_BRANCHING] <= settings.reinit_branching
                 and it - counts[C_LAST_CHANGE] >= settings.reinit_after
             )
         else:
@@ -1194,6 +1197,14 @@ def _update_trails(run: ColonyRun, work: Work, it: int, had_best: bool) -> None:
             tau_stored, scale, delta, touched, n_touched, keep, query.scale_floor
         )
     floats[F_SCALE] = scale
+    if not settings.bounded:
+        # the colony's lower trail limit: ACS's tau0 (its local update pulls every walked edge
+        # back to it), 0 for Ant System (MAX-MIN's tau_min: above, before a reset)
+        floor = floats[F_TAU0] if settings.xi > 0 else 0.0
+        floats[F_BRANCHING] = _branching(
+            run.outputs.best_path, best_len, tables.legal, tau_stored, scale, floor,
+            tables.move_delta.size,
+        )  # fmt: skip
     if renormalised:
         stats[RENORMALISATIONS] += 1
         refresh_all_weights(work.weight, tau_stored, tables.eta_beta, settings.alpha)
@@ -1243,12 +1254,7 @@ def _record_iteration(run: ColonyRun, work: Work, it: int, walk: int) -> None:
     series[S_RANDOM_MOVES, it] = counts[C_RANDOM]
     series[S_ROULETTE_MOVES, it] = counts[C_ROULETTE]
     series[S_GREEDY_MOVES, it] = counts[C_GREEDY]
-    # the colony's lower trail limit: MAX-MIN's tau_min, ACS's tau0, 0 for Ant System
-    floor = floats[F_TAU_MIN] if settings.bounded else (floats[F_TAU0] if settings.xi > 0 else 0.0)
-    series[S_BRANCHING, it] = _branching(
-        outputs.best_path, best_len, tables.legal, run.query.tau_stored, floats[F_SCALE], floor,
-        tables.move_delta.size,
-    )  # fmt: skip
+    series[S_BRANCHING, it] = floats[F_BRANCHING]
     frame_at = run.query.frame_at
     for f in range(frame_at.size):  # the frames of the report's strip: a copy of the best path
         if frame_at[f] == it + 1:
@@ -1376,6 +1382,7 @@ def run_colony(run: ColonyRun) -> int:
     floats[F_TAU_MAX] = math.inf
     floats[F_TAU0] = tau0
     floats[F_RB_COST] = math.inf
+    floats[F_BRANCHING] = math.nan
     walk, done, stopped = _iterations(run, work)
     _finish(run, work, walk, done, stopped)
     return int(work.counts[C_BEST_LEN])
