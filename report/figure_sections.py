@@ -10,7 +10,7 @@ from matplotlib.figure import Figure
 
 from antbench.report.figures.anytime import anytime_figure, budget_axis, budget_figure
 from antbench.report.figures.frames import frame_labels, frame_strip_figure
-from antbench.report.figures.pheromone import field_labels, pheromone_figure
+from antbench.report.figures.pheromone import field_labels, pheromone_figure, trail_note
 from antbench.report.figures.style import Styles, slug
 from antbench.results.fields import FRAMES, PHEROMONE
 from antbench.results.reader import Results, TrialRecord
@@ -62,7 +62,7 @@ def pheromone_builders(results: Results) -> list[Builder]:
             "Pheromone",
             f"pheromone-{slug(label)}",
             f"Pheromone of {label}",
-            PHEROMONE_CAPTION.format(label=label),
+            PHEROMONE_CAPTION.format(label=label) + trail_note(results, label, with_field),
             lambda label=label: pheromone_figure(results, label, with_field),
         )
         for label in (field_labels(results, with_field) if with_field else [])

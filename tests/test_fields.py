@@ -246,3 +246,31 @@ def test_a_bad_pheromone_choice_is_one_line_naming_the_key():
     assert "\n" not in message
     with pytest.raises(SuiteError, match=r"report\.colour"):
         parse_suite(SUITE.format(report='[report]\ncolour = "x"'))
+
+
+def test_the_share_of_the_path_on_the_trail_reads_the_stored_field_and_path():
+    from antbench.report.figures.pheromone import trail_share
+
+    blocked = np.zeros((3, 5), dtype=bool)
+    blocked[1, 1:4] = True
+    field = np.full((3, 5), 0.2, dtype=np.float32)
+    field[0, :] = 50.0  # the trail runs along the top row
+    top = np.array([[1, 0], [0, 1], [0, 2], [0, 3], [1, 4]], dtype=float)
+    bottom = np.array([[1, 0], [2, 1], [2, 2], [2, 3], [1, 4]], dtype=float)
+    assert trail_share(field, top, blocked) == pytest.approx(3 / 5)
+    assert trail_share(field, bottom, blocked) == 0.0
+    field[1, 0] = field[1, 4] = 50.0
+    assert trail_share(field, top, blocked) == 1.0
+    assert np.isnan(trail_share(field, None, blocked))
+    assert np.isnan(trail_share(np.full((3, 5), 1.0), top, blocked))  # a flat field has no trail
+
+
+def test_the_pheromone_caption_gives_each_panels_share_of_the_path_on_the_trail(all_fields):
+    from antbench.report.figure_sections import pheromone_builders
+
+    path, _ = all_fields
+    results = load_results(path)
+    ((section, stem, _title, caption, _draw),) = pheromone_builders(results)
+    assert stem == "pheromone-aco-classic"
+    assert "Share of the returned path's cells on the final trail" in caption
+    assert "trap-20: " in caption and "%" in caption.split("trap-20: ")[1]

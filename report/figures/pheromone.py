@@ -26,6 +26,11 @@ from antbench.results.reader import MapRecord, Results, TrialRecord
 
 FIELD = PHEROMONE
 DECADES = 4.0  # colour range below the field's maximum
+# A path cell is on the trail when its field value is at least this share of the field's range
+# above the field's lowest value over free cells (docs/report.md, "Pheromone").
+ON_TRAIL = 0.01
+# Below this share of the path's cells on the trail, the caption says the trail is elsewhere.
+OFF_TRAIL = 0.5
 COLUMNS = 3
 CMAP = "viridis"
 
@@ -63,6 +68,46 @@ def draw_pheromone(
     if path is not None and len(path):
         ax.plot(path[:, 1], path[:, 0], color="white", linewidth=1.2, zorder=4, label="path")
     return image
+
+
+def trail_share(field: np.ndarray, path: np.ndarray | None, blocked: np.ndarray) -> float:
+    """The share of the returned path's cells (start and goal included) that lie on the final
+    trail: whose field value is at least ON_TRAIL of the field's range (max - min over the free
+    cells) above its minimum; nan without a path or a field."""
+    values = np.asarray(field, dtype=np.float64)
+    if path is None or not len(path) or values.shape != blocked.shape:
+        return math.nan
+    free = values[~np.asarray(blocked, dtype=bool)]
+    if not free.size or not np.isfinite(free).all():
+        return math.nan
+    low, high = float(free.min()), float(free.max())
+    if high <= low:
+        return math.nan
+    cells = np.rint(np.asarray(path, dtype=np.float64)).astype(int)
+    on_path = values[cells[:, 0], cells[:, 1]]
+    return float(np.mean(on_path >= low + ON_TRAIL * (high - low)))
+
+
+def trail_note(results: Results, label: str, with_field: set[str]) -> str:
+    """The caption's sentence per drawn panel: the share of its path's cells on the trail, and
+    where the trail is not on the returned path, that it is not."""
+    parts = []
+    for record, trial in pheromone_runs(results, label, with_field):
+        field = results.fields(trial.trial_key).get(FIELD)
+        path = results.paths([trial.trial_key]).get(trial.trial_key)
+        share = trail_share(field, path, record.blocked) if field is not None else math.nan
+        if math.isnan(share):
+            continue
+        text = f"{record.name}: {100 * share:.0f}%"
+        if share < OFF_TRAIL:
+            text += " (the final trail does not follow the returned path)"
+        parts.append(text)
+    if not parts:
+        return ""
+    return (
+        " Share of the returned path's cells on the final trail (field at least "
+        f"{100 * ON_TRAIL:.0f}% of its range above its lowest): " + "; ".join(parts) + "."
+    )
 
 
 def shown_trial(
