@@ -220,7 +220,8 @@ def test_the_papers_defaults():
     assert (p.ants, p.iterations, p.alpha, p.beta, p.rho, p.q) == (25, 200, 1.0, 6.0, 0.2, 800.0)
     assert p.rho_form == "residue"
     assert ModifiedACO().turning_operator == (1.0, 0.9, 0.7, 0.5, 0.1)
-    assert ModifiedACO().stage_draw == "ant"  # "most of the artificial ants" (docs/aco.md)
+    # the end stage's "most of the artificial ants" read as a draw per ant (docs/aco.md)
+    assert ModifiedACO().stage_draw == "ant"
 
 
 def test_the_standard_variants_papers_parameters():

@@ -270,7 +270,7 @@ def test_the_pheromone_caption_gives_each_panels_share_of_the_path_on_the_trail(
 
     path, _ = all_fields
     results = load_results(path)
-    ((section, stem, _title, caption, _draw),) = pheromone_builders(results)
+    ((_section, stem, _title, caption, _draw),) = pheromone_builders(results)
     assert stem == "pheromone-aco-classic"
     assert "Share of the returned path's cells on the final trail" in caption
     assert "trap-20: " in caption and "%" in caption.split("trap-20: ")[1]

@@ -356,9 +356,11 @@ def bounded_update(
     """Eq. 2 with MAX-MIN bounds: tau <- min(max(keep * tau + deposit, tau_min), tau_max).
 
     The lower bound is kept lazily: the true value of an edge is max(stored * scale, tau_min),
-    which stays exact for the edges nobody touched because tau_min never falls (it follows the
-    best cost, which never rises) and keep * tau_min_old < tau_min. Only the walked edges are
-    written here; the walk reads max(weight, floor) instead of a pass over every edge.
+    which stays exact for the edges nobody touched while tau_min does not fall and
+    keep * tau_min_old < tau_min. tau_min does fall when a better path has more moves (it follows
+    the best path's cost and its number of decisions): `_update_trails` then writes the old bound
+    into every edge first. Only the walked edges are written here; the walk reads
+    max(weight, floor) instead of a pass over every edge.
     """
     old_scale = scale
     scale *= keep

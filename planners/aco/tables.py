@@ -36,7 +36,8 @@ def heuristic_weight(grid: GridMap, goal: tuple[int, int], kind: str, beta: floa
     """eta^beta = (1 / d)^beta for every (cell, move), flat like the pheromone array; 0 if illegal.
 
     "step": d = d_ij, the length of the move (the paper's text). "goal": d = the straight-line
-    distance from the move's target cell to the goal (most grid ACO code); the goal cell itself
+    distance from the move's target cell to the goal (this project's choice, not eq. 1; docs/aco.md
+    measures both); the goal cell itself
     counts as 0.5 away, half the shortest move, so an ant next to the goal strongly prefers it.
     The power is taken once per cell, not per move: this runs once per solve, over the whole map.
     """
