@@ -15,8 +15,7 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
-from antbench.report.figures.paths import largest_per_family
-from antbench.report.figures.pheromone import shown_trial
+from antbench.report.figures.pheromone import pheromone_runs
 from antbench.report.figures.style import Styles, new_figure
 from antbench.report.mapplot import draw_map
 from antbench.results.fields import FRAME_ITERATIONS, FRAMES
@@ -33,10 +32,9 @@ def strip_runs(
     results: Results, label: str, with_frames: set[str]
 ) -> list[tuple[MapRecord, TrialRecord]]:
     """Per family (sorted): the family's largest map on whose main problem `label` has a trial
-    with stored frames, and that trial (the representative one when its frames are stored)."""
-    return largest_per_family(
-        results, lambda problem_key: shown_trial(results, label, problem_key, with_frames)
-    )
+    with stored frames, and that trial (the representative one when its frames are stored):
+    chosen as the pheromone figure chooses its runs."""
+    return pheromone_runs(results, label, with_frames)
 
 
 def frames_of(results: Results, trial: TrialRecord, width: int) -> list[tuple[int, np.ndarray]]:
