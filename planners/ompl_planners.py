@@ -271,7 +271,8 @@ class RRTConnect(OMPLPlanner):
     name: ClassVar[str] = "rrtconnect"
     ompl_class: ClassVar[str] = "RRTConnect"
     iteration: ClassVar[str] = (
-        "one evaluation of the termination condition, once per sample (it keeps no count)"
+        "one termination check: its termination condition, evaluated once per sample (it keeps no "
+        "count of its own)"
     )
     counts_iterations: ClassVar[bool] = False
     optimizing: ClassVar[bool] = False

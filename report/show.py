@@ -18,7 +18,9 @@ import numpy as np
 from antbench.maps.checks import did_you_mean, listing, name_matches
 from antbench.report import rounding
 from antbench.report.errors import ReportError, unknown_label
+from antbench.results.catalogue import ITERATIONS
 from antbench.results.fields import PHEROMONE
+from antbench.results.labels import PLAIN_ITERATIONS, iteration_count
 from antbench.results.reader import ProblemRecord, Results, TrialRecord
 
 MIN_PREFIX = 4  # a shorter prefix of a 16-hex-digit key matches too much to mean anything
@@ -96,7 +98,12 @@ def describe(results: Results, trial: TrialRecord) -> str:
     declared = results.metrics
     known = [m for m in declared.values() if m.name in trial.metrics]
     width = max([len(m.label) for m in known] + [6])
+    iterations = results.iteration_units().get(trial.planner_label, PLAIN_ITERATIONS)
     for metric in known:
+        if metric.unit == ITERATIONS:  # counted in the planner's own iterations, from 1
+            shown = iteration_count(trial.metrics[metric.name], iterations)
+            lines.append(f"  {metric.label:<{width}}  {shown}")
+            continue
         factor, suffix = rounding.scale(metric)
         unit = suffix or (f" {metric.unit}" if metric.unit else "")
         value = _number(trial.metrics[metric.name] * factor, metric.integer)

@@ -45,6 +45,11 @@ Over = Literal["successful", "all"]
 # planners' diagnostics in the report's "Mechanisms" tables.
 Role = Literal["", "work", "diagnostic"]
 Source = Literal["harness", "planner"]
+# The unit of a count of the planner's own iterations (the trace's `iteration` column): what one
+# is belongs to each planner (`Planner.iteration`: a colony iteration, a node expansion, an RRT*
+# sample), so such numbers carry each planner's unit and are never put beside another unit's
+# (`antbench.results.labels.iteration_unit`).
+ITERATIONS = "iterations"
 
 
 class UnknownMetricError(ResultsError, LookupError):
@@ -455,7 +460,8 @@ HARNESS: tuple[Metric, ...] = (
         ompl_property="time first", aliases=("time-first",), compute=_trace_mark("time_first_s"),
     ),
     Metric(
-        "iter_first", "Iterations to first solution", "", "trace iteration of the first solution",
+        "iter_first", "Iterations to first solution", ITERATIONS,
+        "trace iteration of the first solution, counted from 1 in the planner's own iterations",
         integer=True, ompl_property="iterations first", aliases=("iter-first",),
         compute=_trace_mark("iter_first"),
     ),
@@ -465,8 +471,9 @@ HARNESS: tuple[Metric, ...] = (
         compute=_trace_mark("time_best_s"),
     ),
     Metric(
-        "iter_best", "Iterations to best", "",
-        "trace iteration at which the final best cost was reached",
+        "iter_best", "Iterations to best", ITERATIONS,
+        "trace iteration at which the final best cost was reached, counted from 1 in the "
+        "planner's own iterations",
         integer=True, summarised=True, paired=True, ompl_property="iterations best",
         aliases=("iter-best",), role="diagnostic", compute=_trace_mark("iter_best"),
     ),

@@ -13,6 +13,7 @@ planners the store names), the only case in which reading a store imports a plan
 
 from __future__ import annotations
 
+import functools
 import json
 import sqlite3
 from collections.abc import Iterable, Mapping
@@ -23,6 +24,29 @@ from antbench.results.connection import has_table
 
 # The declaration keys a writer added with planner-declared metrics.
 NEW_KEYS = ("role", "source", "headline")
+# What a planner that declares no `iteration` counts in.
+PLAIN_ITERATIONS = "iterations"
+_ARTICLES = ("one ", "a ", "an ")
+
+
+def iteration_unit(declared: str) -> str:
+    """The plural noun a planner's iterations are counted in, from its declared `iteration`
+    (docs/contract.md): the declaration's head, without its leading "one" and up to the first
+    ":", "(", "," or ";", its last word made plural. "one colony iteration: all ants walk, ..."
+    -> "colony iterations"; "one node expansion" -> "node expansions"; "" -> "iterations"."""
+    head = str(declared or "").strip()
+    for stop in ":(,;":
+        head = head.split(stop, 1)[0]
+    head = " ".join(head.split())
+    for article in _ARTICLES:
+        if head.lower().startswith(article):
+            head = head[len(article) :]
+            break
+    if not head:
+        return PLAIN_ITERATIONS
+    if head.endswith("s") and not head.endswith(("ss", "us")):
+        return head  # already plural ("iterations", "samples")
+    return head + ("es" if head.endswith(("s", "x", "ch", "sh")) else "s")
 
 
 @dataclass(frozen=True)
@@ -38,6 +62,9 @@ class LabelRecord:
     params: dict[str, Any] = field(default_factory=dict)  # as the suite sets them
     defaults: bool = False  # the suite sets no parameter: the planner's defaults
     metrics: tuple[str, ...] = ()  # the metrics the planner declares (`Planner.metrics`)
+    # what one iteration of the planner is (`Planner.iteration`); "" when it declares none or
+    # the store was written before the column existed
+    iteration: str = ""
 
 
 def _json(text: Any, default: Any) -> Any:
@@ -52,24 +79,29 @@ def read_labels(conn: sqlite3.Connection) -> list[LabelRecord]:
     """Every stored label row, by run and suite position; [] for a store without the table."""
     if not has_table(conn, "run_labels"):
         return []
+    columns = {row[1] for row in conn.execute("PRAGMA table_info(run_labels)")}
+    iteration = "iteration" if "iteration" in columns else "NULL"
     rows = conn.execute(
         "SELECT run_id, position, planner_label, planner_name, family, standing, params_json, "
-        "defaults, metrics_json FROM run_labels ORDER BY run_id, position"
+        f"defaults, metrics_json, {iteration} FROM run_labels ORDER BY run_id, position"
     )
-    return [
-        LabelRecord(
-            run_id=int(run_id),
-            position=int(position),
-            label=str(label),
-            planner_name=str(name),
-            family=str(family or ""),
-            standing=str(standing or ""),
-            params=_json(params, {}),
-            defaults=bool(defaults),
-            metrics=tuple(str(n) for n in _json(metrics, [])),
+    out = []
+    for run_id, position, label, name, family, standing, params, defaults, metrics, text in rows:
+        out.append(
+            LabelRecord(
+                run_id=int(run_id),
+                position=int(position),
+                label=str(label),
+                planner_name=str(name),
+                family=str(family or ""),
+                standing=str(standing or ""),
+                params=_json(params, {}),
+                defaults=bool(defaults),
+                metrics=tuple(str(n) for n in _json(metrics, [])),
+                iteration=str(text or ""),
+            )
         )
-        for run_id, position, label, name, family, standing, params, defaults, metrics in rows
-    ]
+    return out
 
 
 def read_report_settings(conn: sqlite3.Connection) -> dict[int, dict[str, Any]]:
@@ -88,6 +120,7 @@ def complete_declarations(
     written before they were declared gets them from the installed declaration of that name
     (the harness's own, or one of the store's planners'), else the harness's defaults."""
     declared = [dict(d) for d in declared]
+    _complete_iteration_units(declared)
     if all(all(key in d for key in NEW_KEYS) for d in declared):
         return declared
     installed = _installed(planner_names)
@@ -97,6 +130,44 @@ def complete_declarations(
             if key not in values and found is not None:
                 values[key] = found[key]
     return declared
+
+
+def iteration_count(value: float, unit: str) -> str:
+    """'1 colony iteration', '44 colony iterations': a whole count in a planner's unit."""
+    count = int(value)
+    if count != 1:
+        return f"{count:,} {unit}"
+    for plural, cut in (("ses", 2), ("xes", 2), ("ches", 2), ("shes", 2), ("s", 1)):
+        if unit.endswith(plural):
+            return f"1 {unit[:-cut]}"
+    return f"1 {unit}"
+
+
+@functools.cache
+def installed_iteration(planner_name: str) -> str:
+    """What one iteration is for the installed planner of this name (`Planner.iteration`), for a
+    store written before `run_labels.iteration`; "" when it is not installed or is a
+    module:Class target (reading a store imports no module by path)."""
+    if ":" in planner_name:
+        return ""
+    from antbench.planners import registry
+    from antbench.planners.errors import PlannerError
+
+    try:
+        return str(registry.load(planner_name).iteration or "")
+    except PlannerError:
+        return ""
+
+
+def _complete_iteration_units(declared: list[dict[str, Any]]) -> None:
+    """A harness metric that counts the planner's iterations was stored without a unit before
+    that unit was declared (`catalogue.ITERATIONS`): it takes the harness's unit of today."""
+    from antbench.results.catalogue import HARNESS, ITERATIONS
+
+    counted = {m.name for m in HARNESS if m.unit == ITERATIONS}
+    for values in declared:
+        if values.get("name") in counted and not values.get("unit"):
+            values["unit"] = ITERATIONS
 
 
 def _installed(planner_names: Iterable[str]) -> dict[str, dict[str, Any]]:

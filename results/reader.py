@@ -26,6 +26,8 @@ from antbench.results.fields import decode
 from antbench.results.labels import (
     LabelRecord,
     complete_declarations,
+    installed_iteration,
+    iteration_unit,
     read_labels,
     read_report_settings,
 )
@@ -229,6 +231,20 @@ class Results:
     def planner_names(self) -> dict[str, str]:
         """Label -> registry name (the last trial's, if a label was reused)."""
         return {t.planner_label: t.planner_name for t in self.trials}
+
+    def iteration_units(self) -> dict[str, str]:
+        """Label -> the unit its planner's iterations are counted in ("colony iterations",
+        "node expansions"): from the planner's declaration stored with the run (the latest run's),
+        else, for a store written before it was stored, the installed planner's."""
+        names = self.planner_names()
+        declared: dict[str, str] = {}
+        for record in self.label_records:  # runs in order: the latest declaration stands
+            if names.get(record.label) == record.planner_name and record.iteration:
+                declared[record.label] = record.iteration
+        return {
+            label: iteration_unit(declared.get(label) or installed_iteration(name))
+            for label, name in names.items()
+        }
 
     def paths(self, trial_keys: Iterable[str]) -> dict[str, np.ndarray]:
         """Trial key -> (N, 2) path, read on demand (paths are the bulk of a store)."""

@@ -71,6 +71,7 @@ CREATE TABLE IF NOT EXISTS run_labels (
     params_json TEXT NOT NULL,
     defaults INTEGER NOT NULL,
     metrics_json TEXT NOT NULL,
+    iteration TEXT,
     PRIMARY KEY (run_id, planner_label)
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS trial_metrics (
@@ -93,6 +94,7 @@ ADDED_COLUMNS = {
     "suite_runs": (("report_json", "TEXT"),),
     "problems": (("anyangle_cost", "REAL"), ("anyangle_note", "TEXT")),
     "trials": (("postprocess", "TEXT"),),
+    "run_labels": (("iteration", "TEXT"),),
 }
 
 

@@ -48,13 +48,14 @@ PROBLEM_COLUMNS = (
 
 LABEL_COLUMNS = (
     "run_id", "position", "planner_label", "planner_name", "family", "standing", "params_json",
-    "defaults", "metrics_json",
+    "defaults", "metrics_json", "iteration",
 )  # fmt: skip
 
 
 def _label_row(run_id: int, position: int, entry: Any) -> tuple[Any, ...]:
     """A suite label's row: what its planner's class declares (family, standing, the names of
-    its metrics), and the parameters the suite sets for it (none: the planner's defaults)."""
+    its metrics, what one of its iterations is), and the parameters the suite sets for it (none:
+    the planner's defaults)."""
     cls = type(entry.instance)
     params = dict(entry.params)
     return (
@@ -67,6 +68,7 @@ def _label_row(run_id: int, position: int, entry: Any) -> tuple[Any, ...]:
         canonical_json(params),
         int(not params),
         json.dumps([spec.name for spec in getattr(cls, "metrics", ())]),
+        str(getattr(cls, "iteration", "") or ""),
     )
 
 

@@ -19,9 +19,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from antbench.results.catalogue import Catalogue, Metric
+from antbench.results.catalogue import ITERATIONS, Catalogue, Metric
 from antbench.results.connection import connect_checked
 from antbench.results.errors import StoreError
+from antbench.results.labels import installed_iteration, iteration_unit
 from antbench.results.reader import declared_metrics, metric_values
 from antbench.results.schema import damaged
 
@@ -32,6 +33,7 @@ PARAM_PREFIX = "param."
 # trial columns left out of every table: large JSON blobs (they stay in the store)
 SKIPPED = ("path_json", "trace_json")
 FRACTION_UNIT = "fraction (0.05 = 5 %; the report prints it as a percentage)"
+ITERATIONS_UNIT = "the planner's own iterations, counted from 1 (the row's iteration_unit)"
 
 
 @dataclass(frozen=True)
@@ -94,6 +96,11 @@ COLUMNS: dict[str, Column] = dict(
         ),
         _declared("planner_name", "text", "", "the planner's registry name, e.g. aco-modified"),
         _declared(
+            "iteration_unit", "text", "", "what the planner's iterations are counted in (colony "
+            "iterations, node expansions, RRT* samples: its declared `iteration`); the unit of "
+            "budget_iterations, iter_first and iter_best in this row",
+        ),
+        _declared(
             "params_json", "json", "", "the planner's full parameters as JSON; each is also its "
             "own param.NAME column",
         ),
@@ -102,7 +109,8 @@ COLUMNS: dict[str, Column] = dict(
             "once per query, with the suite's first seed, and stands for every seed)",
         ),
         _declared(
-            "budget_iterations", "integer", "iterations (the planner's own)",
+            "budget_iterations", "integer", "the planner's own iterations (the row's "
+            "iteration_unit)",
             "the iteration budget; empty for none",
         ),
         _declared("budget_seconds", "real", "s", "the time budget; empty for none"),
@@ -148,6 +156,8 @@ def metric_column(metric: Metric) -> Column:
     """A metric's column, from its declaration (the one source of its unit and meaning)."""
     if metric.unit == "fraction":
         unit = FRACTION_UNIT
+    elif metric.unit == ITERATIONS:
+        unit = ITERATIONS_UNIT
     elif metric.unit:
         unit = metric.unit
     else:
@@ -285,6 +295,15 @@ def _read(conn: sqlite3.Connection, db: Path) -> Table:
     )
     base = [*(name for name, _ in query_sources), *trial_columns]
     raw = [(key, list(values)) for key, *values in cursor]
+    if "planner_name" in base:  # each row's iteration unit, beside its planner's name
+        at = base.index("planner_name")
+        declared_iterations = _declared_iterations(conn)
+        base.insert(at + 1, "iteration_unit")
+        for _, row in raw:
+            label = row[base.index("planner_label")] if "planner_label" in base else None
+            run = row[base.index("run_id")] if "run_id" in base else None
+            text = declared_iterations.get((run, label)) or installed_iteration(str(row[at]))
+            row.insert(at + 1, iteration_unit(text))
     declared = declared_metrics(conn)
     metrics = [m for m in declared.values() if m.name not in base]
     values = metric_values(conn)
@@ -317,6 +336,16 @@ def _read(conn: sqlite3.Connection, db: Path) -> Table:
         figures = [_metric_value(measured.get(m.name), m) for m in metrics]
         rows.append((*row[:cut], *cells, *row[cut:], *figures))
     return Table(db, tuple(columns), tuple(rows), declared)
+
+
+def _declared_iterations(conn: sqlite3.Connection) -> dict[tuple[Any, Any], str]:
+    """(run id, label) -> the planner's declared `iteration`, from `run_labels` (none for a
+    store written before it was stored)."""
+    columns = {row[1] for row in conn.execute("PRAGMA table_info(run_labels)")}
+    if "iteration" not in columns:
+        return {}
+    query = "SELECT run_id, planner_label, iteration FROM run_labels WHERE iteration <> ''"
+    return {(run, label): text for run, label, text in conn.execute(query)}
 
 
 def _params(text: str | None) -> dict[str, Any]:

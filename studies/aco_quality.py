@@ -89,7 +89,7 @@ def evaluate(
         gaps.append(100 * metrics.gap)
         turns.append(metrics.turns)
         turn_costs.append(metrics.weighted_turn_cost)
-        best_at.append(result.stats["iteration_of_best"] + 1)
+        best_at.append(result.stats["iteration_of_best"])
     return Row(
         map_name, corner_cutting, label, optimum, len(lengths), seeds, _median(lengths),
         _median(gaps), _median(turns), _median(turn_costs), _median(best_at), _median(ms),

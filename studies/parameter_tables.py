@@ -33,6 +33,7 @@ from pathlib import Path
 
 from antbench.planners import registry
 from antbench.planners.parameters import Param, parameters, shown_default
+from antbench.results.labels import iteration_unit
 
 ROOT = Path(__file__).resolve().parent.parent
 BUILT_IN = "antbench"  # the distribution whose planners `*` means
@@ -91,19 +92,22 @@ def _owner(cls: type) -> type:
 
 
 def iteration_table(names: list[str]) -> str:
-    """What one iteration is, a row per declaring class (docs/contract.md's table)."""
+    """What one iteration is and the unit the report counts it in (`iteration_unit`), a row per
+    declaring class (docs/contract.md's table)."""
     classes = {name: registry.load(name) for name in names}
     registered = {cls: name for name, cls in classes.items()}
     groups: dict[type, list[str]] = {}
     for name, cls in classes.items():
         groups.setdefault(_owner(cls), []).append(name)
-    lines = ["| planner | one iteration |", "| --- | --- |"]
+    lines = ["| planner | one iteration | counted in |", "| --- | --- | --- |"]
     for owner, members in groups.items():
         if owner in registered:
             label = ", ".join(f"`{n}`" for n in members)
         else:  # a base that is not a planner of its own: its variants share its iteration
             label = f"every `{owner.__name__}`"
-        lines.append(f"| {label} | {_cell(owner.__dict__['iteration']) or 'not declared'} |")
+        declared = owner.__dict__["iteration"]
+        unit = iteration_unit(declared)
+        lines.append(f"| {label} | {_cell(declared) or 'not declared'} | {_cell(unit)} |")
     return "\n".join(lines) + "\n"
 
 

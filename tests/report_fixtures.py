@@ -19,7 +19,7 @@ import numpy as np
 
 from antbench.planners import registry
 from antbench.planners.errors import PlannerError
-from antbench.results.catalogue import catalogue, planner_metrics
+from antbench.results.catalogue import ITERATIONS, catalogue, planner_metrics
 from antbench.results.fields import encode
 from antbench.results.schema import SCHEMA as STORE_SCHEMA
 from antbench.results.schema import SCHEMA_VERSION
@@ -96,6 +96,8 @@ def _declarations(names: Iterable[str], old: bool) -> list[dict[str, Any]]:
         for values in out:
             for key in ("role", "source", "headline"):
                 values.pop(key)
+            if values["unit"] == ITERATIONS:  # declared with no unit before iteration units
+                values["unit"] = ""
     return out
 
 
@@ -223,12 +225,13 @@ def write_store(
             name = first.planner_name or label
             cls = _installed(name)
             conn.execute(
-                "INSERT INTO run_labels VALUES (?,?,?,?,?,?,?,?,?)",
+                "INSERT INTO run_labels VALUES (?,?,?,?,?,?,?,?,?,?)",
                 (
                     run_id, position, label, name,
                     getattr(cls, "family", ""), getattr(cls, "standing", ""),
                     json.dumps(dict(first.params), sort_keys=True), int(not first.params),
                     json.dumps([m.name for m in getattr(cls, "metrics", ())]),
+                    getattr(cls, "iteration", ""),
                 ),
             )  # fmt: skip
     seen_maps: set[str] = set()

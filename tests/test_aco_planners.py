@@ -138,8 +138,9 @@ def test_trace_series_agree_with_the_path_and_each_other(planner):
     assert np.all((stagnation >= 0) & (stagnation <= 1 + 1e-12))
     assert extra["backtracks"].sum() == result.stats["backtracks"]
     assert extra["dead_ends"].sum() == result.stats["dead_ends"]
+    # counted from 1, as the trace's iterations are: the iteration whose row first holds the best
     assert result.stats["iteration_of_best"] == int(
-        np.argmax(trace.best_cost == trace.best_cost[-1])
+        trace.iteration[np.argmax(trace.best_cost == trace.best_cost[-1])]
     )
     # the planner's cost of its path, recomputed from the path by the harness's own metrics
     length = path_length(result.path)

@@ -27,6 +27,8 @@ from antbench.benchmarks.sequence import SOLVE, TAKE_BACK
 from antbench.benchmarks.settings import make_planner, parse_settings
 from antbench.maps.checks import unknown_name
 from antbench.planners.api import Budget, Problem, Result, Status
+from antbench.results.catalogue import ITERATIONS
+from antbench.results.labels import iteration_count, iteration_unit
 
 if TYPE_CHECKING:  # `antbench plan --help` stays without numpy
     from antbench.benchmarks.sequence import Outcome
@@ -303,6 +305,8 @@ def run(args: argparse.Namespace) -> int:
         "goal": list(problem.goal),
         "seed": seed,
         "params": planner.params(),
+        # the unit of every iteration count below (the budget's, iter_best, iteration_of_best)
+        "iteration_unit": iteration_unit(type(planner).iteration),
         "budget": {"iterations": budget.iterations, "seconds": budget.seconds},
         "optimal_length": problem.optimal_cost,
         "optimal_source": query.optimal_source,
@@ -379,7 +383,8 @@ def _summary(r: dict[str, Any], known: Any) -> str:
     lines.append("metrics")
     for name, metric in known.items():
         if name in r["metrics"]:
-            lines.append(f"  {metric.label:<30} {_metric_text(r['metrics'][name], metric)}")
+            text = _metric_text(r["metrics"][name], metric, r["iteration_unit"])
+            lines.append(f"  {metric.label:<30} {text}")
     if r["stats"]:
         stats = ", ".join(f"{k}={_stat(v)}" for k, v in r["stats"].items())
         lines.append(f"stats      {stats}")
@@ -388,9 +393,12 @@ def _summary(r: dict[str, Any], known: Any) -> str:
     return "\n".join(lines)
 
 
-def _metric_text(value: float, metric: Any) -> str:
+def _metric_text(value: float, metric: Any, iterations: str) -> str:
+    """A metric's value with its unit; a count of the planner's iterations in `iterations`."""
     if metric.unit == "fraction":
         return _percent(value)
+    if metric.unit == ITERATIONS:
+        return iteration_count(value, iterations)
     if metric.integer:
         return str(int(value))
     return f"{value:.4f}" + (f" {metric.unit}" if metric.unit else "")

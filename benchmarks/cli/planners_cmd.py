@@ -21,6 +21,7 @@ from antbench.benchmarks.cli.options import describe_exit_status
 from antbench.planners import registry
 from antbench.planners.errors import PlannerError
 from antbench.planners.parameters import parameters, shown_default
+from antbench.results.labels import iteration_unit
 
 EXIT_STATUS = {
     0: "the list (rows with an error included, unless --strict), or the planner NAME, is printed",
@@ -128,6 +129,7 @@ def planner_facts(name: str) -> dict[str, Any]:
         "family": cls.family,
         "capabilities": dataclasses.asdict(cls.capabilities),
         "iteration": cls.iteration,
+        "iteration_unit": iteration_unit(cls.iteration),
         "parameters": [spec.describe() for spec in parameters(cls)],
         "metrics": [dataclasses.asdict(metric) for metric in cls.metrics],
     }
@@ -158,6 +160,7 @@ def format_planner(facts: dict[str, Any]) -> str:
     if facts["family"]:
         out.append(f"family:         {facts['family']}")
     out.append(f"one iteration:  {facts['iteration'] or 'not declared'}")
+    out.append(f"counted in:     {facts['iteration_unit']}")
     out.append("")
     params = facts["parameters"]
     if params:

@@ -727,7 +727,7 @@ def run_colony(run: ColonyRun) -> int:
                 best_len = plen
                 best_path[:plen] = path[:plen]
                 best_dir[:plen] = path_dir[:plen]
-                stats[ITERATION_OF_BEST] = it
+                stats[ITERATION_OF_BEST] = it + 1  # counted from 1, as the trace is
                 last_change = it
             if deposit_mode == DEPOSIT_ALL:
                 amount = q / deposit_cost if deposit_cost > 0.0 else q
