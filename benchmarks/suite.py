@@ -20,7 +20,7 @@ from typing import Any
 
 from antbench.benchmarks.errors import SuiteError
 from antbench.benchmarks.map_sources import MapSources, SuiteMap, short_text
-from antbench.benchmarks.suite_report import ReportPlan, read_report
+from antbench.benchmarks.suite_report import ReportPlan, check_claim_families, read_report
 from antbench.benchmarks.suite_values import SuiteChecker
 from antbench.benchmarks.trials import Trial
 from antbench.maps.checks import BadValue
@@ -329,6 +329,7 @@ class _Parser:
                     "maps", suite_map.name, "two different maps have this name; set `name`"
                 )
             seen[suite_map.name] = suite_map.grid.key
+        check_claim_families(self.check, report, [suite_map.family for suite_map in maps])
         problems: dict[str, str] = {}
         for suite_map in maps:
             for problem in suite_map.problems:

@@ -19,9 +19,10 @@ from antbench.results.catalogue import (
     UnknownMetricError,
     catalogue_for,
 )
+from antbench.results.claims import CLAIM_KEYS, EVERY_FAMILY
 from antbench.results.fields import DEFAULT_POLICY, POLICIES
 
-REPORT_KEYS = ("pheromone", "baseline", "compare", "metrics")
+REPORT_KEYS = ("pheromone", "baseline", "compare", "metrics", "claims")
 SUCCESS = "success"  # the trial's outcome, paired by McNemar's test beside the metrics
 
 
@@ -33,6 +34,9 @@ class ReportPlan:
     baseline: str | None = None
     compare: tuple[tuple[str, str], ...] = ()
     metrics: tuple[str, ...] = ()
+    # claim key -> the map families that test it (`antbench.results.claims`); the others keep
+    # their defaults
+    claims: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
     def stored(self) -> dict[str, Any]:
         """What the store keeps: the keys the suite set (pheromone always)."""
@@ -43,6 +47,8 @@ class ReportPlan:
             out["compare"] = [list(pair) for pair in self.compare]
         if self.metrics:
             out["metrics"] = list(self.metrics)
+        if self.claims:
+            out["claims"] = {key: list(families) for key, families in self.claims}
         return out
 
 
@@ -79,7 +85,39 @@ def read_report(
         baseline=baseline,
         compare=tuple(pairs),
         metrics=_metrics(check, table.get("metrics", []), known),
+        claims=_claims(check, table.get("claims", {})),
     )
+
+
+def _claims(check: SuiteChecker, raw: Any) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """`claims = { trap-escape = ["trap", "maze"] }`: known claim keys, each a non-empty list
+    of map family names (or ["*"]: every map); the families are checked against the suite's
+    maps by `check_claim_families` once the maps are read."""
+    table = check.table("report.claims", raw)
+    out = []
+    for key, families in table.items():
+        where = f"report.claims.{key}"
+        if key not in CLAIM_KEYS:
+            raise check.fail(where, families, unknown_name("claim", key, list(CLAIM_KEYS)))
+        if (
+            not isinstance(families, list)
+            or not families
+            or not all(isinstance(f, str) and f for f in families)
+        ):
+            raise check.fail(where, families, 'must be a non-empty list of map families ("*": all)')
+        if len(set(families)) != len(families):
+            raise check.fail(where, families, "names a family twice")
+        out.append((key, tuple(families)))
+    return tuple(out)
+
+
+def check_claim_families(check: SuiteChecker, plan: ReportPlan, families: Sequence[str]) -> None:
+    """Every family a `[report] claims` entry names is a family of the suite's maps."""
+    for key, named in plan.claims:
+        for i, family in enumerate(named):
+            if family != EVERY_FAMILY and family not in families:
+                problem = unknown_name("map family", family, sorted(set(families)), "map families")
+                raise check.fail(f"report.claims.{key}[{i}]", family, problem)
 
 
 def _label(check: SuiteChecker, key: str, value: Any, labels: Sequence[str]) -> str:

@@ -11,7 +11,13 @@ from pathlib import Path
 
 from antbench.report import tables, views
 from antbench.report.compare import COLUMNS as COMPARISON_COLUMNS
-from antbench.report.compare import Comparison, as_dicts, compare_labels, parse_metrics
+from antbench.report.compare import (
+    Comparison,
+    as_dicts,
+    compare_labels,
+    iteration_metrics,
+    parse_metrics,
+)
 from antbench.report.content import FigureItem, ReportContent
 from antbench.report.drawing import Drawing, usable_cpus
 from antbench.report.errors import ReportError
@@ -28,7 +34,6 @@ from antbench.report.figures.gallery import gallery_figure
 from antbench.report.figures.overview import overview_figure
 from antbench.report.figures.paths import path_overlay_figure
 from antbench.report.figures.style import FORMATS, Styles, slug
-from antbench.report.figures.success import success_figure
 from antbench.report.figures.turns import turn_histogram_figure
 from antbench.report.findings import Evidence, findings
 from antbench.report.html import write_html
@@ -40,6 +45,7 @@ from antbench.report.paper_claims import as_dicts as as_claim_dicts
 from antbench.report.progress import Steps, quiet
 from antbench.report.roles import Roles, report_roles
 from antbench.report.selection import select
+from antbench.report.verdict import verdict_table
 from antbench.results.catalogue import Metric
 from antbench.results.reader import Results, load_results
 
@@ -104,15 +110,6 @@ def _figure_builders(
         )
     builders.append(
         (
-            "Success",
-            "success",
-            "Success rate per planner and map family",
-            "Share of trials with a valid path; error bars are 95% Wilson intervals.",
-            lambda: success_figure(results, styles),
-        )
-    )
-    builders.append(
-        (
             "Turns",
             "turn-angles",
             "Turn-angle histogram per planner",
@@ -151,7 +148,8 @@ def _add_figures(
 SUMMARY_CAPTION = (
     "Trials, success rate with its 95% Wilson interval, and the median [first quartile, third "
     "quartile] of each metric: path metrics over successful trials, costs such as runtime over "
-    "all trials. Numbers are rounded to what their spread supports."
+    "all trials; a count of iterations in its planner's own unit, one column per unit. Numbers "
+    "are rounded to what their spread supports."
 )
 
 
@@ -191,9 +189,20 @@ def _comparisons(
     progress: Steps,
 ) -> list[Comparison]:
     done = []
+    units = results.iteration_units()
+    counted = iteration_metrics(metrics)
     for base, candidate in pairs:
+        chosen = list(metrics)
+        if counted and units.get(base) != units.get(candidate):
+            # counts in two units are no pair of numbers: those metrics are left out of this pair
+            chosen = [m for m in metrics if m not in counted]
+            names = ", ".join(m.label.lower() for m in counted)
+            content.notes.append(
+                f"{candidate} vs {base}: {names} not compared ({candidate} counts "
+                f"{units.get(candidate)}, {base} {units.get(base)})"
+            )
         try:
-            done.append(compare_labels(results, base, candidate, metrics, seed=seed))
+            done.append(compare_labels(results, base, candidate, chosen, seed=seed))
         except ReportError as error:
             content.notes.append(f"comparison {base} vs {candidate} skipped: {error}")
         progress.advance(f"{candidate} vs {base}")
@@ -247,13 +256,16 @@ def _tables(
         content.tables += views.comparison_tables(comparisons, results.metrics, baseline, csv)
     claimed = roles.claims_pair()
     same = [c for c in comparisons if (c.baseline, c.candidate) == claimed]
-    claims = evaluate_claims(results, claimed, comparison=same[0] if same else None, seed=seed)
+    claims = evaluate_claims(
+        results, claimed, settings=roles.settings, comparison=same[0] if same else None, seed=seed
+    )
     if any(claim.verdict != NOT_TESTED for claim in claims):
         csv = tables.write_csv(as_claim_dicts(claims), folder / "claims.csv", CLAIM_COLUMNS)
         content.csv_files.append(csv)
         content.tables.append(views.claims_table(claims, results.metrics, csv))
     else:
         claims = []
+    content.verdict = verdict_table(family_rows, results.metrics, content.csv_files[0])
     evidence = Evidence(
         results=results,
         family_rows=family_rows,
@@ -263,6 +275,8 @@ def _tables(
         comparisons_anchor=views.COMPARISONS_ANCHOR,
         claims=claims,
         claims_anchor=views.CLAIMS_ANCHOR,
+        requested=roles.summary_pairs(pairs, given=not content.suite_pairs),
+        family=roles.family,
     )
     content.findings = findings(evidence)
 

@@ -21,7 +21,13 @@ from antbench.report.comparable import SUCCESS, comparable, default_metrics
 from antbench.report.errors import ReportError, unknown_label
 from antbench.report.stats import holm, mcnemar_exact, paired_numeric, pooled_over_problems
 from antbench.report.tables import NOISE
-from antbench.results.catalogue import Catalogue, Metric, UnknownMetricError, catalogue
+from antbench.results.catalogue import (
+    ITERATIONS,
+    Catalogue,
+    Metric,
+    UnknownMetricError,
+    catalogue,
+)
 from antbench.results.reader import Results, TrialRecord
 
 ALL_MAPS = "(all maps)"
@@ -145,6 +151,7 @@ class Row:
     worse: bool
     better: bool
     detail: str = ""  # success: the discordant counts; pooled: the problem count
+    n_problems: int = 0  # the pooled row's unit count (its problems); 0 on a map's row
 
 
 @dataclass
@@ -158,6 +165,9 @@ class Comparison:
     notes: list[str] = field(default_factory=list)
     metrics: dict[str, Metric] = field(default_factory=dict)
     tolerances: dict[str, float] = field(default_factory=dict)
+    # what both sides count their iterations in (a metric of unit ITERATIONS is in it); "" when
+    # no such metric is compared
+    iteration_unit: str = ""
 
     @property
     def worse_metrics(self) -> list[str]:
@@ -272,6 +282,7 @@ def _pooled_row(
         pvalue=outcome.pvalue,
         effect=outcome.effect,
         detail=f"{outcome.n_problems} problems",
+        n_problems=outcome.n_problems,
     )
 
 
@@ -350,6 +361,7 @@ def compare_pairs(
     seed: int = 0,
     notes: Sequence[str] = (),
     progress: Callable[[str], None] | None = None,
+    iteration_unit: str = "",
 ) -> Comparison:
     """Tests per metric on each map and all maps pooled; `map_info`: map_key -> (name, family).
 
@@ -382,6 +394,7 @@ def compare_pairs(
         notes=list(notes),
         metrics={m.name: m for m in metrics},
         tolerances=ratios,
+        iteration_unit=iteration_unit,
     )
     for metric in metrics:
         ratio = ratios.get(metric.name, 1.0)
@@ -413,11 +426,13 @@ def compare_labels(
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Comparison:
-    """Two planner labels of one store, paired on suite, problem and seed (at one budget)."""
+    """Two planner labels of one store, paired on suite, problem and seed (at one budget). A
+    count of iterations (unit ITERATIONS) pairs only labels that count in one unit."""
     for label, option in ((baseline, "--baseline"), (candidate, "--candidate")):
         _check_label(results, label, option)
     if baseline == candidate:
         raise ReportError(f"baseline and candidate are the same label {baseline!r}")
+    unit = shared_iteration_unit(results, baseline, candidate, metrics)
     notes: list[str] = []
     base_trials, cand_trials = at_one_budget(
         [
@@ -451,7 +466,33 @@ def compare_labels(
         seed=seed,
         notes=notes,
         progress=progress,
+        iteration_unit=unit,
     )
+
+
+def iteration_metrics(metrics: Iterable[Metric]) -> list[Metric]:
+    """The metrics that count a planner's own iterations (iter_best, iter_first)."""
+    return [m for m in metrics if m.unit == ITERATIONS]
+
+
+def shared_iteration_unit(
+    results: Results, baseline: str, candidate: str, metrics: Sequence[Metric]
+) -> str:
+    """The unit both labels count iterations in when an iteration count is among `metrics`
+    ("" when none is); a ReportError naming both units when they differ (colony iterations
+    against node expansions are no pair of numbers)."""
+    counted = iteration_metrics(metrics)
+    if not counted:
+        return ""
+    units = results.iteration_units()
+    base, cand = units.get(baseline, ""), units.get(candidate, "")
+    if base != cand:
+        names = ", ".join(m.name for m in counted)
+        raise ReportError(
+            f"{names}: {baseline} counts its iterations in {base} and {candidate} in {cand}; "
+            "counts in two units cannot be paired (leave the metric out)"
+        )
+    return base
 
 
 def compare_stores(
@@ -505,12 +546,14 @@ def compare_stores(
                 f"{max(len(base), len(cand)) - len(paired_keys)} trial(s) without a partner"
             )
         pairs = _pairs(base, cand)
+        unit = new.iteration_units().get(label, "") if iteration_metrics(metrics) else ""
         comparisons.append(
             compare_pairs(
                 pairs,
                 info,
                 baseline=f"{label} (old)",
                 candidate=f"{label} (new)",
+                iteration_unit=unit,
                 metrics=metrics,
                 alpha=alpha,
                 thresholds=thresholds,
@@ -579,7 +622,8 @@ def format_comparison(comparison: Comparison) -> str:
     width = max([len(shown(r)) for r in comparison.rows] + [3])
     for metric in dict.fromkeys(r.metric for r in comparison.rows):
         declared = comparison.metrics[metric]
-        unit = f", {declared.unit}" if declared.unit else ""
+        shown_unit = comparison.iteration_unit if declared.unit == ITERATIONS else declared.unit
+        unit = f", {shown_unit}" if shown_unit else ""
         description = declared.description + unit
         threshold = comparison.thresholds.get(metric, 0.0)
         lines.append("")

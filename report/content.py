@@ -27,6 +27,7 @@ class Cell:
     sort: float | str | None = None  # what a click on the column header sorts by
     numeric: bool = True
     wrap: bool = False  # long text (a sentence) that may break over lines in HTML
+    best: bool = False  # the best of its column (the verdict table): bold on the page and in MD
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,7 @@ class TableItem:
     shown: tuple[int, ...] | None = None
     collapsed: bool = False
     group: str = ""  # tables of one group (the comparisons) share a heading and a legend
+    interactive: bool = True  # a filter box and sortable columns on the page
 
 
 @dataclass(frozen=True)
@@ -67,6 +69,7 @@ class ReportContent:
     notes: list[str] = field(default_factory=list)
     findings: list[Finding] = field(default_factory=list)
     overview: FigureItem | None = None
+    verdict: TableItem | None = None  # the table the report opens with
     csv_files: list[Path] = field(default_factory=list)
     baseline: str = ""
     # the paired tables are the suite's own `[report] compare` pairs (not "every other label

@@ -1,27 +1,30 @@
-"""The summary at the top of the report: one sentence per question the stored suite answers.
+"""The summary's sentences: one per requested comparison, then one per claim of the paper.
 
 Each question is one function `(Evidence) -> list[Finding]` in QUESTIONS; a function returns no
-finding when the store cannot answer its question. Adding a question (the paper's claims, an
-equal-budget result) is one more function appended to QUESTIONS. Every sentence carries its number
-and interval and names the table or figure that holds the evidence.
+finding when the store cannot answer its question. Every sentence reads a comparison through
+`antbench.report.judgement` and says, per metric, its unit and n: "over 18 problems" when the
+pooled test (the problem as the unit) can decide, else "too few problems to test" with the maps'
+own tests instead ("worse on 2 of 2 maps, Holm p 0.016 and 0.0059"). The numbers are those of
+the comparison tables, rounded as they round them. Which planner is best on each map family is
+the verdict table's (`antbench.report.verdict`), not a sentence.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 from antbench.report import rounding
-from antbench.report.compare import ALL_MAPS, SUCCESS, Comparison, Row
+from antbench.report.compare import SUCCESS, Comparison, Row
 from antbench.report.content import Finding, counted
+from antbench.report.judgement import NOT_TESTED, TOO_FEW, Judgement, judge
 from antbench.report.paper_claims import ClaimResult
 from antbench.report.views import claim_numbers, difference_text, difference_unit
 from antbench.results.catalogue import Metric
 from antbench.results.reader import Results
 
-TIE = 1e-9  # relative: medians this close count as a tie
+MOST_P_VALUES = 3  # a tally names the maps' Holm p-values up to this many maps
 
 
 @dataclass(frozen=True)
@@ -36,169 +39,150 @@ class Evidence:
     comparisons_anchor: str
     claims: Sequence[ClaimResult] = ()
     claims_anchor: str = ""
+    # the comparisons the summary speaks of, (baseline, candidate); () means every comparison
+    requested: Sequence[tuple[str, str]] = ()
+    # label -> its planner's family: a length across families is an absolute length
+    family: Mapping[str, str] = field(default_factory=dict)
 
 
 Question = Callable[[Evidence], list[Finding]]
 
 
-def _names(labels: Sequence[str], everyone: int) -> str:
-    if len(labels) == everyone and everyone > 1:
-        return "every planner"
-    if len(labels) <= 2:
-        return " and ".join(labels)
-    return ", ".join(labels[:-1]) + " and " + labels[-1]
+def metric_name(metric: Metric, comparison: Comparison, family: Mapping[str, str]) -> str:
+    """The metric as a sentence names it: 'success', 'turns', and a length of two planner
+    families 'absolute length' (each family's paths are measured against its own optimum: grid
+    or any-angle; the gap compares like with like)."""
+    if metric.name == SUCCESS.name:
+        return "success"
+    name = metric.label.lower()
+    base, cand = family.get(comparison.baseline), family.get(comparison.candidate)
+    if metric.unit == "cells" and base and cand and base != cand:
+        return f"absolute {name}"
+    return name
 
 
-def _best(rows: Sequence[dict[str, Any]], key: str, higher: bool) -> list[dict[str, Any]]:
-    """The rows with the best finite value of `key` (ties within TIE)."""
-    finite = [r for r in rows if isinstance(r.get(key), float | int) and math.isfinite(r[key])]
-    if not finite:
-        return []
-    top = (max if higher else min)(r[key] for r in finite)
-    return [r for r in finite if abs(r[key] - top) <= TIE * max(1.0, abs(top))]
+def _p_values(rows: Sequence[Row]) -> str:
+    shown = [rounding.pvalue(r.p_holm) for r in rows]
+    return shown[0] if len(shown) == 1 else ", ".join(shown[:-1]) + " and " + shown[-1]
 
 
-def _median_clause(rows: Sequence[dict[str, Any]], metric: Metric, criterion: str) -> str | None:
-    # a cost over all trials (runtime) ranks only planners that found a path at all: a planner
-    # that fails at once is not the fastest
-    ranked = [r for r in rows if metric.over != "all" or (r.get("success_rate") or 0) > 0]
-    best = _best(ranked, f"{metric.name}_median", metric.higher_is_better)
-    if not best:
-        return None
-    unit = "" if metric.unit in ("", rounding.FRACTION) else f" {metric.unit}"
+def tally(judgement: Judgement) -> str:
+    """'worse on 2 of 2 maps (Holm p 0.016 and 0.0059)', with 'better on ...' after it; '' when
+    no map's own test found a difference."""
+    total = len(judgement.tested_maps)
+    parts = []
+    for word, rows in (("worse", judgement.worse_maps), ("better", judgement.better_maps)):
+        if rows:
+            ps = f" (Holm p {_p_values(rows)})" if len(rows) <= MOST_P_VALUES else ""
+            parts.append(f"{word} on {len(rows)} of {counted(total, 'map')}{ps}")
+    return " and ".join(parts)
 
-    def detail(row: dict[str, Any], shared: bool) -> str:
-        text, quartiles = rounding.median_cell(
-            row[f"{metric.name}_median"], row[f"{metric.name}_q1"], row[f"{metric.name}_q3"], metric
+
+def _numbers(row: Row, metric: Metric, pooled: bool, iterations: str) -> str:
+    """'+3.9 cells [1.8, 6.4], Holm p 0.5'; success: '+14 points, b=0 c=10, Holm p 0.037' (a
+    pooled row's detail is its problem count, which the clause says already)."""
+    diff, interval = difference_text(row, metric)
+    unit = difference_unit(metric, iterations)
+    if metric.name == SUCCESS.name:
+        detail = f"{diff}{unit}" + (f", {interval}" if interval and not pooled else "")
+    else:
+        detail = f"{diff}{unit} {interval}".strip()
+    return f"{detail}, Holm p {rounding.pvalue(row.p_holm)}"
+
+
+def _where(judgement: Judgement) -> str:
+    if judgement.pooled:
+        return f"over {counted(judgement.units, 'problem')}"
+    return f"on its one map over {counted(judgement.units, 'pair')}"
+
+
+def too_few_lead(judgement: Judgement) -> str:
+    """'too few problems to test over 2 problems (its p cannot fall below 0.5)'."""
+    few = "too few problems to test" if judgement.pooled else "too few pairs to test"
+    return f"{few} {_where(judgement)} (its p cannot fall below {judgement.floor:.2g})"
+
+
+def per_map_clause(judgement: Judgement, name: str) -> str:
+    """'length worse on 2 of 2 maps (Holm p 0.016 and 0.0059)', or no difference on any."""
+    found = tally(judgement)
+    if not found:
+        found = f"no detectable difference on any of {counted(len(judgement.tested_maps), 'map')}"
+    return f"{name} {found}"
+
+
+def metric_clause(judgement: Judgement, metric: Metric, name: str, iterations: str = "") -> str:
+    """One metric's part of a comparison's sentence (docs/report.md, "Summary")."""
+    direction = judgement.direction
+    if direction == NOT_TESTED:
+        return f"{name} not tested (no pairs with a value on both sides)"
+    if direction == TOO_FEW:
+        return f"{name} {too_few_lead(judgement)}; per map, {per_map_clause(judgement, name)}"
+    test = judgement.test
+    assert test is not None
+    numbers = _numbers(test, metric, judgement.pooled, iterations)
+    clause = f"{name} {direction} {_where(judgement)} ({numbers})"
+    per_map = tally(judgement)
+    if per_map and judgement.pooled:
+        clause += f", {per_map}"
+    return clause
+
+
+def comparison_sentence(comparison: Comparison, family: Mapping[str, str]) -> str:
+    """Every metric of one comparison, each with its unit and n. When no metric's pooled test
+    can decide and all have the same problems, that is said once, then each metric per map."""
+    judged = []
+    for name in dict.fromkeys(r.metric for r in comparison.rows):
+        metric = comparison.metrics.get(name, SUCCESS)
+        shown = metric_name(metric, comparison, family)
+        judged.append((judge(comparison.rows, name, comparison.alpha), metric, shown))
+    few = [j for j, _, _ in judged if j.direction == TOO_FEW]
+    if judged and len(few) == len(judged) and len({(j.units, j.unit) for j in few}) == 1:
+        maps = "; ".join(per_map_clause(j, shown) for j, _, shown in judged)
+        return f"{too_few_lead(few[0])}; per map: {maps}."
+    clauses = [metric_clause(j, m, shown, comparison.iteration_unit) for j, m, shown in judged]
+    return "; ".join(clauses) + "."
+
+
+def requested_comparisons(evidence: Evidence) -> list[Finding]:
+    """One sentence per requested comparison: better, worse, no detectable difference or too
+    few problems to test, per metric."""
+    wanted = list(evidence.requested)
+    chosen = [c for c in evidence.comparisons if not wanted or (c.baseline, c.candidate) in wanted]
+    chosen.sort(key=lambda c: wanted.index((c.baseline, c.candidate)) if wanted else 0)
+    return [
+        Finding(
+            question=f"{comparison.candidate} against {comparison.baseline}",
+            text=comparison_sentence(comparison, evidence.family),
+            evidence=evidence.comparisons_anchor,
         )
-        return f"{text}{unit} (quartiles {quartiles})"
-
-    noun = metric.label.lower()
-    return f"{criterion}: {_tied(best, len(rows), detail, f'median {noun} ')}"
-
-
-def _tied(
-    best: Sequence[dict[str, Any]],
-    everyone: int,
-    detail: Callable[[dict[str, Any], bool], str],
-    lead: str,
-) -> str:
-    """'who, lead DETAIL' for the planners tied on the headline number, grouped by their detail:
-    tied planners can still differ in trials, interval or quartiles, and each group says its own.
-    `detail(row, shared)` is told whether several planners share it (for "each")."""
-    groups: dict[str, list[dict[str, Any]]] = {}
-    for row in best:
-        groups.setdefault(detail(row, False), []).append(row)
-    whole = everyone if len(groups) == 1 else 0
-    clauses = []
-    for rows in groups.values():
-        who = _names([r["planner_label"] for r in rows], whole)
-        clauses.append(f"{who}, {lead}{detail(rows[0], len(rows) > 1)}")
-    return "; ".join(clauses)
-
-
-def _success_detail(row: dict[str, Any], shared: bool) -> str:
-    rate, interval = rounding.percent(
-        row["success_rate"], row["success_ci_low"], row["success_ci_high"]
-    )
-    each = " each" if shared else ""
-    return f"{rate} of {counted(row['trials'], 'trial')}{each} (95% CI {interval})"
-
-
-def best_per_family(evidence: Evidence) -> list[Finding]:
-    """Which planner is best on each map family for success, length, turns and runtime."""
-    metrics = evidence.results.metrics
-    findings = []
-    for family in dict.fromkeys(r["family"] for r in evidence.family_rows):
-        rows = [r for r in evidence.family_rows if r["family"] == family]
-        maps = {m.name for m in evidence.results.maps.values() if m.family == family}
-        clauses = []
-        top = _best(rows, "success_rate", higher=True)
-        if top:
-            lead = "most successes" if top[0]["success_rate"] > 0 else "no planner found a path"
-            clauses.append(f"{lead}: {_tied(top, len(rows), _success_detail, '')}")
-        # relative to the optimum when the store knows it, so that map sizes do not mix
-        length = "gap" if "gap" in metrics and _best(rows, "gap_median", False) else "length"
-        for name, criterion in (
-            (length, "shortest paths"),
-            ("turns", "fewest turns"),
-            ("runtime_s", "fastest"),
-        ):
-            if name in metrics:
-                clause = _median_clause(rows, metrics[name], criterion)
-                if clause:
-                    clauses.append(clause)
-        if clauses:
-            findings.append(
-                Finding(
-                    question=f"Best on {family} maps ({len(maps)} map{'s' * (len(maps) != 1)})",
-                    text="; ".join(clauses) + ".",
-                    evidence=evidence.family_anchor,
-                )
-            )
-    return findings
-
-
-def _headline(comparison: Comparison, metric: str) -> Row | None:
-    """The pooled row of a metric, or the only map's row when the store has one map."""
-    rows = [r for r in comparison.rows if r.metric == metric]
-    pooled = [r for r in rows if r.map == ALL_MAPS]
-    return pooled[0] if pooled else (rows[0] if len(rows) == 1 else None)
-
-
-def candidates_against_baseline(evidence: Evidence) -> list[Finding]:
-    """Does each other planner beat the baseline: the pooled paired test of every metric."""
-    findings = []
-    for comparison in evidence.comparisons:
-        clauses = []
-        pairs = 0
-        for name in dict.fromkeys(r.metric for r in comparison.rows):
-            row = _headline(comparison, name)
-            if row is None or row.n_pairs == 0:
-                continue
-            metric = comparison.metrics.get(name, SUCCESS)
-            pairs = max(pairs, row.n_pairs)
-            diff, interval = difference_text(row, metric)
-            unit = difference_unit(metric)
-            word = "worse" if row.worse else "better" if row.better else "no clear difference"
-            label = "success" if metric.name == SUCCESS.name else metric.label.lower()
-            gap = ", " if metric.name == SUCCESS.name else " "
-            clauses.append(
-                f"{label} {word} ({diff}{unit}{gap}{interval}, Holm p "
-                f"{rounding.pvalue(row.p_holm)})"
-            )
-        if clauses:
-            where = "all maps pooled" if any(r.map == ALL_MAPS for r in comparison.rows) else (
-                "its one map")  # fmt: skip
-            findings.append(
-                Finding(
-                    question=f"{comparison.candidate} against {comparison.baseline}",
-                    text=f"{where}, {pairs} pairs: " + "; ".join(clauses) + ".",
-                    evidence=evidence.comparisons_anchor,
-                )
-            )
-    return findings
+        for comparison in chosen
+        if comparison.rows
+    ]
 
 
 def paper_claims(evidence: Evidence) -> list[Finding]:
-    """Each claim of the paper with its verdict and the pooled test behind it."""
+    """Each claim of the paper with its verdict, why, and the test behind it."""
     findings = []
     for result in evidence.claims:
         shown = claim_numbers(result, evidence.results.metrics)
-        if shown:
-            where = "all its maps pooled" if shown["where"] == ALL_MAPS else shown["where"]
+        judgement = result.judgement
+        numbers = ""
+        if shown and judgement is not None and judgement.testable:
+            where = (
+                f"over {counted(judgement.units, 'problem')}"
+                if judgement.pooled
+                else f"on its one map over {counted(judgement.units, 'pair')}"
+            )
             interval = f" {shown['interval']}" if shown["interval"] else ""
             numbers = (
                 f"; {shown['label']} {shown['baseline']} ({result.baseline}) against "
-                f"{shown['candidate']} ({result.candidate}), difference "
-                f"{shown['difference']}{interval}, Holm p {shown['p']}, {where}, "
-                f"{shown['pairs']} pairs"
+                f"{shown['candidate']} ({result.candidate}) {where}, difference "
+                f"{shown['difference']}{interval}, Holm p {shown['p']}"
             )
-        else:
-            numbers = ""
+        tested = f" ({result.tested_as})" if result.tested_as else ""
         findings.append(
             Finding(
-                question=f"The paper's claim: {result.claim.name}",
+                question=f"The paper's claim: {result.claim.name}{tested}",
                 text=f"{result.verdict}: {result.reason}{numbers}.",
                 evidence=evidence.claims_anchor,
             )
@@ -206,7 +190,7 @@ def paper_claims(evidence: Evidence) -> list[Finding]:
     return findings
 
 
-QUESTIONS: tuple[Question, ...] = (best_per_family, candidates_against_baseline, paper_claims)
+QUESTIONS: tuple[Question, ...] = (requested_comparisons, paper_claims)
 
 
 def findings(evidence: Evidence, questions: Sequence[Question] = QUESTIONS) -> list[Finding]:

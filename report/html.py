@@ -47,6 +47,12 @@ nav a { margin-right: 1rem; }
 input.filter { font: inherit; font-size: 0.82rem; margin: 0.2rem 0; padding: 0.1rem 0.3rem;
                width: 16rem; }
 details > summary { cursor: pointer; color: #0645ad; margin: 0.2rem 0 0.4rem; }
+.verdict table { font-size: 0.86rem; margin-bottom: 0.2rem; }
+.verdict td small { display: inline; margin-left: 0.3rem; }
+.verdict th { cursor: default; }
+.verdict tr.group-start td { border-top: 2px solid #777; }
+.verdict td.best { background: #fff1b8; }
+.verdict .caption { font-size: 0.8rem; color: #444; margin: 0 0 0.6rem; max-width: 64rem; }
 """
 
 # Sorting and filtering: a filter box above each data table; a header click sorts by its column
@@ -90,10 +96,12 @@ def _sort_value(cell: Cell) -> str:
 
 
 def _cell(cell: Cell) -> str:
-    classes = " ".join(name for name, on in (("text", not cell.numeric), ("wrap", cell.wrap)) if on)
+    flags = (("text", not cell.numeric), ("wrap", cell.wrap), ("best", cell.best))
+    classes = " ".join(name for name, on in flags if on)
     detail = f"<small>{html.escape(cell.detail)}</small>" if cell.detail else ""
     attr = f' class="{classes}"' if classes else ""
-    return f'<td{attr} data-v="{_sort_value(cell)}">{html.escape(cell.text)}{detail}</td>'
+    text = f"<strong>{html.escape(cell.text)}</strong>" if cell.best else html.escape(cell.text)
+    return f'<td{attr} data-v="{_sort_value(cell)}">{text}{detail}</td>'
 
 
 def _data_table(item: TableItem, indices: list[int] | range) -> str:
@@ -108,8 +116,9 @@ def _data_table(item: TableItem, indices: list[int] | range) -> str:
         shade = item.row_classes[i] if i < len(item.row_classes) else ""
         cls = f' class="{shade}"' if shade else ""
         body.append(f"<tr{cls}>{''.join(_cell(c) for c in item.rows[i])}</tr>")
+    kind = "data" if item.interactive else "plain"
     return (
-        f'<div class="table"><div class="scroll"><table class="data"><thead><tr>{head}</tr>'
+        f'<div class="table"><div class="scroll"><table class="{kind}"><thead><tr>{head}</tr>'
         f"</thead><tbody>{''.join(body)}</tbody></table></div></div>"
     )
 
@@ -156,6 +165,15 @@ def _figure(content: ReportContent, fig: FigureItem, kind: str = "") -> str:
         f'{opening}<img src="{_image(fig.png)}" alt="{html.escape(fig.title)}">'
         f"<figcaption><strong>{html.escape(fig.title)}.</strong> {html.escape(fig.caption)}"
         f"{vector}</figcaption></figure>"
+    )
+
+
+def _verdict(content: ReportContent, item: TableItem) -> str:
+    """The verdict table: compact, not sortable (its rows are grouped by family)."""
+    caption = f'<p class="caption">{html.escape(item.caption)}{_csv_note(content, item)}.</p>'
+    return (
+        f'<div id="{item.anchor}" class="verdict">{_data_table(item, range(len(item.rows)))}'
+        f"{caption}</div>"
     )
 
 
@@ -225,7 +243,8 @@ def write_html(content: ReportContent, path: Path) -> Path:
         f"<code>{html.escape(str(results.path))}</code>.</p>",
         '<h2 id="summary">Summary</h2>',
     ]
-    parts += [f"<p><strong>Note:</strong> {html.escape(note)}</p>" for note in content.notes]
+    if content.verdict is not None:
+        parts.append(_verdict(content, content.verdict))
     if content.findings:
         parts.append('<ul id="findings">')
         parts += [
@@ -234,6 +253,7 @@ def write_html(content: ReportContent, path: Path) -> Path:
             for f in content.findings
         ]
         parts.append("</ul>")
+    parts += [f"<p><strong>Note:</strong> {html.escape(note)}</p>" for note in content.notes]
     if content.overview is not None:
         parts.append(_figure(content, content.overview, "overview"))
     parts.append(

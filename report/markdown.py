@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from antbench.report.content import FigureItem, ReportContent, TableItem, scope
+from antbench.report.content import Cell, FigureItem, ReportContent, TableItem, scope
 from antbench.report.views import COMPARISONS_TITLE
 from antbench.results.atomic import write_text
 
@@ -48,9 +48,15 @@ def _cells(item: TableItem, indices: list[int] | range) -> list[str]:
         "| " + " | ".join("---:" if i > 1 else "---" for i in range(len(item.columns))) + " |"
     )
     for i in indices:
-        cells = [f"{c.text} {c.detail}".strip() for c in item.rows[i]]
-        lines.append("| " + " | ".join(_escape(c) for c in cells) + " |")
+        cells = [_shown(c) for c in item.rows[i]]
+        lines.append("| " + " | ".join(cells) + " |")
     return lines
+
+
+def _shown(cell: Cell) -> str:
+    """A cell's text and detail as Markdown; the best of its column in bold."""
+    text = _escape(f"{cell.text} {cell.detail}".strip())
+    return f"**{text}**" if cell.best and text else text
 
 
 def _table(content: ReportContent, item: TableItem, level: str = "###") -> list[str]:
@@ -89,13 +95,18 @@ def write_markdown(content: ReportContent, path: Path) -> Path:
         "## Summary",
         "",
     ]
-    lines += [f"**Note:** {_escape(note)}\n" for note in content.notes]
+    if content.verdict is not None:
+        verdict = content.verdict
+        csv = f" (CSV: {_code(content.relative(verdict.csv))})" if verdict.csv else ""
+        lines += [*_cells(verdict, range(len(verdict.rows))), ""]
+        lines += [f"{_escape(verdict.caption)}{csv}.", ""]
     lines += [
         f"- **{_escape(f.question)}:** {_escape(f.text)} ([evidence](#{f.evidence}))"
         for f in content.findings
     ]
     if content.findings:
         lines.append("")
+    lines += [f"**Note:** {_escape(note)}\n" for note in content.notes]
     if content.overview is not None:
         lines += _figure(content, content.overview)
     lines += ["## Tables", ""]

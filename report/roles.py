@@ -89,6 +89,23 @@ class Roles:
                     pairs.append((base, label))
         return pairs
 
+    def summary_pairs(
+        self, pairs: Sequence[tuple[str, str]], *, given: bool = False
+    ) -> list[tuple[str, str]]:
+        """The comparisons the summary's sentences speak of, among `pairs`: the suite's own
+        `[report] compare` pairs when it names any (and no `--baseline` set them aside); else
+        each "reference" or "standard" label against each "candidate" of its family (the modified
+        colony against the classic one); else every pair."""
+        if not given and self.suite_pairs():
+            return [pair for pair in self.suite_pairs() if pair in pairs]
+        standing = [
+            (base, cand)
+            for base, cand in pairs
+            if self.standing.get(base) in STANDARD and self._candidate_of(cand, base)
+        ]
+        standing.sort(key=lambda pair: self.standing.get(pair[0]) != "reference")
+        return standing or list(pairs)
+
     def _candidate_of(self, label: str, base: str) -> bool:
         return self.standing.get(label) == "candidate" and self.family[label] == self.family[base]
 

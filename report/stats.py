@@ -32,6 +32,14 @@ def holm(pvalues: Sequence[float]) -> np.ndarray:
     return out
 
 
+def smallest_p(n: int) -> float:
+    """The smallest two-sided p an exact sign-symmetric test over n units can give: 2 / 2^n, all
+    n differences one way (Wilcoxon signed-rank with every rank on one side; McNemar with n
+    discordant pairs all one way). A test over n units with 2 / 2^n >= alpha can never be
+    significant at alpha, whatever the data (docs/statistics.md, "Too few units")."""
+    return 1.0 if n < 1 else min(1.0, 2.0 / 2.0**n)
+
+
 def rank_biserial(differences: Sequence[float]) -> float:
     """Matched-pairs rank-biserial correlation r = (T+ - T-) / (T+ + T-), zero differences dropped.
 

@@ -20,6 +20,10 @@ from antbench.results.atomic import replacing
 from antbench.results.catalogue import Metric
 from antbench.results.reader import Results, TrialRecord
 
+# A summary row's iteration unit (a column of by_family.csv and by_map.csv): the unit of its
+# iteration counts (iter_best), what the row's planner counts its iterations in.
+ITERATION_UNIT = "iteration_unit"
+
 
 def quartiles(values: Iterable[float]) -> tuple[float, float, float]:
     """(25th percentile, median, 75th percentile) of the non-nan values; nan when none."""
@@ -60,9 +64,15 @@ def _grouped(
         buckets.setdefault((group(trial), trial.planner_label), []).append(trial)
     order = {label: i for i, label in enumerate(results.labels)}
     summarised = results.metrics.where(summarised=True)
+    units = results.iteration_units()
     rows = []
     for (key, label), trials in sorted(buckets.items(), key=lambda kv: (kv[0][0], order[kv[0][1]])):
-        head = {group_name: key, "planner_label": label, "planner_name": names[label]}
+        head = {
+            group_name: key,
+            "planner_label": label,
+            "planner_name": names[label],
+            ITERATION_UNIT: units[label],
+        }
         rows.append(head | summary_row(trials, summarised))
     return rows
 
@@ -109,13 +119,19 @@ def _mechanism_rows(
     results: Results, labels: set[str], metrics: Sequence[Metric]
 ) -> list[dict[str, Any]]:
     names = results.planner_names()
+    units = results.iteration_units()
     order = {label: i for i, label in enumerate(results.labels)}
     buckets: dict[tuple[str, str], list[TrialRecord]] = {}
     for trial in results.trials:
         if trial.planner_label in labels:
             buckets.setdefault((results.family_of(trial), trial.planner_label), []).append(trial)
     return [
-        {"family": family, "planner_label": label, "planner_name": names[label]}
+        {
+            "family": family,
+            "planner_label": label,
+            "planner_name": names[label],
+            ITERATION_UNIT: units[label],
+        }
         | summary_row(trials, metrics)
         for (family, label), trials in sorted(
             buckets.items(), key=lambda kv: (kv[0][0], order[kv[0][1]])

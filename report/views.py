@@ -10,10 +10,11 @@ from pathlib import Path
 from typing import Any
 
 from antbench.report import rounding
-from antbench.report.compare import SUCCESS, Comparison, verdict
-from antbench.report.content import Cell, TableItem
-from antbench.report.paper_claims import ClaimResult
-from antbench.results.catalogue import Catalogue, Metric
+from antbench.report.compare import ALL_MAPS, SUCCESS, Comparison, verdict
+from antbench.report.content import Cell, TableItem, counted
+from antbench.report.paper_claims import ClaimResult, family_words
+from antbench.report.tables import ITERATION_UNIT
+from antbench.results.catalogue import ITERATIONS, Catalogue, Metric
 
 
 def anchor(title: str) -> str:
@@ -39,6 +40,27 @@ def _median(row: dict[str, Any], metric: Metric) -> Cell:
     return Cell(text, detail, sort=None if math.isnan(median) else median)
 
 
+def summary_columns(
+    metrics: Sequence[Metric], units: Sequence[str]
+) -> list[tuple[Metric, str | None]]:
+    """(metric, iteration unit) per shown column: a count of the planners' own iterations gets
+    one column per unit among `units` (the rows' units, in order), never one column of counts in
+    several units; every other metric one column (unit None)."""
+    out: list[tuple[Metric, str | None]] = []
+    for metric in metrics:
+        if metric.unit == ITERATIONS:
+            out += [(metric, unit) for unit in dict.fromkeys(units)]
+        else:
+            out.append((metric, None))
+    return out
+
+
+def column_header(metric: Metric, unit: str | None = None) -> str:
+    """'Length, cells', 'Runtime, s (all trials)', 'Iterations to best, colony iterations'."""
+    label = f"{metric.label}, {unit}" if unit is not None else rounding.unit_label(metric)
+    return label + ("" if metric.successful_only else " (all trials)")
+
+
 def summary_table(
     rows: Sequence[dict[str, Any]],
     metrics: Sequence[Metric],
@@ -51,26 +73,31 @@ def summary_table(
     collapsed: bool = False,
 ) -> TableItem:
     """Per (group, planner label): trials, success with its Wilson interval, each metric's
-    median [q1, q3]."""
+    median [q1, q3]; an iteration count in its row's unit's column (`ITERATION_UNIT` key)."""
+    shown = summary_columns(metrics, [str(r.get(ITERATION_UNIT, "")) for r in rows])
     columns = (
         group_header,
         "Planner",
         "Trials",
         "Success [95% CI]",
-        *(rounding.unit_label(m) + ("" if m.successful_only else " (all trials)") for m in metrics),
+        *(column_header(metric, unit) for metric, unit in shown),
     )
     shown_rows = []
     for row in rows:
         rate, interval = rounding.percent(
             row["success_rate"], row["success_ci_low"], row["success_ci_high"]
         )
+        own = row.get(ITERATION_UNIT, "")
         shown_rows.append(
             (
                 _text(str(row[group_column])),
                 _text(str(row["planner_label"])),
                 Cell(str(row["trials"]), sort=row["trials"]),
                 Cell(rate, interval, sort=row["success_rate"]),
-                *(_median(row, m) for m in metrics),
+                *(
+                    _median(row, metric) if unit is None or unit == own else Cell("")
+                    for metric, unit in shown
+                ),
             )
         )
     return TableItem(
@@ -84,9 +111,12 @@ def summary_table(
     )
 
 
-def difference_unit(metric: Metric) -> str:
+def difference_unit(metric: Metric, iterations: str = "") -> str:
+    """The unit a difference of `metric` is shown in (`iterations`: the pair's iteration unit)."""
     if metric.name == SUCCESS.name or metric.unit == rounding.FRACTION:
         return " points"
+    if metric.unit == ITERATIONS:
+        return f" {iterations}" if iterations else " iterations"
     return f" {metric.unit}" if metric.unit else ""
 
 
@@ -116,6 +146,13 @@ def _value(value: float, metric: Metric, spread: float) -> Cell:
     return Cell(rounding.number(shown, places) + suffix, sort=value)
 
 
+def map_cell(row: Any) -> str:
+    """A comparison row's map; the pooled row with its unit count, '(all maps, 18 problems)'."""
+    if row.map == ALL_MAPS and row.n_problems:
+        return f"{ALL_MAPS[:-1]}, {counted(row.n_problems, 'problem')})"
+    return row.map
+
+
 def comparison_tables(
     comparisons: Sequence[Comparison], metrics: Catalogue, baseline: str, csv: Path | None
 ) -> list[TableItem]:
@@ -142,7 +179,7 @@ def comparison_tables(
                             if several
                             else comparison.candidate
                         ),
-                        _text(row.map),
+                        _text(map_cell(row)),
                         Cell(str(row.n_pairs), sort=row.n_pairs),
                         _value(row.baseline, metric, spread),
                         _value(row.candidate, metric, spread),
@@ -156,7 +193,15 @@ def comparison_tables(
                 classes.append({"WORSE": "worse", "better": "better"}.get(mark, ""))
                 if mark != "-":
                     shown.append(len(rows) - 1)
-        unit = rounding.unit_label(metric) if metric.name != SUCCESS.name else "Success rate"
+        if metric.name == SUCCESS.name:
+            unit = "Success rate"
+        elif metric.unit == ITERATIONS:
+            counted = list(
+                dict.fromkeys(c.iteration_unit for c in comparisons if name in c.metrics)
+            )
+            unit = column_header(metric, ", ".join(counted) or "iterations")
+        else:
+            unit = rounding.unit_label(metric)
         title = f"{unit} (paired)"
         pairs = "all pairs" if not metric.successful_only else "pairs where both succeeded"
         tables.append(
@@ -206,38 +251,60 @@ def claim_numbers(result: ClaimResult, metrics: Catalogue) -> dict[str, str]:
         "pairs": str(row.n_pairs),
         "baseline": _value(row.baseline, metric, spread).text,
         "candidate": _value(row.candidate, metric, spread).text,
-        "difference": f"{diff}{difference_unit(metric)}",
-        "interval": f"({interval})" if metric.name == SUCCESS.name and interval else interval,
+        "difference": f"{diff}{difference_unit(metric, result.iteration_unit)}",
+        # success: a map's discordant counts; a pooled row's detail is its problem count, which
+        # the test column and the sentence say already
+        "interval": (f"({interval})" if row.map != ALL_MAPS and interval else "")
+        if metric.name == SUCCESS.name
+        else interval,
         "p": rounding.pvalue(row.p_holm),
     }
 
 
 def _maps_cell(result: ClaimResult, most: int = 3) -> Cell:
-    """The maps that test a claim: named when few, counted when many (the CSV names them all)."""
+    """The maps that test a claim: their families and count, named when few (the CSV names them
+    all)."""
     if not result.maps:
-        return _text("none")
+        return _text(f"none ({family_words(result.families)})")
     if len(result.maps) <= most:
         names = ", ".join(result.maps)
         return Cell(names, sort=names, numeric=False, wrap=True)
-    return Cell(f"{len(result.maps)} maps", sort=len(result.maps))
+    text = f"{len(result.maps)} {family_words(result.families, len(result.maps))}"
+    return Cell(text, sort=len(result.maps), numeric=False)
+
+
+def _claim_test(result: ClaimResult) -> str:
+    """The deciding test's unit count: 'pooled, 18 problems', 'one map, 10 pairs'."""
+    judgement = result.judgement
+    if judgement is None or judgement.test is None:
+        return "–"
+    where = "pooled" if judgement.pooled else "one map"
+    return f"{where}, {counted(judgement.units, judgement.unit[:-1])}"
+
+
+CLAIM_SHADES = {
+    "supported": "better",
+    "partly supported": "",
+    "mixed": "",
+    "not supported": "worse",
+}
 
 
 def claims_table(
     claims: Sequence[ClaimResult], metrics: Catalogue, csv: Path | None = None
 ) -> TableItem:
-    """One row per claim: the maps that test it, the pooled test, the verdict; the two labels
-    the claims were tested on head the median columns."""
+    """One row per claim (and pair): the maps that test it, the deciding test, the verdict; the
+    two labels the claims were tested on head the median columns."""
     baseline, candidate = (claims[0].baseline, claims[0].candidate) if claims else ("", "")
     rows, classes = [], []
     for result in claims:
         shown = claim_numbers(result, metrics)
+        tested = f", {result.tested_as}" if result.tested_as else ""
         rows.append(
             (
-                _text(f"{result.claim.name} ({result.claim.metric})"),
+                _text(f"{result.claim.name} ({result.claim.metric}{tested})"),
                 _maps_cell(result),
-                Cell(
-                    shown.get("pairs", "–"), sort=result.pooled.n_pairs if result.pooled else None
-                ),
+                _text(_claim_test(result)),
                 _text(shown.get("baseline", "–")),
                 _text(shown.get("candidate", "–")),
                 _text(f"{shown.get('difference', '–')} {shown.get('interval', '')}".strip()),
@@ -246,18 +313,20 @@ def claims_table(
                 Cell(result.reason, sort=result.reason, numeric=False, wrap=True),
             )
         )
-        classes.append({"supported": "better", "not supported": "worse"}.get(result.verdict, ""))
+        classes.append(CLAIM_SHADES.get(result.kind, ""))
     return TableItem(
         title=CLAIMS_TITLE,
         anchor=CLAIMS_ANCHOR,
         caption=(
             f"each claim of Zhang, Chen and Liu tested as {candidate} against {baseline} on the "
-            "maps that test it (report/paper_claims.py; the CSV names every map); the pooled test "
-            "over those maps (the one map's test when there is one); supported: better in some "
-            "test and worse in none"
+            "maps of the families chosen for it before the results (every map; the trap family "
+            "for the escape from traps; a suite's [report] claims may name others; the CSV names "
+            "every map); the test over those maps pooled (problems as units; the one map's test "
+            "when there is one). Supported: better in the pooled test or on more than half of "
+            "the maps, and worse in none (docs/statistics.md)"
         ),
         columns=(
-            "Claim (metric)", "Maps that test it", "Pairs", baseline, candidate,
+            "Claim (metric)", "Maps that test it", "Test", baseline, candidate,
             "Difference [95% CI]", "Holm p", "Verdict", "Why",
         ),
         rows=rows,

@@ -136,6 +136,17 @@ def test_the_report_table_is_read_with_aliases_resolved():
     assert parse_trusted(REPORTED).report.stored() == {"pheromone": "median"}
 
 
+def test_a_suite_names_the_map_families_that_test_a_claim():
+    """Stored with the run, read by the report's claims (antbench.report.paper_claims)."""
+    families = sorted({m.family for m in parse_trusted(REPORTED).maps})
+    text = (
+        REPORTED + f"\n[report]\nclaims = {{ trap-escape = {families!r}, fewer-turns = ['*'] }}\n"
+    )
+    plan = parse_trusted(text.replace("'", '"')).report
+    assert plan.claims == (("trap-escape", tuple(families)), ("fewer-turns", ("*",)))
+    assert plan.stored()["claims"] == {"trap-escape": families, "fewer-turns": ["*"]}
+
+
 @pytest.mark.parametrize(
     ("table", "words"),
     [
@@ -149,6 +160,16 @@ def test_the_report_table_is_read_with_aliases_resolved():
         ('metrics = ["peak_rss_mb"]', "is not a paired metric (paired: success, length"),
         ('metrics = "length"', "report.metrics = 'length': must be a list of metric names"),
         ('metric = ["length"]', "report.metric = ['length']: unknown key; did you mean 'metrics'"),
+        ('claims = { trap-escap = ["trap"] }', "report.claims.trap-escap = ['trap']: unknown "
+                                               "claim 'trap-escap'; did you mean 'trap-escape'?"),
+        ('claims = { trap-escape = "trap" }', "report.claims.trap-escape = 'trap': must be a "
+                                              "non-empty list of map families"),
+        ('claims = { trap-escape = [] }', "must be a non-empty list of map families"),
+        ('claims = { trap-escape = ["trap", "trap"] }', "names a family twice"),
+        ('claims = { trap-escape = ["inlined"] }', "report.claims.trap-escape[0] = 'inlined': "
+                                                   "unknown map family 'inlined'; did you mean "
+                                                   "'inline'? (map families: inline)"),
+        ('claims = "trap"', "report.claims = 'trap': must be a table"),
     ],
 )  # fmt: skip
 def test_a_bad_report_table_is_one_error_naming_the_key(table, words):

@@ -1,5 +1,6 @@
-"""The paper's claims judged from stored results: constructed cases give the expected verdicts,
-and the report's claims section prints the numbers of its own tables."""
+"""The paper's claims judged from stored results on maps chosen before the results: constructed
+cases give the expected verdicts, and the report's claims section prints the numbers of its own
+tables."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from antbench.report.paper_claims import (
     MIXED,
     NOT_SUPPORTED,
     NOT_TESTED,
+    PARTLY,
     SUPPORTED,
     evaluate_claims,
 )
@@ -44,10 +46,12 @@ def _baseline_fails(trials, seeds, family="trap"):
 
 
 def _claims(results):
-    """The claims on the pair the store's declarations give (the report's own choice)."""
-    pair = report_roles(results).claims_pair()
+    """The claims on the pair the store's declarations give (the report's own choice), on the
+    families the suite's `[report] claims` names (else the defaults)."""
+    roles = report_roles(results)
+    pair = roles.claims_pair()
     assert pair in (None, ("aco-classic", "aco-modified"))
-    return evaluate_claims(results, pair)
+    return evaluate_claims(results, pair, settings=roles.settings)
 
 
 def _verdicts(results) -> dict[str, str]:
@@ -81,14 +85,63 @@ def test_a_clearly_worse_candidate_supports_none(tmp_path):
     assert set(_verdicts(results).values()) == {NOT_SUPPORTED}
 
 
-def test_traps_the_classic_planner_always_escapes_do_not_test_the_escape_claim(tmp_path):
+def test_the_escape_claim_is_tested_on_every_trap_map_whatever_failed_where(tmp_path):
+    """The trap maps test the escape claim because they are trap maps, chosen before any result:
+    traps the classic colony always escapes count as no difference, not as no test."""
     results = _store(tmp_path, paired_trials(MAPS, SEEDS, length_shift=-1.0))
     (escape,) = [r for r in _claims(results) if r.claim.name == "escape from concave traps"]
-    assert escape.verdict == NOT_TESTED and escape.pooled is None
-    assert escape.reason == "aco-classic succeeded in every trial on the 6 trap map(s)"
+    assert sorted(escape.maps) == sorted(m.name for m in MAPS if m.family == "trap")
+    assert escape.verdict == NOT_SUPPORTED and escape.pooled.n_problems == 6
+    assert escape.reason == "no significant difference on any of 6 trap maps"
     (tmp_path / "no-traps").mkdir()
     no_traps = _store(tmp_path / "no-traps", paired_trials(MAPS[6:], SEEDS))
-    assert _verdicts(no_traps)["escape from concave traps"] == NOT_TESTED
+    (escape,) = [r for r in _claims(no_traps) if r.claim.name == "escape from concave traps"]
+    assert (
+        escape.verdict == NOT_TESTED and escape.reason == "the store has no trap maps that both ran"
+    )
+
+
+def test_a_claim_resting_on_one_map_says_so(tmp_path):
+    """The classic colony fails on one trap map only: one map's test is better, the pooled test
+    over the six trap problems is not, and fewer than half the maps are: not "supported"."""
+    trials = [
+        dataclasses.replace(t, success=False)
+        if t.label == "aco-classic" and t.map.name == "wall-10"
+        else t
+        for t in paired_trials(MAPS, MANY)
+    ]
+    (escape,) = [r for r in _claims(_store(tmp_path, trials)) if r.claim.metric == "success"]
+    assert escape.kind == PARTLY and escape.verdict == "supported on 1 of 6 trap maps"
+    assert escape.better == ("wall-10",) and escape.judgement.testable
+    assert escape.reason.startswith("better on 1 (wall-10) of 6 trap maps (Holm p ")
+
+
+def test_more_than_half_of_the_maps_support_a_claim_the_pooled_test_cannot_decide(tmp_path):
+    """Three trap maps: the pooled test over three problems cannot fall below p 0.25, so the
+    pre-declared rule over maps decides: better on 2 of 3 (more than half), worse on none."""
+    maps = MAPS[:3]
+    trials = [
+        dataclasses.replace(t, success=False)
+        if t.label == "aco-classic" and t.map.name in ("wall-8", "wall-9")
+        else t
+        for t in paired_trials(maps, MANY)
+    ]
+    (escape,) = [r for r in _claims(_store(tmp_path, trials)) if r.claim.metric == "success"]
+    assert not escape.judgement.testable and escape.judgement.floor == pytest.approx(0.25)
+    assert escape.verdict == SUPPORTED and sorted(escape.better) == ["wall-8", "wall-9"]
+    assert "more than half of the 3" in escape.reason and "cannot decide" in escape.reason
+
+
+def test_a_suite_declares_which_families_test_a_claim(tmp_path):
+    """`[report] claims = { trap-escape = ["random"] }`: the random maps test the escape claim
+    (and the trap maps do not); a claim the suite does not name keeps its default."""
+    trials = _baseline_fails(paired_trials(MAPS, MANY), seeds=set(range(15)), family="random")
+    db = write_store(tmp_path / "r.db", trials, report={"claims": {"trap-escape": ["random"]}})
+    claims = {r.claim.key: r for r in _claims(load_results(db))}
+    escape = claims["trap-escape"]
+    assert escape.families == ("random",) and escape.verdict == SUPPORTED
+    assert sorted(escape.maps) == sorted(m.name for m in MAPS if m.family == "random")
+    assert len(claims["shorter-paths"].maps) == len(MAPS)
 
 
 def test_better_on_some_maps_and_worse_on_others_is_mixed(tmp_path):
@@ -137,6 +190,7 @@ def test_the_report_claims_agree_with_its_own_tables(tmp_path):
         shown = claim_numbers(claim, results.metrics)
         row = table[claim.claim.name]
         assert row[7] == claim.verdict == SUPPORTED
+        assert row[2] == f"pooled, {claim.pooled.n_problems} problems"
         assert (row[3], row[4]) == (shown["baseline"], shown["candidate"])
         sentence = next(
             line for line in text.splitlines() if f"The paper's claim: {claim.claim.name}" in line
@@ -149,7 +203,9 @@ def test_the_report_claims_agree_with_its_own_tables(tmp_path):
         results, "aco-classic", "aco-modified", parse_metrics("length,turns", results.metrics)
     )
     for heading, metric in (("Length, cells (paired)", "length"), ("Turns (paired)", "turns")):
-        pooled_row = next(r for r in _markdown_table(text, heading) if r[1] == ALL_MAPS)
+        pooled_row = next(
+            r for r in _markdown_table(text, heading) if r[1].startswith(ALL_MAPS[:-1])
+        )
         claim = next(c for c in claims if c.claim.metric == metric)
         assert (pooled_row[3], pooled_row[4]) == (
             table[claim.claim.name][3],
@@ -166,4 +222,4 @@ def test_the_report_claims_agree_with_its_own_tables(tmp_path):
     escape = next(c for c in claims if c.claim.name == "escape from concave traps")
     assert stored[escape.claim.name]["maps"].split("; ") == list(escape.maps)
     assert stored[escape.claim.name]["verdict"] == SUPPORTED
-    assert re.search(r"escape from concave traps \(success\) \| 6 maps", text)
+    assert re.search(r"escape from concave traps \(success\) \| 6 trap maps", text)

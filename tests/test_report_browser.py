@@ -1,7 +1,7 @@
-"""The HTML report in headless Chromium, as a person would read it at 1400 px: the summary in the
-first screen, no table wider than the page, the filter box and the column sorting work, every
-image loads, no console error, no network request leaves the page; screenshots (the whole page and
-the first screen) are kept as test artifacts.
+"""The HTML report in headless Chromium, as a person would read it at 1400 x 1000: the verdict
+table and the summary in the first screen, no table wider than the page, the filter box and the
+column sorting work, every image loads, no console error, no network request leaves the page;
+screenshots (the whole page and the first screen) are kept as test artifacts.
 
 Chromium is Debian's `chromium`; when it is missing and we are root, the test installs it with
 apt-get, otherwise it skips with the reason. The screenshot goes to $ANTBENCH_ARTIFACTS if set,
@@ -67,10 +67,15 @@ def artifact_dir(tmp_path_factory) -> Path:
     return folder
 
 
-WIDTH, HEIGHT = 1400, 900  # a laptop's browser window
+WIDTH, HEIGHT = 1400, 1000  # a laptop's browser window
 
 # Measured after the load, in this order (each is a JavaScript expression).
 PROBES = {
+    # the table the report opens with: every row on the first screen, the best cells marked
+    "verdict": "(() => { const t = document.querySelector('#verdict table');"
+    " const r = t.getBoundingClientRect(); return {top: r.top, bottom: r.bottom,"
+    " rows: t.tBodies[0].rows.length, best: t.querySelectorAll('td.best strong').length,"
+    " first: document.querySelector('h2').nextElementSibling.id}; })()",
     "findings": "(() => { const r = document.getElementById('findings').getBoundingClientRect();"
     " return {top: r.top, bottom: r.bottom, items: document.querySelectorAll('#findings li')"
     ".length}; })()",
@@ -114,8 +119,12 @@ def test_report_reads_as_a_person_would_see_it(chromium, report_dir, tmp_path_fa
     print(f"report screenshots: {screenshot}, {first}")
     assert page["errors"] == []
     probes = page["probes"]
+    verdict = probes["verdict"]
+    assert verdict["first"] == "verdict"  # the summary opens with it
+    assert verdict["rows"] == 6 and verdict["best"] >= 4, verdict
+    assert 0 < verdict["top"] < verdict["bottom"] <= HEIGHT, verdict
     findings = probes["findings"]
-    assert findings["items"] >= 4 and 0 < findings["top"] < findings["bottom"] <= HEIGHT
+    assert findings["items"] >= 4 and verdict["bottom"] < findings["top"] < HEIGHT
     tables = probes["tables"]
     assert len(tables["rights"]) > 5
     assert tables["scroll"] <= tables["page"] <= WIDTH

@@ -51,7 +51,7 @@ def test_report_files_exist(built):
     svgs = sorted(p.stem for p in (out / "figures").glob("*.svg"))
     assert pngs == svgs  # every figure also as vector graphics
     expected = {"overview", "maps", "map-open-10", "map-wall-12", "convergence-random",
-                "convergence-trap", "distributions-random", "distributions-trap", "success",
+                "convergence-trap", "distributions-random", "distributions-trap",
                 "turn-angles", "ablation-aco-modified", "anytime-random",
                 "anytime-trap"}  # fmt: skip
     # one anytime figure per problem; no budget figure (no sweep), no pheromone (none stored),
@@ -201,7 +201,13 @@ def test_report_and_compare_on_a_real_run(tmp_path, capsys):
     out = tmp_path / "out"
     written = build_report(db, out)
     stems = {p.stem for p in written if p.suffix == ".png"}
-    assert {"map-paper-style-20a", "convergence-paper", "success", "ablation-aco-modified"} <= stems
+    assert {
+        "map-paper-style-20a",
+        "convergence-paper",
+        "overview",
+        "ablation-aco-modified",
+    } <= stems
+    assert "success" not in stems  # the overview's left panel: not drawn twice
     assert not any(s.startswith("ablation-") and s != "ablation-aco-modified" for s in stems)
     # the suite's first label is the baseline; the reference of the ablation has the defaults
     comparisons = read_csv(out / "tables" / "comparisons.csv")
@@ -392,7 +398,7 @@ def test_figures_drawn_in_workers_are_the_files_drawn_serially(built, tmp_path):
 
 def test_a_store_where_no_run_found_a_path_still_reports(tmp_path):
     """Every trial failed (a wall cuts the start off the goal): the report is written, the
-    summary says no planner found a path, the time axes of the convergence figure (log scale over
+    verdict table says no trial succeeded, the time axes of the convergence figure (log scale over
     no drawable point) do not fail the build."""
     from antbench.benchmarks.cli import main
 
@@ -407,5 +413,5 @@ def test_a_store_where_no_run_found_a_path_still_reports(tmp_path):
     assert main(["report", str(db), "-o", str(out)]) == 0
     text = (out / "report.md").read_text()
     assert "3 trials of 1 planner label on 1 map (1 problem)" in text
-    assert r"no planner found a path: aco-classic, 0% of 3 trials (95% CI \[0, 56\])" in text
+    assert r"| inline | aco-classic | 3 | 0% \[0, 56\] | – | – |" in text
     assert (out / "figures" / "convergence-inline.png").stat().st_size > 0

@@ -13,6 +13,7 @@ from antbench.report.comparable import headline_metrics
 from antbench.report.compare import compare_labels, parse_metrics
 from antbench.report.content import Finding
 from antbench.report.findings import QUESTIONS, Evidence, findings
+from antbench.report.verdict import verdict_table
 from antbench.results.catalogue import HARNESS, Catalogue
 from antbench.results.reader import load_results
 
@@ -74,25 +75,30 @@ def evidence(results):
     return _evidence(results)
 
 
-def test_best_per_family_names_the_winner_with_its_number_and_interval(evidence):
-    found = {f.question: f for f in findings(evidence)}
-    trap = found["Best on trap maps (1 map)"]
-    assert trap.evidence == "per-map-family-and-planner"
-    # the candidate failed once in 8 and is 1 cell longer: the baseline wins success and length
-    assert "most successes: aco-classic, 100% of 8 trials (95% CI [68, 100])" in trap.text
-    assert "shortest paths: aco-classic, median gap to optimum" in trap.text
-    # equal median turns over different successful trials: a tie names both, each with its own
-    # quartiles (one set of quartiles would be the first planner's, said of both)
-    assert (
-        "fewest turns: aco-classic, median turns 6.0 (quartiles [3.8, 7.0]); aco-modified, "
-        "median turns 6.0 (quartiles [3.5, 6.5])" in trap.text
-    )
-    rows = [r for r in evidence.family_rows if r["family"] == "trap"]
-    baseline = next(r for r in rows if r["planner_label"] == "aco-classic")
-    gap, quartiles = rounding.median_cell(
+def test_the_verdict_table_marks_the_best_of_each_column_within_its_family(evidence):
+    table = verdict_table(evidence.family_rows, evidence.results.metrics, None)
+    assert table.columns == (
+        "Family", "Planner", "Trials", "Success [95% CI]", "Median gap to own optimum, %",
+        "Median turns", "Median runtime, s (all trials)",
+    )  # fmt: skip
+    rows = {(r[0].sort, r[1].text): r for r in table.rows}
+    # the candidate failed once in 8 and is 1 cell longer: the baseline has the success and gap
+    classic, modified = rows[("trap", "aco-classic")], rows[("trap", "aco-modified")]
+    assert classic[3].best and not modified[3].best
+    assert classic[3].text == "100%" and classic[3].detail == "[68, 100]"
+    assert classic[4].best and not modified[4].best
+    baseline = next(
+        r for r in evidence.family_rows
+        if r["family"] == "trap" and r["planner_label"] == "aco-classic"
+    )  # fmt: skip
+    gap, _ = rounding.median_cell(
         baseline["gap_median"], baseline["gap_q1"], baseline["gap_q3"], CATALOGUE["gap"]
     )
-    assert f"median gap to optimum {gap} (quartiles {quartiles})" in trap.text
+    assert classic[4].text == gap
+    # equal median turns: a tie marks both
+    assert classic[5].best and modified[5].best
+    # the family is named on its first row only
+    assert [r[0].text for r in table.rows] == ["random", "", "trap", ""]
 
 
 @pytest.fixture(scope="module")
@@ -112,14 +118,55 @@ def test_candidate_against_baseline_reads_the_pooled_tests(pooled_evidence):
     )
     pooled = next(r for r in comparison.rows if r.metric == "length" and r.map == "(all maps)")
     assert pooled.worse and pooled.difference == pytest.approx(1.0)
-    assert found.text.startswith(f"all maps pooled, {comparison.n_pairs} pairs: ")
     text, interval = rounding.interval_cell(
         pooled.difference, pooled.ci_low, pooled.ci_high, CATALOGUE["length"], signed=True
     )
-    assert f"length worse ({text} cells {interval}, Holm p " in found.text
-    assert "success worse (−12 points, 12 problems, Holm p " in found.text
-    assert "turns no clear difference (0 [0, 0], Holm p 1)" in found.text
+    # each metric says its unit and n: the problems the pooled test counts
+    assert f"length worse over 12 problems ({text} cells {interval}, Holm p " in found.text
+    assert "success worse over 12 problems (−12 points, Holm p " in found.text
+    assert "turns no detectable difference over 12 problems (0 [0, 0], Holm p 1)" in found.text
     assert found.evidence == views.COMPARISONS_ANCHOR
+
+
+def test_too_few_problems_is_said_and_the_maps_tests_reported_instead(evidence):
+    """Two problems: the pooled test cannot fall below p 0.5, so the sentence says so once and
+    gives each metric's per-map tests (the map's rows of the comparison table)."""
+    (comparison,) = evidence.comparisons
+    found = next(f for f in findings(evidence) if f.question == "aco-modified against aco-classic")
+    assert found.text.startswith(
+        "too few problems to test over 2 problems (its p cannot fall below 0.5); per map: "
+    )
+    worse = [r for r in comparison.rows if r.metric == "length" and r.worse]
+    assert len(worse) == 2  # +1 cell on every seed of both maps
+    shown = " and ".join(rounding.pvalue(r.p_holm) for r in worse)
+    assert f"length worse on 2 of 2 maps (Holm p {shown})" in found.text
+    assert "turns no detectable difference on any of 2 maps" in found.text
+
+
+def test_the_summary_speaks_of_the_requested_comparisons_only(tmp_path):
+    """Without `[report] compare`, the reference against its candidate (declared standings),
+    not the baseline against every label; with it, exactly the suite's pairs."""
+    from antbench.report.build import build_report
+
+    trials = paired_trials([wall_map(), open_map()], range(4), length_shift=1.0)
+    trials += [
+        t for t in paired_trials([wall_map(), open_map()], range(4), baseline="astar")
+        if t.label == "astar"
+    ]  # fmt: skip
+    db = write_store(tmp_path / "r.db", trials)
+    build_report(db, tmp_path / "out", workers=1)
+    questions = [
+        line.split(":**")[0] for line in (tmp_path / "out" / "report.md").read_text().splitlines()
+        if line.startswith("- **")
+    ]  # fmt: skip
+    assert [q for q in questions if " against " in q] == ["- **aco-modified against aco-classic"]
+    asked = write_store(
+        tmp_path / "asked.db", trials, report={"compare": [["astar", "aco-classic"]]}
+    )
+    build_report(asked, tmp_path / "asked", workers=1)
+    text = (tmp_path / "asked" / "report.md").read_text()
+    assert "- **aco-classic against astar:**" in text
+    assert "- **aco-modified against" not in text
 
 
 def test_a_question_is_one_function(evidence):
@@ -147,25 +194,27 @@ def test_comparison_tables_are_one_per_metric_with_the_differing_rows_first(evid
     assert turns.shown == ()  # equal turns: no row differs
 
 
-def test_tied_planners_with_their_own_trials_and_intervals_each_say_theirs(tmp_path):
-    """A* runs once per problem while a colony runs every seed: tied on 100% success, the two
-    differ in trials and interval, and the sentence must not give one's figures for both."""
+def test_tied_planners_are_each_marked_with_their_own_trials_and_intervals(tmp_path):
+    """A* runs once per problem while a colony runs every seed: tied on 100% success, all three
+    are marked, each with its own trial count and interval."""
     trials = paired_trials([wall_map()], range(8), length_shift=1.0)
     for trial in paired_trials([wall_map()], [0], baseline="astar", candidate="astar-again"):
         if trial.label == "astar":
             trials.append(trial)
     results = load_results(write_store(tmp_path / "r.db", trials))
-    text = next(f.text for f in findings(_evidence(results)) if f.question.startswith("Best on"))
-    assert "most successes: aco-classic and aco-modified, 100% of 8 trials each" in text
-    assert "astar, 100% of 1 trial (95% CI [21, 100])" in text
-    assert "every planner" not in text.split(";")[0]
+    table = verdict_table(tables.family_table(results), results.metrics, None)
+    success = {r[1].text: (r[2].text, r[3].text, r[3].detail, r[3].best) for r in table.rows}
+    assert success["astar"] == ("1", "100%", "[21, 100]", True)
+    assert success["aco-classic"] == success["aco-modified"] == ("8", "100%", "[68, 100]", True)
 
 
 def test_a_planner_that_never_finds_a_path_is_not_the_fastest(tmp_path):
     """Runtime is a cost over all trials: a planner that fails every run (here as fast as the
-    other) is left out of "fastest", which ranks the planners that found a path."""
+    other) is left out of the fastest, which ranks the planners that found a path."""
     trials = paired_trials([wall_map()], range(6), candidate_fails=range(6))
     results = load_results(write_store(tmp_path / "r.db", trials))
-    text = next(f.text for f in findings(_evidence(results)) if f.question.startswith("Best on"))
-    assert "fastest: aco-classic, median runtime" in text
-    assert "most successes: aco-classic, 100% of 6 trials" in text
+    table = verdict_table(tables.family_table(results), results.metrics, None)
+    runtime = {r[1].text: r[6].best for r in table.rows}
+    assert runtime == {"aco-classic": True, "aco-modified": False}
+    success = {r[1].text: r[3].best for r in table.rows}
+    assert success == {"aco-classic": True, "aco-modified": False}
