@@ -6,6 +6,7 @@ are drawn as `plot(col, row)`. Cell (r, c) covers [c - 0.5, c + 0.5] x [r - 0.5,
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -32,7 +33,8 @@ def draw_map(
     goal: Cell | None = None,
     title: str | None = None,
 ) -> Axes:
-    """Obstacles dark, each path a labelled line, start and goal markers; a legend if paths."""
+    """Obstacles dark, each path a labelled line, start and goal markers (the legend: the
+    caller's, `side_legend`)."""
     paths = paths or {}
     h, w = grid.shape
     ax.imshow(
@@ -61,23 +63,72 @@ def draw_map(
     ax.set_xlabel("column")
     ax.set_ylabel("row")
     if title:
-        ax.set_title(title)
-    if paths:
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+        ax.set_title(wrapped_title(title))
     return ax
 
 
+TITLE_WIDTH = 48  # characters per line of a map figure's title at its font size
+LEGEND_WIDTH = 28  # characters per legend line: a longer label wraps instead of being cut
+
+
+def wrapped_title(text: str, width: int = TITLE_WIDTH) -> str:
+    """A title or legend label in lines of at most `width` characters where it can break: at
+    spaces, after a comma and before a bracket (never inside a name, nor at its hyphens), so that
+    a generated map's or a sweep label's long name ('comb-trap-50x50[count=4,depth=3,teeth=23]')
+    wraps instead of running past the figure (or into its neighbour)."""
+    pieces = [p for p in re.split(r"(?<=[ ,])|(?=\[)", text) if p]
+    lines: list[str] = []
+    line = ""
+    for piece in pieces:
+        if line and len(line.rstrip()) + len(piece.rstrip()) > width:
+            lines.append(line.rstrip())
+            line = piece.lstrip()
+        else:
+            line += piece
+    lines.append(line.rstrip())
+    return "\n".join(lines)
+
+
+def legend_label(text: str) -> str:
+    """A legend label wrapped to LEGEND_WIDTH, its bracketed part ('(length 41.87, 13 turns)')
+    on a line of its own when the label is too long for one."""
+    head, sep, tail = text.partition(" (")
+    if len(text) <= LEGEND_WIDTH or not sep:
+        return wrapped_title(text, LEGEND_WIDTH)
+    return wrapped_title(head, LEGEND_WIDTH) + "\n" + wrapped_title("(" + tail, LEGEND_WIDTH)
+
+
+def side_legend(figure: Figure, ax: Axes) -> None:
+    """The axes' legend beside them, outside, in the figure's own layout: the constrained layout
+    makes room for it and a long label wraps, so no label is cut at the figure's edge."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        figure.legend(
+            handles, [legend_label(text) for text in labels],
+            loc="outside right upper",
+            fontsize="small",
+        )  # fmt: skip
+
+
+def map_figure(grid: GridMap, **drawing: Any) -> Figure:
+    """The map (see `draw_map`) on a Figure of its own, the legend beside it (`side_legend`)."""
+    h, w = grid.shape
+    side = 6.0
+    legend = 2.3 if drawing.get("paths") else 0.0
+    size = (side * min(1.0, w / h) + 1.0 + legend, side * min(1.0, h / w) + 0.8)
+    figure = Figure(figsize=size, layout="constrained")
+    ax = draw_map(figure.add_subplot(), grid, **drawing)
+    if drawing.get("paths"):
+        side_legend(figure, ax)
+    return figure
+
+
 def save_map_figure(path: str | Path, grid: GridMap, **drawing: Any) -> Path:
-    """Draw the map (see `draw_map`) on a new Figure; save as PNG, SVG or PDF by suffix."""
+    """`map_figure` saved as PNG, SVG or PDF by the suffix of `path`."""
     path = Path(path)
     if path.suffix.lower() not in FIGURE_TYPES:
         raise MapError(f"{path}: cannot save a figure as {path.suffix!r}; use .png, .svg or .pdf")
-    h, w = grid.shape
-    side = 6.0
-    legend = 2.5 if drawing.get("paths") else 0.0
-    size = (side * min(1.0, w / h) + 1.0 + legend, side * min(1.0, h / w) + 0.8)
-    figure = Figure(figsize=size, layout="constrained")
-    draw_map(figure.add_subplot(), grid, **drawing)
+    figure = map_figure(grid, **drawing)
     path.parent.mkdir(parents=True, exist_ok=True)  # `--plot examples/path.png` from a fresh clone
     figure.savefig(path, dpi=120)
     return path

@@ -148,7 +148,7 @@ def pheromone_trial_figure(
     """The trial's stored pheromone over its map with its path and a colour bar."""
     from matplotlib.figure import Figure
 
-    from antbench.report.figures.pheromone import draw_pheromone
+    from antbench.report.figures.pheromone import colour_bar, draw_pheromone
 
     h, w = grid.shape
     figure = Figure(figsize=(6.0 * min(1.0, w / h) + 2.2, 6.0 * min(1.0, h / w) + 0.8))
@@ -158,7 +158,7 @@ def pheromone_trial_figure(
         ax, grid, field, path=path, start=problem.start, goal=problem.goal, title=title
     )
     if image is not None:
-        figure.colorbar(image, ax=ax, label="pheromone into the cell (log)")
+        colour_bar(figure, image, ax)
     return figure
 
 

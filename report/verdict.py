@@ -101,11 +101,11 @@ def verdict_table(
         title=TITLE,
         anchor=ANCHOR,
         caption=(
-            "Per map family, each planner's success rate (95% Wilson interval) and median "
-            f"{', '.join(_header(m).removeprefix('Median ').lower() for m in shown)}; bold: the "
-            "best of its family's column (ties: each; the fastest among the planners that found a "
-            "path). The gap is measured against each planner's own optimum (grid or any-angle), "
-            "so the shortest paths are compared like with like. Quartiles: the table below"
+            "Medians over each planner's successful trials (runtime: over all its trials); "
+            "success with its 95% Wilson interval. Bold: the best of its family's column (ties: "
+            "each; the fastest among the planners that found a path). The gap is measured "
+            "against each planner's own optimum (grid or any-angle), so the shortest paths are "
+            "compared like with like. Quartiles: the tables below"
         ),
         columns=columns,
         rows=out,

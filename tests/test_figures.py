@@ -27,7 +27,6 @@ from antbench.report.figures.convergence import (
 from antbench.report.figures.distributions import distribution_figure
 from antbench.report.figures.paths import path_overlay_figure, representative_trials
 from antbench.report.figures.style import Styles
-from antbench.report.figures.success import success_figure
 from antbench.report.figures.turns import turn_histogram_figure
 from antbench.report.roles import report_roles
 from antbench.results.reader import LengthCurve, load_results
@@ -73,12 +72,12 @@ def test_path_overlay_has_one_line_per_planner_plus_start_and_goal(results, styl
     figure = path_overlay_figure(results, map_key(results, "wall-12"), styles)
     assert isinstance(figure, Figure)
     (ax,) = figure.axes[:1]
-    texts = legend_texts(ax)
+    texts = legend_texts(figure)  # beside the map, outside it: the figure's legend
     planners = [t for t in texts if t not in ("start", "goal")]
-    assert [t.split(" (")[0] for t in planners] == sorted([*LABELS, "astar"])
+    assert [t.split("\n")[0].split(" (")[0] for t in planners] == sorted([*LABELS, "astar"])
     assert "start" in texts and "goal" in texts
     assert all("length" in t and "turns" in t for t in planners)
-    path_lines = [line for line in ax.get_lines() if line.get_label() in planners]
+    path_lines = [line for line in ax.get_lines() if " (length " in line.get_label()]
     assert len(path_lines) == 4
     assert "wall-12" in ax.get_title() and "optimum 27.83" in ax.get_title()
     assert (ax.get_xlabel(), ax.get_ylabel()) == ("column", "row")
@@ -130,11 +129,11 @@ def test_convergence_by_iteration_for_traces_with_an_iteration_axis_by_time_for_
 ):
     figure = convergence_figure(results, "trap", styles)
     by_iter, by_time = figure.axes
-    assert by_iter.get_xlabel() == "iteration"  # linear: every label ran 40 iterations
+    assert by_iter.get_xlabel() == "colony iterations"  # linear: every label ran 40 iterations
     assert by_iter.get_xscale() == "linear"
     assert by_time.get_xlabel().startswith("time")
     assert by_time.get_xscale() == "log"
-    assert by_iter.get_ylabel() == "best path length / optimum"
+    assert by_iter.get_ylabel() == "best path length / grid optimum"
     iter_labels = [t.split(" (")[0] for t in legend_texts(by_iter)]
     time_labels = [t.split(" (")[0] for t in legend_texts(by_time)]
     assert iter_labels == LABELS  # astar's one-row traces have no iteration axis
@@ -205,7 +204,8 @@ def test_convergence_draws_sliced_traces_as_steps_on_a_log_axis_beside_a_colony(
     figure = convergence_figure(results, "trap", Styles(results.labels))
     by_iter, _ = figure.axes
     assert [t.split(" (")[0] for t in legend_texts(by_iter)] == ["my-ants", "my-sampler"]
-    assert by_iter.get_xscale() == "log" and by_iter.get_xlabel() == "iteration (log scale)"
+    # neither planner is installed: both count plain "iterations", one unit on one axis
+    assert by_iter.get_xscale() == "log" and by_iter.get_xlabel() == "iterations (log scale)"
     ants, sampler = by_iter.get_lines()
     assert {ants.get_drawstyle(), sampler.get_drawstyle()} == {"steps-post"}
     assert ants.get_xdata()[-1] == 39 and sampler.get_xdata()[-1] == 10_000
@@ -243,21 +243,6 @@ def test_distributions_have_one_box_per_planner_in_each_panel(results, styles):
     assert axes[2].get_yscale() == "log"
 
 
-def test_success_bars_are_the_success_rates_with_intervals(results, styles):
-    figure = success_figure(results, styles)
-    (ax,) = figure.axes
-    assert legend_texts(figure) == sorted([*LABELS, "astar"])
-    assert [t.get_text() for t in ax.get_xticklabels()] == ["random", "trap"]
-    heights = {
-        c.get_label(): [b.get_height() for b in c] for c in ax.containers if hasattr(c, "patches")
-    }
-    np.testing.assert_allclose(heights["aco-classic"], [1.0, 1.0])
-    np.testing.assert_allclose(heights["aco-modified"], [0.9, 0.9])  # fails on seed 2 of 10
-    assert np.isnan(heights["astar"][0]) and heights["astar"][1] == 1.0
-    assert "Wilson" in ax.get_ylabel()
-    assert len([c for c in ax.containers if not hasattr(c, "patches")]) == 4  # error bars
-
-
 def test_turn_histogram_bins_and_means(results, styles):
     figure = turn_histogram_figure(results, styles)
     (ax,) = figure.axes
@@ -287,6 +272,7 @@ def test_ablation_only_for_a_planner_with_several_labels_of_different_params(
     centre = axes[0].lines[0].get_xdata()[0]
     assert centre == pytest.approx(-0.5)
     assert "Ablation of aco-modified" in figure.get_suptitle()
+    assert figure.get_supxlabel() == "label minus aco-modified (95% CI)"  # once, not per panel
     single = load_results(write_store(tmp_path / "s.db", paired_trials([open_map()], range(3))))
     assert ablation_groups(single, report_roles(single)) == []
     # two labels of one planner with the same parameters: nothing to ablate

@@ -8,6 +8,7 @@ import io
 import json
 
 import pytest
+from matplotlib.colors import to_rgba
 from report_fixtures import open_map, paired_trials, wall_map, write_store
 
 from antbench.benchmarks.cli import main
@@ -152,36 +153,61 @@ def test_colours_follow_the_planner_name_whatever_else_is_in_the_report():
     assert len(set(shown)) == 3 and set(shown) <= set(PALETTE)
 
 
-def test_every_label_gets_its_own_colour_and_one_planners_labels_their_own_line_styles():
+def _hue(colour: str) -> float:
+    import colorsys
+
+    from matplotlib.colors import to_rgb
+
+    return colorsys.rgb_to_hls(*to_rgb(colour))[0]
+
+
+def test_one_planners_labels_are_shades_of_its_hue_with_their_own_line_styles():
+    """A sweep reads as one planner: its labels share the planner's hue, lighter and lighter in
+    the suite's order (the first label the planner's own colour), and differ in line style."""
     labels = ["modified", *(f"modified-no-{k}" for k in "abcde"), "classic"]
     names = {label: "aco-modified" for label in labels} | {"classic": "aco-classic"}
     standing = {label: "candidate" for label in labels} | {"classic": "reference"}
     styles = Styles(labels, names, standing)
-    assert len({styles.colour(label) for label in labels}) == len(labels)
-    assert styles.colour("modified") == COLOURS[0] and styles.colour("classic") == COLOURS[1]
+    sweep = [styles.colour(label) for label in labels[:-1]]
+    assert len(set(sweep)) == len(sweep)  # each label its own shade
+    assert sweep[0] == COLOURS[0] and styles.colour("classic") == COLOURS[1]
+    assert all(abs(_hue(c) - _hue(COLOURS[0])) < 0.02 for c in sweep)  # one hue
+    lightness = [sum(to_rgba(c)[:3]) for c in sweep]
+    assert lightness == sorted(lightness)  # a ramp in the suite's order
     lines = [styles.line(label)["linestyle"] for label in labels[:4]]
     assert lines == ["-", "--", "-.", ":"]
-    # the palette has room for 15 labels; past it colours repeat, still one per slot at first
+    assert len({styles.marker(label) for label in labels[:-1]}) == 1  # the planner's marker
+    # the palette has room for 15 planner names; past it colours repeat
     many = [f"p{i}" for i in range(len(PALETTE) + 3)]
     crowd = Styles(many)
     assert len({crowd.colour(label) for label in many}) == len(PALETTE)
 
 
+@pytest.mark.parametrize("colour", COLOURS)
+def test_every_shade_shows_on_white(colour):
+    """The lightest shade of a sweep of ten still differs from the page (a light hue darkens)."""
+    from antbench.report.figures.style import shades
+
+    ramp = shades(colour, 10)
+    assert ramp[0] == colour and len(set(ramp)) == 10
+    assert all(min(to_rgba(c)[:3]) < 0.7 for c in ramp), ramp
+
+
 def test_report_figures_use_the_planner_names_colour(store, tmp_path):
     results = load_results(store)
-    from antbench.report.figures.success import success_figure
+    from antbench.report.figures.turns import turn_histogram_figure
     from antbench.report.roles import report_roles
 
     roles = report_roles(results)
     styles = Styles(roles.order, results.planner_names(), roles.standing)
-    figure = success_figure(results, styles)
-    bars = {c.get_label(): c.patches[0].get_facecolor() for c in figure.axes[0].containers
-            if c.get_label() in results.labels}  # fmt: skip
-    from matplotlib.colors import to_rgba
-
+    figure = turn_histogram_figure(results, styles)
+    bars = {c.get_label().split(" (")[0]: c.patches[0].get_facecolor()
+            for c in figure.axes[0].containers}  # fmt: skip
     assert bars["aco-classic"] == to_rgba(COLOURS[1])  # declared "reference"
     assert bars["aco-modified"] == to_rgba(COLOURS[0])  # declared "candidate"
-    assert bars["aco-modified"] != bars["aco-modified[staged=False]"]
+    # another label of the candidate: a shade of its hue, not another planner's colour
+    other = bars["aco-modified[staged=False]"]
+    assert other != bars["aco-modified"] and abs(_hue(other[:3]) - _hue(COLOURS[0])) < 0.02
 
 
 def test_compare_reports_each_metric_done_to_its_progress_bar(store, monkeypatch, capsys):

@@ -125,8 +125,9 @@ def ablation_figure(
         ax.axvline(0.0, color="black", linewidth=0.8)
         title = f"median {metric.label.lower()} difference"
         ax.set_title("success-rate difference" if metric is SUCCESS else title)
-        ax.set_xlabel(f"label minus {reference} (95% CI)")
         ax.grid(True, axis="x", alpha=0.3)
+    # one axis label for the three panels: a long reference label fits once, not three times
+    figure.supxlabel(f"label minus {reference} (95% CI)", fontsize="medium")
     axes[0].set_yticks(range(len(others)), ticks)
     axes[0].set_ylim(-0.6, len(others) - 0.4)
     axes[0].invert_yaxis()

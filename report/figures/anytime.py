@@ -18,6 +18,7 @@ Lengths are divided by the problem's exact optimum when every problem drawn has 
 from __future__ import annotations
 
 import math
+import textwrap
 from collections.abc import Sequence
 
 import numpy as np
@@ -94,6 +95,30 @@ def solved_quartiles(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
     return share, out[0], out[1], out[2]
 
 
+def solved_set_growth(share: np.ndarray, trials: int) -> tuple[int, int] | None:
+    """(solved at the first solution, solved at the end) when more trials join after a label's
+    first solution: its median then runs over a set that grows (a slow trial that joins late
+    can move it up); None when the set is the same throughout."""
+    solved = np.rint(np.asarray(share) * trials).astype(int)
+    some = solved[solved > 0]
+    if some.size == 0 or some[-1] == some[0]:
+        return None
+    return int(some[0]), int(some[-1])
+
+
+NOTE_WIDTH = 150  # characters per line of the family figure's note (11 inches at 9 points)
+
+
+def growth_note(growing: Sequence[str]) -> str:
+    """The family figure's note when its solved sets grow, in lines that fit the figure."""
+    text = (
+        "Left: each curve is over the trials solved by then, and that set grows: "
+        + "; ".join(growing)
+        + ". A rise can be a slower trial joining, not a path getting longer."
+    )
+    return "\n".join(textwrap.wrap(text, NOTE_WIDTH))
+
+
 def _small_figure() -> Figure:
     """A problem's anytime figure: one of many alike, laid out by hand (style.fixed_figure)."""
     return fixed_figure(*SMALL, left=0.62, right=0.1, bottom=0.48, top=0.5, gap=0.78, columns=2)
@@ -118,6 +143,7 @@ def anytime_figure(
     grid = np.geomspace(positive.min(), positive.max() * 1.0001, TIME_POINTS)
     figure = _small_figure() if small else new_figure(*LARGE)
     cost_ax, share_ax = figure.subplots(1, 2, sharex=True)
+    growing: list[str] = []
     for label in [lb for lb in results.labels if lb in by_label]:
         curves = np.array([step_values(c.seconds, c.best_length, grid) for c in by_label[label]])
         share, low, mid, high = solved_quartiles(curves)
@@ -125,9 +151,17 @@ def anytime_figure(
         cost_ax.plot(grid, mid, linewidth=1.8, label=f"{label} (n={n})", **styles.line(label))
         cost_ax.fill_between(grid, low, high, color=styles.colour(label), alpha=0.18, linewidth=0)
         share_ax.plot(grid, share, linewidth=1.8, label=label, **styles.line(label))
-    cost_ax.set_ylabel("best path length / optimum" if optima else "best path length")
+        joined = solved_set_growth(share, n)
+        if joined is not None:
+            growing.append(f"{label} ({joined[0]} to {joined[1]} of {n})")
+    cost_ax.set_ylabel("best path length / grid optimum" if optima else "best path length")
     figure.suptitle(where, fontsize=10 if small else 12)
-    cost_ax.set_title("best length of the solved trials", fontsize=9 if small else 11)
+    title = "best length of the solved trials"
+    if growing and small:  # no room for the note: the title says it
+        title += " (more join later)"
+    cost_ax.set_title(title, fontsize=9 if small else 11)
+    if growing and not small:
+        figure.supxlabel(growth_note(growing), fontsize=9, color="#333333")
     share_ax.set_ylabel("share of trials with a path")
     share_ax.set_ylim(-0.02, 1.05)
     share_ax.set_title("solved fraction", fontsize=9 if small else 11)

@@ -4,7 +4,9 @@ Every planner is drawn against wall time. A planner is drawn against iteration w
 have an iteration axis (`has_iteration_axis`): more than one row, iterations strictly increasing.
 That is a property of what a planner records, not of its name: a colony records one row per
 iteration and an OMPL planner one per slice, while A* records a single row at the end of its search
-(its expansions), which says nothing about progress.
+(its expansions), which says nothing about progress. Iterations are counted in each planner's own
+unit (colony iterations, RRT* samples: `Results.iteration_units`), so each unit has an axis of its
+own, left of the time axis: two units are never put on one axis.
 
 The curve is the length of the best path so far (`antbench.results.reader.LengthCurve`: the
 trace's `best_length` series where the planner records one, else its `best_cost`), so the
@@ -85,6 +87,33 @@ def _plot(
     ax.fill_between(grid, low, high, color=styles.colour(label), alpha=0.18, linewidth=0, **step)
 
 
+def _iteration_panel(
+    ax: Axes,
+    labels: list[str],
+    by_label: dict[str, list[LengthCurve]],
+    unit: str,
+    styles: Styles,
+) -> None:
+    """The median curves of `labels` (one iteration unit) against their iterations."""
+    grid = iteration_grid([t for lb in labels for t in by_label[lb]])
+    last_iterations = []
+    for label in labels:
+        last = max(float(t.iteration[-1]) for t in by_label[label] if len(t.iteration))
+        own_grid = grid[grid <= last]  # a label's curve ends where its longest run ended
+        curves = np.array(
+            [step_values(t.iteration, t.best_length, own_grid) for t in by_label[label]]
+        )
+        _plot(ax, own_grid, curves, label, styles, steps=True)
+        last_iterations.append(last)
+    if min(last_iterations) > 0 and max(last_iterations) >= LOG_ITERATION_RATIO * min(
+        last_iterations
+    ):
+        ax.set_xscale("log")
+        ax.set_xlim(max(1.0, float(grid[0])), float(grid[-1]))  # all-failed curves: no data
+        log_ticks(ax.xaxis)
+    ax.set_xlabel(f"{unit} (log scale)" if ax.get_xscale() == "log" else unit)
+
+
 def convergence_figure(results: Results, family: str, styles: Styles) -> Figure | None:
     trials = [t for t in results.trials if results.family_of(t) == family]
     if not trials:
@@ -114,21 +143,22 @@ def convergence_figure(results: Results, family: str, styles: Styles) -> Figure 
     # a label is drawn by iteration when any of its traces has an iteration axis: its one-row
     # traces (a run that ended in its first slice) are then short runs on the same axis
     iter_labels = [lb for lb in labels if any(has_iteration_axis(t) for t in by_label[lb])]
-
-    figure = new_figure(11.0, 4.2)
-    by_iter, by_time = figure.subplots(1, 2)
-    ylabel = "best path length / optimum" if relative else "best path length"
-    grid = iteration_grid([t for lb in iter_labels for t in by_label[lb]])
-    last_iterations = []
+    # one iteration axis per unit: colony iterations, RRT* samples and node expansions are never
+    # put on one axis
+    units = results.iteration_units()
+    by_unit: dict[str, list[str]] = {}
     for label in iter_labels:
-        last = max(float(t.iteration[-1]) for t in by_label[label] if len(t.iteration))
-        own_grid = grid[grid <= last]  # a label's curve ends where its longest run ended
-        curves = np.array(
-            [step_values(t.iteration, t.best_length, own_grid) for t in by_label[label]]
-        )
-        _plot(by_iter, own_grid, curves, label, styles, steps=True)
-        last_iterations.append(last)
-    if not iter_labels:
+        by_unit.setdefault(units.get(label, "iterations"), []).append(label)
+    panels = max(1, len(by_unit))
+    figure = new_figure(4.8 * (panels + 1), 4.2)
+    *iteration_axes, by_time = figure.subplots(1, panels + 1)
+    ylabel = "best path length / grid optimum" if relative else "best path length"
+    for by_iter, (unit, members) in zip(iteration_axes, by_unit.items(), strict=False):
+        _iteration_panel(by_iter, members, by_label, unit, styles)
+        by_iter.set_ylabel(ylabel)
+        by_iter.set_title(f"{family}: best cost by {unit}")
+    if not by_unit:
+        (by_iter,) = iteration_axes
         by_iter.text(
             0.5,
             0.5,
@@ -137,15 +167,9 @@ def convergence_figure(results: Results, family: str, styles: Styles) -> Figure 
             va="center",
             transform=by_iter.transAxes,
         )
-    elif min(last_iterations) > 0 and max(last_iterations) >= LOG_ITERATION_RATIO * min(
-        last_iterations
-    ):
-        by_iter.set_xscale("log")
-        by_iter.set_xlim(max(1.0, float(grid[0])), float(grid[-1]))  # all-failed curves: no data
-        log_ticks(by_iter.xaxis)
-    by_iter.set_xlabel("iteration (log scale)" if by_iter.get_xscale() == "log" else "iteration")
-    by_iter.set_ylabel(ylabel)
-    by_iter.set_title(f"{family}: best cost by iteration")
+        by_iter.set_xlabel("iteration")
+        by_iter.set_ylabel(ylabel)
+        by_iter.set_title(f"{family}: best cost by iteration")
 
     seconds = np.concatenate([t.seconds for lb in labels for t in by_label[lb]] or [np.zeros(0)])
     positive = seconds[seconds > 0]
@@ -163,7 +187,7 @@ def convergence_figure(results: Results, family: str, styles: Styles) -> Figure 
     by_time.set_ylabel(ylabel)
     by_time.set_title(f"{family}: best cost by time")
     solved = any(np.isfinite(t.best_length).any() for lb in labels for t in by_label[lb])
-    for ax in (by_iter, by_time):
+    for ax in (*iteration_axes, by_time):
         ax.grid(True, alpha=0.3)
         if not solved:
             ax.text(0.5, 0.5, "no run in this family found a path", ha="center", va="center",

@@ -9,10 +9,11 @@ from matplotlib.figure import Figure
 
 from antbench.report.figures.paths import main_problem
 from antbench.report.figures.style import new_figure
-from antbench.report.mapplot import draw_map
+from antbench.report.mapplot import draw_map, wrapped_title
 from antbench.results.reader import Results
 
 COLUMNS = 5
+THUMBNAIL_TITLE_WIDTH = 30  # characters of a map's name per title line at 8 points
 
 
 def gallery_figure(results: Results) -> Figure | None:
@@ -33,7 +34,8 @@ def gallery_figure(results: Results) -> Figure | None:
             start=None if problem is None else problem.start,
             goal=None if problem is None else problem.goal,
         )
-        ax.set_title(f"{record.name}\n{record.family}, {record.height}x{record.width}", fontsize=8)
+        name = wrapped_title(record.name, THUMBNAIL_TITLE_WIDTH)
+        ax.set_title(f"{name}\n{record.family}, {record.height}x{record.width}", fontsize=8)
         ax.set_xticks([])
         ax.set_yticks([])
         ax.set_xlabel("")

@@ -14,7 +14,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from antbench.report.figures.style import Styles, new_figure
-from antbench.report.mapplot import draw_map
+from antbench.report.mapplot import draw_map, side_legend
 from antbench.results.reader import MapRecord, ProblemRecord, Results, TrialRecord
 
 
@@ -80,8 +80,6 @@ def _draw(
     for line in ax.get_lines():  # the report's planner styles, the same in every figure
         if line.get_label() in paths:
             line.set(**styles.line(str(line.get_label()).split(" (")[0]))
-    if paths:
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
 
 
 def path_overlay_figure(results: Results, map_key: str, styles: Styles) -> Figure | None:
@@ -100,12 +98,14 @@ def path_overlay_figure(results: Results, map_key: str, styles: Styles) -> Figur
         if t.trial_key in loaded and len(loaded[t.trial_key])
     }
     aspect = max(0.6, min(1.6, record.width / max(record.height, 1)))
-    figure = new_figure(5.2 * aspect + 3.6, 5.2)  # room for the legend beside the map
+    figure = new_figure(5.2 * aspect + 2.8, 5.2)  # room for the legend beside the map
     ax = figure.add_subplot()
     optimum = "" if problem.optimal_cost is None else f", optimum {problem.optimal_cost:.2f}"
     query = "" if problem.name == record.name else f": {problem.name}"
     title = f"{record.name} ({record.family}){query}{optimum}"
     _draw(ax, record, paths, problem, title, styles)
+    if paths:
+        side_legend(figure, ax)
     _draw_every_seed(ax, results, problem, chosen, styles)
     return figure
 

@@ -1,10 +1,14 @@
 """The colony's final pheromone drawn over its map, with the path that run returned.
 
 The field is the one the planner stored (`Result.extras["pheromone"]`; for the ACO planners the sum
-of the pheromone on the legal moves into each cell, `antbench.planners.aco.fields`). Pheromone
-spans orders of magnitude (evaporation leaves the unwalked cells at a tiny fraction of the trail),
-so the colours are on a log scale over the top four decades; cells below that, and blocked cells,
-show the map beneath.
+of the pheromone on the legal moves into each cell, `antbench.planners.aco.fields`). Its colours
+are a perceptual scale (viridis, reversed: more pheromone is darker) fitted to the field's own
+range, the smallest to the largest positive value on a free cell: logarithmic when that range
+spans more than LOG_RATIO (evaporation leaves old trails orders of magnitude below the new),
+linear otherwise; a field of one value (the colony's trail, every other cell 0) is one colour,
+its value said on the colour bar. Cells without pheromone, and blocked cells, show the map. The
+path is drawn white with a black outline, so that it shows on every colour of the scale and on
+the map.
 """
 
 from __future__ import annotations
@@ -13,21 +17,46 @@ import math
 
 import numpy as np
 from matplotlib.axes import Axes
-from matplotlib.colors import LogNorm
+from matplotlib.colors import LogNorm, Normalize
 from matplotlib.figure import Figure
 from matplotlib.image import AxesImage
+from matplotlib.patheffects import withStroke
 
 from antbench.maps.grid import GridMap
 from antbench.report.figures.paths import largest_per_family, representative_trials
-from antbench.report.figures.style import new_figure
+from antbench.report.figures.style import log_ticks, new_figure
 from antbench.report.mapplot import draw_map
 from antbench.results.fields import PHEROMONE
 from antbench.results.reader import MapRecord, Results, TrialRecord
 
 FIELD = PHEROMONE
-DECADES = 4.0  # colour range below the field's maximum
 COLUMNS = 3
-CMAP = "viridis"
+CMAP = "viridis_r"  # perceptual; more pheromone darker, so the trail stands out on the light map
+LOG_RATIO = 100.0  # a field whose largest value is more than this times its smallest: log scale
+PATH_COLOUR, PATH_OUTLINE = "white", "black"
+
+
+def field_scale(values: np.ndarray) -> Normalize | None:
+    """The colour scale of a field's positive values: fitted to their own range, logarithmic
+    when it spans more than LOG_RATIO, linear otherwise, [0, value] for a field of one value;
+    None when nothing is positive."""
+    positive = values[np.isfinite(values) & (values > 0)]
+    if positive.size == 0:
+        return None
+    low, high = float(positive.min()), float(positive.max())
+    if high > LOG_RATIO * low:
+        return LogNorm(vmin=low, vmax=high)
+    if high > low:
+        return Normalize(vmin=low, vmax=high)
+    return Normalize(vmin=0.0, vmax=high)
+
+
+def draw_path(ax: Axes, path: np.ndarray, *, linewidth: float = 1.4) -> None:
+    """The path white with a black outline: it shows on every colour of the scale."""
+    ax.plot(
+        path[:, 1], path[:, 0], color=PATH_COLOUR, linewidth=linewidth, zorder=4, label="path",
+        path_effects=[withStroke(linewidth=linewidth + 1.8, foreground=PATH_OUTLINE)],
+    )  # fmt: skip
 
 
 def draw_pheromone(
@@ -40,29 +69,40 @@ def draw_pheromone(
     goal: tuple[int, int] | None = None,
     title: str | None = None,
 ) -> AxesImage | None:
-    """The map, the field over its free cells (log colours), the path as a thin white line, start
-    and goal on top. Returns the field's image (for a colour bar), None for an all-zero field."""
+    """The map, the field over its free cells (`field_scale`), the path outlined, start and goal
+    on top. Returns the field's image (for a colour bar), None for a field with no pheromone."""
     draw_map(ax, grid, start=start, goal=goal, title=title)
     values = np.asarray(field, dtype=np.float64)
-    top = float(np.nanmax(values)) if values.size else 0.0
+    blocked = np.asarray(grid.blocked)
+    scale = field_scale(np.where(blocked, 0.0, values)) if values.shape == blocked.shape else None
     image = None
-    if top > 0 and math.isfinite(top):
-        floor = top * 10.0**-DECADES
-        blocked = np.asarray(grid.blocked)
-        shown = np.ma.masked_where(blocked | ~(values > floor), values)
+    if scale is not None:
+        shown = np.ma.masked_where(blocked | ~(values > 0), values)
         h, w = values.shape
         image = ax.imshow(
             shown,
             cmap=CMAP,
-            norm=LogNorm(vmin=floor, vmax=top),
+            norm=scale,
             origin="upper",
             extent=(-0.5, w - 0.5, h - 0.5, -0.5),
             interpolation="nearest",
             zorder=1,
         )
     if path is not None and len(path):
-        ax.plot(path[:, 1], path[:, 0], color="white", linewidth=1.2, zorder=4, label="path")
+        draw_path(ax, path)
     return image
+
+
+def colour_bar(figure: Figure, image: AxesImage, ax: Axes | list[Axes]) -> None:
+    """The field's colour bar, its scale named (log or linear; one value: that value)."""
+    scale = image.norm
+    kind = "log" if isinstance(scale, LogNorm) else "linear"
+    bar = figure.colorbar(image, ax=ax, label=f"pheromone into the cell ({kind})", shrink=0.9)
+    if isinstance(scale, LogNorm):
+        log_ticks(bar.ax.yaxis)
+    elif scale.vmin == 0.0:  # one value: the trail
+        bar.set_ticks([0.0, float(scale.vmax)])
+        bar.set_label("pheromone into the cell (one value)")
 
 
 def shown_trial(
@@ -104,17 +144,14 @@ def pheromone_figure(results: Results, label: str, with_field: set[str]) -> Figu
         return None
     columns = min(COLUMNS, len(panels))
     rows = math.ceil(len(panels) / columns)
-    figure = new_figure(3.6 * columns + 0.8, 3.6 * rows)
+    figure = new_figure(4.4 * columns, 3.6 * rows)
     axes = figure.subplots(rows, columns, squeeze=False)
     for ax in axes.flat[len(panels) :]:
         ax.set_axis_off()
-    image: AxesImage | None = None
     for ax, (record, trial) in zip(axes.flat, panels, strict=False):
-        image = _panel(ax, results, record, trial) or image
-    if image is not None:
-        figure.colorbar(
-            image, ax=list(axes.flat[: len(panels)]), label="pheromone into the cell (log)"
-        )
+        image = _panel(ax, results, record, trial)
+        if image is not None:  # each field on its own range: a colour bar per panel
+            colour_bar(figure, image, ax)
     return figure
 
 

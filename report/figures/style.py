@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import colorsys
 import hashlib
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from matplotlib import rc_context
 from matplotlib.axis import Axis
+from matplotlib.colors import to_hex, to_rgb
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter, NullLocator
 
@@ -45,12 +47,11 @@ def _free(preferred: int, taken: set[int]) -> int:
 def colour_slots(
     labels: Sequence[str], names: Mapping[str, str], standing: Mapping[str, str]
 ) -> dict[str, int]:
-    """Label -> a PALETTE slot, distinct for every label while there are slots left.
+    """Planner name -> a PALETTE slot (its hue), distinct for every name while there are slots.
 
-    A planner name's first label (in `labels` order) takes the name's slot: the standing's, else
-    a stable hash of the name into HASHED; names are placed in sorted order, so the same names
-    always get the same slots whatever else the store holds. A name's other labels then take
-    free slots by a stable hash of the label."""
+    A name takes its first label's standing's slot (in `labels` order), else a stable hash of
+    the name into HASHED; names are placed in sorted order, so the same names always get the
+    same slots whatever else the store holds. Every label of a name shares its hue (`shades`)."""
     first: dict[str, str] = {}
     for label in labels:
         first.setdefault(names[label], label)
@@ -63,22 +64,41 @@ def colour_slots(
             kept = None
         preferred = kept if kept is not None else HASHED[_hash(name) % len(HASHED)]
         slot = _free(preferred, taken)
-        slots[first[name]] = slot
-        taken.add(slot)
-    for label in sorted(label for label in labels if label not in slots):
-        slot = _free(_hash(label) % len(PALETTE), taken)
-        slots[label] = slot
+        slots[name] = slot
         taken.add(slot)
     return slots
+
+
+# how far a planner's last label's shade is mixed with white (a dark hue) or black (a light one),
+# and at most how far two neighbouring labels' shades are apart
+MOST_TINT, MOST_SHADE, SHADE_STEP = 0.65, 0.55, 0.3
+
+
+def shades(colour: str, count: int) -> list[str]:
+    """`count` shades of one hue for the labels of one planner: the planner's colour first, then
+    ones mixed with more and more white (with black for a light colour such as yellow), evenly
+    spaced, so that a sweep reads as one planner and its order as a ramp."""
+    if count <= 1:
+        return [colour][:count]
+    rgb = to_rgb(colour)
+    light = colorsys.rgb_to_hls(*rgb)[1] >= 0.55
+    step = min(SHADE_STEP, (MOST_SHADE if light else MOST_TINT) / (count - 1))
+    out = [colour]
+    for rank in range(1, count):
+        t = step * rank
+        mixed = tuple(c * (1 - t) if light else c + (1 - c) * t for c in rgb)
+        out.append(to_hex(mixed))
+    return out
 
 
 class Styles:
     """A fixed look per planner label, the same in every figure and in every report.
 
-    Every label gets its own colour and marker while the palette lasts (`colour_slots`: a
-    planner name keeps its slot across reports); the line style, the marker's fill and the
-    hatch count the labels of one planner name, in the order given (the first label solid,
-    filled, unhatched), so that they stay apart in greyscale too.
+    Every planner name gets its own hue and marker while the palette lasts (`colour_slots`: a
+    name keeps its slot across reports); its labels (a sweep) are shades of that hue in the
+    order given (`shades`: the planner's colour first), and their line style, the marker's fill
+    and the hatch count them too (the first label solid, filled, unhatched), so that they stay
+    apart in greyscale.
     `names` maps label -> planner name (a label missing from it is its own name); `standing`
     maps label -> its planner's declared standing (`antbench.report.roles`).
     """
@@ -92,16 +112,18 @@ class Styles:
         names = dict(names or {})
         name_of = {label: names.get(label, label) for label in labels}
         slots = colour_slots(list(labels), name_of, dict(standing or {}))
-        seen: dict[str, int] = {}
+        members: dict[str, list[str]] = {}
+        for label in labels:
+            members.setdefault(name_of[label], []).append(label)
+        hues = {name: shades(PALETTE[slots[name]], len(group)) for name, group in members.items()}
         self._by_label: dict[str, dict[str, str]] = {}
         for label in labels:
             name = name_of[label]
-            rank = seen.get(name, 0)
-            seen[name] = rank + 1
+            rank = members[name].index(label)
             self._by_label[label] = {
-                "color": PALETTE[slots[label]],
+                "color": hues[name][rank],
                 "linestyle": LINESTYLES[rank % len(LINESTYLES)],
-                "marker": PALETTE_MARKERS[slots[label]],
+                "marker": PALETTE_MARKERS[slots[name]],
                 "fillstyle": FILLSTYLES[rank % len(FILLSTYLES)],
                 "hatch": HATCHES[rank % len(HATCHES)],
             }
