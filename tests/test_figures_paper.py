@@ -175,3 +175,27 @@ def test_solved_set_growth_by_hand():
     assert solved_set_growth(np.array([0, 0, 0.5, 0.5, 1.0]), 4) == (2, 4)
     assert solved_set_growth(np.array([0, 1.0, 1.0]), 4) is None
     assert solved_set_growth(np.zeros(3), 4) is None
+
+
+def test_an_iteration_budget_sweep_gives_each_unit_its_own_axes(tmp_path):
+    """Budgets of 50 and 500 iterations mean colony iterations for a colony and RRT* samples for
+    RRT*: one row of panels per unit, each with only its own planners."""
+    from antbench.report.figures.anytime import budget_figure
+
+    m = wall_map()
+    trials = [  # the fixture's keys do not hold an iteration budget: other seeds per budget
+        FixtureTrial(map=m, label=label, seed=seed + budget, budget_iterations=budget)
+        for label in ("aco-classic", "rrtstar")
+        for budget in (50, 500)
+        for seed in range(3)
+    ]
+    results = load_results(write_store(tmp_path / "r.db", trials))
+    figure = budget_figure(results, results.trials, Styles(results.labels), "trap maps")
+    share_colony, cost_colony, share_samples, cost_samples = figure.axes
+    assert share_colony.get_xlabel() == cost_colony.get_xlabel()
+    assert share_colony.get_xlabel() == "budget, colony iterations (log scale)"
+    assert cost_samples.get_xlabel() == "budget, RRT* samples (log scale)"
+    assert share_colony.get_legend_handles_labels()[1] == ["aco-classic"]
+    assert share_samples.get_legend_handles_labels()[1] == ["rrtstar"]
+    (legend,) = figure.legends
+    assert [t.get_text() for t in legend.get_texts()] == ["aco-classic", "rrtstar"]

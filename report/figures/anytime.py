@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import textwrap
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -197,68 +198,92 @@ def budget_figure(
     *,
     small: bool = False,
 ) -> Figure | None:
-    """Solved fraction and median length against budget; None unless the trials hold a sweep."""
+    """Solved fraction and median length against budget; None unless the trials hold a sweep.
+    Iteration budgets count each planner's own iterations: one row of panels per unit, so that
+    two units never share an axis."""
     axis = budget_axis(trials)
     if axis is None:
         return None
     optima = _optimum_scale(results, trials)
-    figure = new_figure(*(SMALL if small else LARGE))
-    share_ax, cost_ax = figure.subplots(1, 2)
     labels = [lb for lb in results.labels if any(t.planner_label == lb for t in trials)]
-    for label in labels:
-        by_budget: dict[float, list[TrialRecord]] = {}
-        for t in trials:
-            value = getattr(t, f"budget_{axis}")
-            if t.planner_label == label and not math.isnan(value):
-                by_budget.setdefault(value, []).append(t)
-        budgets = sorted(by_budget)
-        share, share_err, mid, err = [], [[], []], [], [[], []]
-        for budget in budgets:
-            chosen = by_budget[budget]
-            wins = sum(t.success for t in chosen)
-            rate = wins / len(chosen)
-            lo, hi = wilson_interval(wins, len(chosen))
-            share.append(rate)
-            share_err[0].append(rate - lo)
-            share_err[1].append(hi - rate)
-            lengths = np.array(
-                [
-                    t.value("length") / (optima[t.problem_key] if optima else 1.0)
-                    for t in chosen
-                    if t.success and not math.isnan(t.value("length"))
-                ]
-            )
-            if lengths.size:
-                q1, q2, q3 = np.quantile(lengths, [0.25, 0.5, 0.75], method="inverted_cdf")
-                mid.append(q2)
-                err[0].append(q2 - q1)
-                err[1].append(q3 - q2)
-            else:
-                mid.append(np.nan)
-                err[0].append(0.0)
-                err[1].append(0.0)
-        common = dict(capsize=3, markersize=5, linewidth=1.4, **styles.points(label))
-        line = styles.line(label)["linestyle"]
-        share_ax.errorbar(budgets, share, yerr=share_err, label=label, linestyle=line, **common)
-        cost_ax.errorbar(budgets, mid, yerr=err, label=label, linestyle=line, **common)
-    unit = "s" if axis == "seconds" else "iterations"
-    for ax in (share_ax, cost_ax):
-        ax.set_xscale("log")
-        log_ticks(ax.xaxis)
-        ax.set_xlabel(f"budget, {unit} (log scale)")
-        ax.grid(True, alpha=0.3)
-    share_ax.set_ylim(-0.02, 1.05)
-    share_ax.set_ylabel("solved fraction (95% Wilson CI)")
+    rows: dict[str, list[str]] = {"s": labels}
+    if axis == "iterations":
+        units = results.iteration_units()
+        rows = {}
+        for label in labels:
+            rows.setdefault(units.get(label, "iterations"), []).append(label)
+    width, height = SMALL if small else LARGE
+    figure = new_figure(width, height * len(rows))
+    grid = figure.subplots(len(rows), 2, squeeze=False)
+    for (share_ax, cost_ax), (unit, members) in zip(grid, rows.items(), strict=True):
+        for label in members:
+            _budget_curves(share_ax, cost_ax, label, trials, axis, optima, styles)
+        for ax in (share_ax, cost_ax):
+            ax.set_xscale("log")
+            log_ticks(ax.xaxis)
+            ax.set_xlabel(f"budget, {unit} (log scale)")
+            ax.grid(True, alpha=0.3)
+        share_ax.set_ylim(-0.02, 1.05)
+        share_ax.set_ylabel("solved fraction (95% Wilson CI)")
+        share_ax.set_title("solved fraction by budget", fontsize=9 if small else 11)
+        cost_ax.set_ylabel(
+            "median length / optimum (IQR bars)" if optima else "median length (IQR bars)"
+        )
+        cost_ax.set_title("length of the solved trials by budget", fontsize=9 if small else 11)
     figure.suptitle(where, fontsize=10 if small else 12)
-    share_ax.set_title("solved fraction by budget", fontsize=9 if small else 11)
-    cost_ax.set_ylabel(
-        "median length / optimum (IQR bars)" if optima else "median length (IQR bars)"
-    )
-    cost_ax.set_title("length of the solved trials by budget", fontsize=9 if small else 11)
+    handles = [h for row in grid for h in zip(*row[0].get_legend_handles_labels(), strict=True)]
     figure.legend(
-        *share_ax.get_legend_handles_labels(),
+        [h for h, _ in handles],
+        [text for _, text in handles],
         loc="outside lower center",
         fontsize="small",
         ncols=min(4, max(1, len(labels))),
     )
     return figure
+
+
+def _budget_curves(
+    share_ax: Any,
+    cost_ax: Any,
+    label: str,
+    trials: Sequence[TrialRecord],
+    axis: str,
+    optima: dict[str, float] | None,
+    styles: Styles,
+) -> None:
+    """One label's solved fraction and median length against its budgets."""
+    by_budget: dict[float, list[TrialRecord]] = {}
+    for t in trials:
+        value = getattr(t, f"budget_{axis}")
+        if t.planner_label == label and not math.isnan(value):
+            by_budget.setdefault(value, []).append(t)
+    budgets = sorted(by_budget)
+    share, share_err, mid, err = [], [[], []], [], [[], []]
+    for budget in budgets:
+        chosen = by_budget[budget]
+        wins = sum(t.success for t in chosen)
+        rate = wins / len(chosen)
+        lo, hi = wilson_interval(wins, len(chosen))
+        share.append(rate)
+        share_err[0].append(rate - lo)
+        share_err[1].append(hi - rate)
+        lengths = np.array(
+            [
+                t.value("length") / (optima[t.problem_key] if optima else 1.0)
+                for t in chosen
+                if t.success and not math.isnan(t.value("length"))
+            ]
+        )
+        if lengths.size:
+            q1, q2, q3 = np.quantile(lengths, [0.25, 0.5, 0.75], method="inverted_cdf")
+            mid.append(q2)
+            err[0].append(q2 - q1)
+            err[1].append(q3 - q2)
+        else:
+            mid.append(np.nan)
+            err[0].append(0.0)
+            err[1].append(0.0)
+    common = dict(capsize=3, markersize=5, linewidth=1.4, **styles.points(label))
+    line = styles.line(label)["linestyle"]
+    share_ax.errorbar(budgets, share, yerr=share_err, label=label, linestyle=line, **common)
+    cost_ax.errorbar(budgets, mid, yerr=err, label=label, linestyle=line, **common)
