@@ -87,63 +87,64 @@ SETTINGS = {
     "astar": {"weight": 1.5},
 }
 
-# (planner, settings, seed, path length, ant steps, iteration of the best path, digest of the
-# run's counters and of its trace's counting series, `run_digest`). Every row but those marked
-# below was computed on main at 47c2ba8 (before run_colony was split into named steps and before
-# issue 21's mechanisms), with the same settings: that code's defaults of aco-modified and
-# aco-mmas are "modified-i20" and "mmas-i20".
+# (planner, settings, seed, path length, ant steps, iteration of the best path counted from 1,
+# digest of the run's counters and of its trace's counting series, `run_digest`). Every row but
+# those marked below was computed on main at 47c2ba8 (before run_colony was split into named steps
+# and before issue 21's mechanisms), with the same settings: that code's defaults of aco-modified
+# and aco-mmas are "modified-i20" and "mmas-i20". The digests were recomputed without the
+# iteration of the best path when it began counting from 1, after the old ones were checked.
 COLONY_RUNS = [
-    ("aco-classic", "defaults", 0, 35.899494937, 186638, 2, "50865c0e6cfd"),
-    ("aco-classic", "defaults", 1, 39.556349186, 196524, 2, "f466fc5ec62f"),
-    ("aco-classic", "defaults", 2, 34.727922061, 171761, 3, "6b1bdcdadfea"),
-    ("aco-classic", "defaults", 3, 36.970562748, 186501, 7, "d3fa07b8588c"),
-    ("aco-classic", "defaults", 4, 34.485281374, 180561, 4, "7fa61b3e2e13"),
-    ("aco-acs", "defaults", 0, 32.727922061, 149349, 2, "d0a58536d106"),
-    ("aco-acs", "defaults", 1, 32.727922061, 149443, 13, "a547e6b5e085"),
-    ("aco-acs", "defaults", 2, 32.727922061, 149371, 5, "c8fe4150062a"),
-    ("aco-acs", "defaults", 3, 32.727922061, 150018, 24, "8086f6e0b7bc"),
-    ("aco-acs", "defaults", 4, 32.727922061, 149565, 1, "fc29e5bc95f3"),
-    ("aco-modified", "modified-i20", 0, 33.313708499, 355710, 43, "5a3b91922ddb"),
-    ("aco-modified", "modified-i20", 1, 33.313708499, 362497, 6, "ffbfe292fdfe"),
-    ("aco-modified", "modified-i20", 2, 33.313708499, 338330, 4, "59a61fe4ea15"),
-    ("aco-modified", "modified-i20", 3, 33.313708499, 353342, 33, "889c1cc832a4"),
-    ("aco-modified", "modified-i20", 4, 33.313708499, 331033, 22, "eb7464c82042"),
+    ("aco-classic", "defaults", 0, 35.899494937, 186638, 3, "8f31f00b5fc6"),
+    ("aco-classic", "defaults", 1, 39.556349186, 196524, 3, "8b598a4ddbf4"),
+    ("aco-classic", "defaults", 2, 34.727922061, 171761, 4, "5694686cfd81"),
+    ("aco-classic", "defaults", 3, 36.970562748, 186501, 8, "c3b87e5ea14b"),
+    ("aco-classic", "defaults", 4, 34.485281374, 180561, 5, "87a079618257"),
+    ("aco-acs", "defaults", 0, 32.727922061, 149349, 3, "21621885dbb2"),
+    ("aco-acs", "defaults", 1, 32.727922061, 149443, 14, "cc3fd353d7d0"),
+    ("aco-acs", "defaults", 2, 32.727922061, 149371, 6, "f066599201f7"),
+    ("aco-acs", "defaults", 3, 32.727922061, 150018, 25, "74b7ec0d454e"),
+    ("aco-acs", "defaults", 4, 32.727922061, 149565, 2, "1a74d0bd0f09"),
+    ("aco-modified", "modified-i20", 0, 33.313708499, 355710, 44, "55c7181ca93e"),
+    ("aco-modified", "modified-i20", 1, 33.313708499, 362497, 7, "e187f40957d8"),
+    ("aco-modified", "modified-i20", 2, 33.313708499, 338330, 5, "5178642b85d4"),
+    ("aco-modified", "modified-i20", 3, 33.313708499, 353342, 34, "1a51f5c863d1"),
+    ("aco-modified", "modified-i20", 4, 33.313708499, 331033, 23, "0490d9a043e8"),
     # the tau_min fold (kernel._update_trails): same paths, other counts than 47c2ba8 on seeds
     # 0, 1, 3, 4 (a better path with more moves lowered tau_min, and the edges resting on the
     # old floor now keep it)
-    ("aco-mmas", "mmas-i20", 0, 32.727922061, 208474, 149, "a28a8d8d6f21"),
-    ("aco-mmas", "mmas-i20", 1, 32.727922061, 210345, 133, "5ebda18cb8d0"),
-    ("aco-mmas", "mmas-i20", 2, 33.313708499, 212803, 126, "b8261aedeb11"),
-    ("aco-mmas", "mmas-i20", 3, 33.313708499, 212116, 155, "985736919c56"),
-    ("aco-mmas", "mmas-i20", 4, 33.313708499, 212250, 115, "f170c2f1d2a5"),
-    ("aco-modified", "marks", 0, 35.899494937, 188552, 42, "bca4f6d100b8"),
-    ("aco-modified", "marks", 1, 34.142135624, 267634, 17, "6b0405803277"),
-    ("aco-modified", "moves", 0, 33.313708499, 414260, 42, "4913eda98465"),
-    ("aco-modified", "moves", 1, 32.727922061, 412030, 41, "550b8fd4eb65"),
-    ("aco-modified", "costs", 0, 36.828427125, 214183, 1, "75d8c4a8e497"),
-    ("aco-modified", "costs", 1, 45.414213562, 235644, 1, "e480924198cf"),
-    ("aco-classic", "evaporation", 0, 47.213203436, 241364, 2, "93dd3707d2ef"),
-    ("aco-classic", "evaporation", 1, 44.142135624, 224873, 1, "5354771be26b"),
-    ("aco-classic", "iteration-best", 0, 48.142135624, 220107, 2, "9550f7685463"),
-    ("aco-classic", "iteration-best", 1, 49.556349186, 225228, 3, "9c921391dcb0"),
-    ("aco-classic", "acs-rules", 0, 34.727922061, 156285, 19, "565aec3f5349"),
-    ("aco-classic", "acs-rules", 1, 33.899494937, 155419, 0, "188c3274f290"),
-    ("aco-mmas", "bounds", 0, 35.313708499, 220955, 33, "0c28522bbf61"),
-    ("aco-mmas", "bounds", 1, 37.313708499, 219627, 22, "c7bf896d6e13"),
-    ("aco-modified", "stages", 0, 34.485281374, 27341, 3, "bc47acd83a90"),
-    ("aco-modified", "stages", 1, 33.313708499, 26953, 0, "20c7e1b3e592"),
+    ("aco-mmas", "mmas-i20", 0, 32.727922061, 208474, 150, "faa651de9740"),
+    ("aco-mmas", "mmas-i20", 1, 32.727922061, 210345, 134, "eec409f701e8"),
+    ("aco-mmas", "mmas-i20", 2, 33.313708499, 212803, 127, "a10170b14185"),
+    ("aco-mmas", "mmas-i20", 3, 33.313708499, 212116, 156, "d70393c6b0ff"),
+    ("aco-mmas", "mmas-i20", 4, 33.313708499, 212250, 116, "156fb771890a"),
+    ("aco-modified", "marks", 0, 35.899494937, 188552, 43, "ec273d0f2de8"),
+    ("aco-modified", "marks", 1, 34.142135624, 267634, 18, "bc13ba671ad7"),
+    ("aco-modified", "moves", 0, 33.313708499, 414260, 43, "bfe3fc56c6f2"),
+    ("aco-modified", "moves", 1, 32.727922061, 412030, 42, "84ca8d6c478d"),
+    ("aco-modified", "costs", 0, 36.828427125, 214183, 2, "cd3ebdb6bfe3"),
+    ("aco-modified", "costs", 1, 45.414213562, 235644, 2, "3579e982c5dc"),
+    ("aco-classic", "evaporation", 0, 47.213203436, 241364, 3, "88e89c0ef4f7"),
+    ("aco-classic", "evaporation", 1, 44.142135624, 224873, 2, "04a486867da8"),
+    ("aco-classic", "iteration-best", 0, 48.142135624, 220107, 3, "08c4bd7e27ed"),
+    ("aco-classic", "iteration-best", 1, 49.556349186, 225228, 4, "77964fd03981"),
+    ("aco-classic", "acs-rules", 0, 34.727922061, 156285, 20, "7bbb71077e48"),
+    ("aco-classic", "acs-rules", 1, 33.899494937, 155419, 1, "341c7d7c02d0"),
+    ("aco-mmas", "bounds", 0, 35.313708499, 220955, 34, "1378ecbc8dd7"),
+    ("aco-mmas", "bounds", 1, 37.313708499, 219627, 23, "8091cb1cd3f3"),
+    ("aco-modified", "stages", 0, 34.485281374, 27341, 4, "336e9c71ee23"),
+    ("aco-modified", "stages", 1, 33.313708499, 26953, 1, "497b06f107e4"),
     # issue 21's defaults: aco-modified with pocket marks and the turn cost in the best-path
     # choice only; aco-mmas with rho 0.1, the branching reset and Stutzle and Hoos's schedule
-    ("aco-modified", "defaults", 0, 33.313708499, 304881, 9, "cff452b87546"),
-    ("aco-modified", "defaults", 1, 33.313708499, 303517, 9, "ca2b6737ebdc"),
-    ("aco-modified", "defaults", 2, 33.313708499, 302924, 44, "ec4065bf6fcf"),
-    ("aco-modified", "defaults", 3, 32.727922061, 302348, 41, "90aa97714175"),
-    ("aco-modified", "defaults", 4, 33.313708499, 299276, 15, "b48143292747"),
-    ("aco-mmas", "defaults", 0, 32.727922061, 199864, 97, "d90afea6e460"),
-    ("aco-mmas", "defaults", 1, 33.313708499, 193603, 26, "569921770928"),
-    ("aco-mmas", "defaults", 2, 32.727922061, 198605, 99, "8fd9cf356844"),
-    ("aco-mmas", "defaults", 3, 32.727922061, 201051, 36, "1b205a49d1c6"),
-    ("aco-mmas", "defaults", 4, 33.313708499, 194558, 34, "5c0c2b878f2a"),
+    ("aco-modified", "defaults", 0, 33.313708499, 304881, 10, "17707697e45a"),
+    ("aco-modified", "defaults", 1, 33.313708499, 303517, 10, "3ddd43b6e9fa"),
+    ("aco-modified", "defaults", 2, 33.313708499, 302924, 45, "bb84c7f0f329"),
+    ("aco-modified", "defaults", 3, 32.727922061, 302348, 42, "a86b73a7c325"),
+    ("aco-modified", "defaults", 4, 33.313708499, 299276, 16, "969506292636"),
+    ("aco-mmas", "defaults", 0, 32.727922061, 199864, 98, "a9bdc5b3235f"),
+    ("aco-mmas", "defaults", 1, 33.313708499, 193603, 27, "d6bf74ada855"),
+    ("aco-mmas", "defaults", 2, 32.727922061, 198605, 100, "24676dc50e87"),
+    ("aco-mmas", "defaults", 3, 32.727922061, 201051, 37, "e8c0b97f8a38"),
+    ("aco-mmas", "defaults", 4, 33.313708499, 194558, 35, "2e626bc1673e"),
 ]
 
 # (planner, settings, seed, path length, iterations or expansions, last trace iteration)
@@ -166,8 +167,13 @@ DIGEST_SERIES = (
 )  # fmt: skip
 
 
-# The stats a digest covers: the kernel's counters and the stage bounds (whole numbers).
-DIGEST_STATS = (*(c.name for c in COUNTERS), "early_stage_end", "late_stage_start")
+# The stats a digest covers: the kernel's counters and the stage bounds (whole numbers), but the
+# iteration of the best path, which each row pins on its own (it counts from 1 since issue 22).
+DIGEST_STATS = tuple(
+    name
+    for name in (*(c.name for c in COUNTERS), "early_stage_end", "late_stage_start")
+    if name != "iteration_of_best"
+)
 
 
 def run_digest(result) -> str:

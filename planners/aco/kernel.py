@@ -1069,7 +1069,7 @@ def _take_path(run: ColonyRun, work: Work, plen: int, it: int) -> None:
         counts[C_BEST_LEN] = plen
         _copy(path, outputs.best_path, plen)
         _copy(path_dir, outputs.best_dir, plen)
-        outputs.stats[ITERATION_OF_BEST] = it
+        outputs.stats[ITERATION_OF_BEST] = it + 1  # counted from 1, as the trace is
         counts[C_LAST_CHANGE] = it
     if settings.deposit == DEPOSIT_ALL:
         amount = settings.q / deposit_cost if deposit_cost > 0.0 else settings.q

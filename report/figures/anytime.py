@@ -18,7 +18,9 @@ Lengths are divided by the problem's exact optimum when every problem drawn has 
 from __future__ import annotations
 
 import math
+import textwrap
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -94,6 +96,30 @@ def solved_quartiles(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
     return share, out[0], out[1], out[2]
 
 
+def solved_set_growth(share: np.ndarray, trials: int) -> tuple[int, int] | None:
+    """(solved at the first solution, solved at the end) when more trials join after a label's
+    first solution: its median then runs over a set that grows (a slow trial that joins late
+    can move it up); None when the set is the same throughout."""
+    solved = np.rint(np.asarray(share) * trials).astype(int)
+    some = solved[solved > 0]
+    if some.size == 0 or some[-1] == some[0]:
+        return None
+    return int(some[0]), int(some[-1])
+
+
+NOTE_WIDTH = 150  # characters per line of the family figure's note (11 inches at 9 points)
+
+
+def growth_note(growing: Sequence[str]) -> str:
+    """The family figure's note when its solved sets grow, in lines that fit the figure."""
+    text = (
+        "Left: each curve is over the trials solved by then, and that set grows: "
+        + "; ".join(growing)
+        + ". A rise can be a slower trial joining, not a path getting longer."
+    )
+    return "\n".join(textwrap.wrap(text, NOTE_WIDTH))
+
+
 def _small_figure() -> Figure:
     """A problem's anytime figure: one of many alike, laid out by hand (style.fixed_figure)."""
     return fixed_figure(*SMALL, left=0.62, right=0.1, bottom=0.48, top=0.5, gap=0.78, columns=2)
@@ -118,6 +144,7 @@ def anytime_figure(
     grid = np.geomspace(positive.min(), positive.max() * 1.0001, TIME_POINTS)
     figure = _small_figure() if small else new_figure(*LARGE)
     cost_ax, share_ax = figure.subplots(1, 2, sharex=True)
+    growing: list[str] = []
     for label in [lb for lb in results.labels if lb in by_label]:
         curves = np.array([step_values(c.seconds, c.best_length, grid) for c in by_label[label]])
         share, low, mid, high = solved_quartiles(curves)
@@ -125,9 +152,17 @@ def anytime_figure(
         cost_ax.plot(grid, mid, linewidth=1.8, label=f"{label} (n={n})", **styles.line(label))
         cost_ax.fill_between(grid, low, high, color=styles.colour(label), alpha=0.18, linewidth=0)
         share_ax.plot(grid, share, linewidth=1.8, label=label, **styles.line(label))
-    cost_ax.set_ylabel("best path length / optimum" if optima else "best path length")
+        joined = solved_set_growth(share, n)
+        if joined is not None:
+            growing.append(f"{label} ({joined[0]} to {joined[1]} of {n})")
+    cost_ax.set_ylabel("best path length / grid optimum" if optima else "best path length")
     figure.suptitle(where, fontsize=10 if small else 12)
-    cost_ax.set_title("best length of the solved trials", fontsize=9 if small else 11)
+    title = "best length of the solved trials"
+    if growing and small:  # no room for the note: the title says it
+        title += " (more join later)"
+    cost_ax.set_title(title, fontsize=9 if small else 11)
+    if growing and not small:
+        figure.supxlabel(growth_note(growing), fontsize=9, color="#333333")
     share_ax.set_ylabel("share of trials with a path")
     share_ax.set_ylim(-0.02, 1.05)
     share_ax.set_title("solved fraction", fontsize=9 if small else 11)
@@ -163,68 +198,92 @@ def budget_figure(
     *,
     small: bool = False,
 ) -> Figure | None:
-    """Solved fraction and median length against budget; None unless the trials hold a sweep."""
+    """Solved fraction and median length against budget; None unless the trials hold a sweep.
+    Iteration budgets count each planner's own iterations: one row of panels per unit, so that
+    two units never share an axis."""
     axis = budget_axis(trials)
     if axis is None:
         return None
     optima = _optimum_scale(results, trials)
-    figure = new_figure(*(SMALL if small else LARGE))
-    share_ax, cost_ax = figure.subplots(1, 2)
     labels = [lb for lb in results.labels if any(t.planner_label == lb for t in trials)]
-    for label in labels:
-        by_budget: dict[float, list[TrialRecord]] = {}
-        for t in trials:
-            value = getattr(t, f"budget_{axis}")
-            if t.planner_label == label and not math.isnan(value):
-                by_budget.setdefault(value, []).append(t)
-        budgets = sorted(by_budget)
-        share, share_err, mid, err = [], [[], []], [], [[], []]
-        for budget in budgets:
-            chosen = by_budget[budget]
-            wins = sum(t.success for t in chosen)
-            rate = wins / len(chosen)
-            lo, hi = wilson_interval(wins, len(chosen))
-            share.append(rate)
-            share_err[0].append(rate - lo)
-            share_err[1].append(hi - rate)
-            lengths = np.array(
-                [
-                    t.value("length") / (optima[t.problem_key] if optima else 1.0)
-                    for t in chosen
-                    if t.success and not math.isnan(t.value("length"))
-                ]
-            )
-            if lengths.size:
-                q1, q2, q3 = np.quantile(lengths, [0.25, 0.5, 0.75], method="inverted_cdf")
-                mid.append(q2)
-                err[0].append(q2 - q1)
-                err[1].append(q3 - q2)
-            else:
-                mid.append(np.nan)
-                err[0].append(0.0)
-                err[1].append(0.0)
-        common = dict(capsize=3, markersize=5, linewidth=1.4, **styles.points(label))
-        line = styles.line(label)["linestyle"]
-        share_ax.errorbar(budgets, share, yerr=share_err, label=label, linestyle=line, **common)
-        cost_ax.errorbar(budgets, mid, yerr=err, label=label, linestyle=line, **common)
-    unit = "s" if axis == "seconds" else "iterations"
-    for ax in (share_ax, cost_ax):
-        ax.set_xscale("log")
-        log_ticks(ax.xaxis)
-        ax.set_xlabel(f"budget, {unit} (log scale)")
-        ax.grid(True, alpha=0.3)
-    share_ax.set_ylim(-0.02, 1.05)
-    share_ax.set_ylabel("solved fraction (95% Wilson CI)")
+    rows: dict[str, list[str]] = {"s": labels}
+    if axis == "iterations":
+        units = results.iteration_units()
+        rows = {}
+        for label in labels:
+            rows.setdefault(units.get(label, "iterations"), []).append(label)
+    width, height = SMALL if small else LARGE
+    figure = new_figure(width, height * len(rows))
+    grid = figure.subplots(len(rows), 2, squeeze=False)
+    for (share_ax, cost_ax), (unit, members) in zip(grid, rows.items(), strict=True):
+        for label in members:
+            _budget_curves(share_ax, cost_ax, label, trials, axis, optima, styles)
+        for ax in (share_ax, cost_ax):
+            ax.set_xscale("log")
+            log_ticks(ax.xaxis)
+            ax.set_xlabel(f"budget, {unit} (log scale)")
+            ax.grid(True, alpha=0.3)
+        share_ax.set_ylim(-0.02, 1.05)
+        share_ax.set_ylabel("solved fraction (95% Wilson CI)")
+        share_ax.set_title("solved fraction by budget", fontsize=9 if small else 11)
+        cost_ax.set_ylabel(
+            "median length / optimum (IQR bars)" if optima else "median length (IQR bars)"
+        )
+        cost_ax.set_title("length of the solved trials by budget", fontsize=9 if small else 11)
     figure.suptitle(where, fontsize=10 if small else 12)
-    share_ax.set_title("solved fraction by budget", fontsize=9 if small else 11)
-    cost_ax.set_ylabel(
-        "median length / optimum (IQR bars)" if optima else "median length (IQR bars)"
-    )
-    cost_ax.set_title("length of the solved trials by budget", fontsize=9 if small else 11)
+    handles = [h for row in grid for h in zip(*row[0].get_legend_handles_labels(), strict=True)]
     figure.legend(
-        *share_ax.get_legend_handles_labels(),
+        [h for h, _ in handles],
+        [text for _, text in handles],
         loc="outside lower center",
         fontsize="small",
         ncols=min(4, max(1, len(labels))),
     )
     return figure
+
+
+def _budget_curves(
+    share_ax: Any,
+    cost_ax: Any,
+    label: str,
+    trials: Sequence[TrialRecord],
+    axis: str,
+    optima: dict[str, float] | None,
+    styles: Styles,
+) -> None:
+    """One label's solved fraction and median length against its budgets."""
+    by_budget: dict[float, list[TrialRecord]] = {}
+    for t in trials:
+        value = getattr(t, f"budget_{axis}")
+        if t.planner_label == label and not math.isnan(value):
+            by_budget.setdefault(value, []).append(t)
+    budgets = sorted(by_budget)
+    share, share_err, mid, err = [], [[], []], [], [[], []]
+    for budget in budgets:
+        chosen = by_budget[budget]
+        wins = sum(t.success for t in chosen)
+        rate = wins / len(chosen)
+        lo, hi = wilson_interval(wins, len(chosen))
+        share.append(rate)
+        share_err[0].append(rate - lo)
+        share_err[1].append(hi - rate)
+        lengths = np.array(
+            [
+                t.value("length") / (optima[t.problem_key] if optima else 1.0)
+                for t in chosen
+                if t.success and not math.isnan(t.value("length"))
+            ]
+        )
+        if lengths.size:
+            q1, q2, q3 = np.quantile(lengths, [0.25, 0.5, 0.75], method="inverted_cdf")
+            mid.append(q2)
+            err[0].append(q2 - q1)
+            err[1].append(q3 - q2)
+        else:
+            mid.append(np.nan)
+            err[0].append(0.0)
+            err[1].append(0.0)
+    common = dict(capsize=3, markersize=5, linewidth=1.4, **styles.points(label))
+    line = styles.line(label)["linestyle"]
+    share_ax.errorbar(budgets, share, yerr=share_err, label=label, linestyle=line, **common)
+    cost_ax.errorbar(budgets, mid, yerr=err, label=label, linestyle=line, **common)
