@@ -15,7 +15,7 @@ import numpy as np
 
 from antbench.maps.grid import GridMap
 from antbench.maps.turning import PAPER_TURNING_OPERATOR
-from antbench.planners.aco import fields, kernel, setup_cache
+from antbench.planners.aco import arena, fields, kernel, setup_cache
 from antbench.planners.aco.counters import COUNTERS
 from antbench.planners.aco.settings import ColonySettings
 from antbench.planners.api import Budget, Problem, Result, Status, Trace
@@ -57,14 +57,15 @@ def _seed_state(seed: int) -> np.ndarray:
 
 def solve_colony(settings: ColonySettings, problem: Problem, budget: Budget, seed: int) -> Result:
     """Run one colony on one query within the budget; the common body of every colony planner."""
-    return _run(settings, problem, budget, seed)[0]
+    return _run(settings, problem, budget, seed, want_tau=False)[0]
 
 
 def pheromone_after(
     settings: ColonySettings, problem: Problem, budget: Budget, seed: int
 ) -> np.ndarray:
     """The true pheromone tau[r, c, k] on move k of `motion.offsets` after a run (for tests)."""
-    tau = _run(settings, problem, budget, seed)[1]
+    tau = _run(settings, problem, budget, seed, want_tau=True)[1]
+    assert tau is not None
     return tau.reshape(*problem.map.shape, len(problem.map.motion.offsets))
 
 
@@ -79,7 +80,7 @@ def _load_kernel(settings: ColonySettings) -> None:
     if not _kernel_loaded:
         _kernel_loaded = True
         tiny = Problem(GridMap(np.zeros((1, 2), dtype=bool), name="warm-up"), (0, 0), (0, 1))
-        _run(settings, tiny, Budget(iterations=1), 0)
+        _run(settings, tiny, Budget(iterations=1), 0, want_tau=False)
 
 
 def _death_rates(stats: np.ndarray, series: np.ndarray, ants: int) -> dict[str, float]:
@@ -105,8 +106,10 @@ def _branching_stats(branching: np.ndarray) -> dict[str, float]:
 
 
 def _run(
-    settings: ColonySettings, problem: Problem, budget: Budget, seed: int
-) -> tuple[Result, np.ndarray]:
+    settings: ColonySettings, problem: Problem, budget: Budget, seed: int, *, want_tau: bool
+) -> tuple[Result, np.ndarray | None]:
+    """The result, and with `want_tau` the true pheromone on every edge (a pass over them all,
+    for tests only)."""
     _load_kernel(settings)
     own = settings.kernel
     t0 = time.perf_counter()
@@ -118,7 +121,8 @@ def _run(
     if start == goal:
         stats = dict.fromkeys(STAT_NAMES, 0)
         result = Result(Status.SOLVED, path=[problem.start], stats=stats, message="start is goal")
-        return result, np.full(h * w * len(grid.motion.offsets), own["tau0"])
+        edges = h * w * len(grid.motion.offsets)
+        return result, np.full(edges, own["tau0"]) if want_tau else None
 
     iterations = settings.iterations
     if budget.iterations is not None:
@@ -133,7 +137,6 @@ def _run(
     turn_beta, turn_cost = setup_cache.turn_tables(
         offsets, settings.turning_operator, settings.beta, PAPER_TURNING_OPERATOR
     )
-    tau = np.full(h * w * n_moves, own["tau0"], dtype=np.float64)
     early_end, late_start = _stage_bounds(settings, iterations)
 
     # every row is written for each iteration run, and only those are read: np.empty touches no
@@ -141,12 +144,14 @@ def _run(
     # 100 MB written before the first ant moves, half a second of a 0.5 s budget)
     series = np.empty((kernel.N_SERIES, iterations), dtype=np.float64)
     stats = np.zeros(kernel.N_STATS, dtype=np.int64)
-    best_path = np.zeros(h * w, dtype=np.int64)
-    best_dir = np.zeros(h * w, dtype=np.int64)
+    best_path = np.empty(h * w, dtype=np.int64)  # only [:best length] is written or read
+    best_dir = np.empty(h * w, dtype=np.int64)
     frame_at = np.asarray([k for k in fields.FRAME_AT if k <= iterations], dtype=np.int64)
     frames = np.empty((frame_at.size, h * w), dtype=np.int64)  # only the paths' cells are touched
     frame_len = np.zeros(frame_at.size, dtype=np.int64)
-    marked = np.zeros(h * w, dtype=np.uint8)
+    marked = np.empty(h * w, dtype=np.uint8)  # written (and read) only when marks were placed
+    # the edge-sized arrays, reused from this worker's last run on a map of this shape (arena)
+    work = arena.take(h * w, n_moves)
     remaining = deadline.remaining_seconds()
     stop_at = time.perf_counter() + remaining if math.isfinite(remaining) else math.inf
 
@@ -173,8 +178,10 @@ def _run(
             rng=_seed_state(seed),
             t0=t0,
             deadline=stop_at,
-            tau_stored=tau,
+            tau_stored=work.tau,
             frame_at=frame_at,
+            free_cells=moves.free_cells,
+            scratch=work.scratch,
         ),
         outputs=kernel.RunOutputs(
             best_path=best_path,
@@ -187,6 +194,18 @@ def _run(
         ),
     )
     best_len = kernel.run_colony(run)
+    scratch = work.scratch
+    walk_base = int(scratch.walks[0]) + 1
+    field = kernel.incoming_field(
+        work.tau, scratch.closed, walk_base, scratch.init_cells, int(scratch.walks[2]), run.tables,
+        moves.incoming, scratch.bases,
+    )  # fmt: skip
+    tau = None
+    if want_tau:
+        tau = kernel.materialise(
+            work.tau, scratch.closed, walk_base, legal, eta_beta, scratch.bases
+        )
+    arena.give_back(work)
 
     done = int(stats[kernel.ITERATIONS_RUN])
     trace = Trace(
@@ -205,7 +224,7 @@ def _run(
     out_stats.update(_branching_stats(series[kernel.S_BRANCHING, :done]))
     frame_cells, frame_iterations = fields.frame_paths(frames, frame_len, frame_at, done)
     extras = {
-        fields.PHEROMONE: fields.incoming_pheromone(tau, grid),
+        fields.PHEROMONE: field.reshape(h, w),
         fields.FRAMES: frame_cells,
         fields.FRAME_ITERATIONS: frame_iterations,
     }

@@ -144,15 +144,31 @@ def pheromone_update(
     `keep` is the paper's residue rho, or 1 - rho in the evaporation form. Only the scale and the
     walked edges are touched. Returns the new scale and whether a full renormalisation ran.
     """
+    scale = _evaporate_and_deposit(tau_stored, scale, delta, touched, n_touched, keep)
+    if scale < scale_floor:
+        renormalise(tau_stored, scale)
+        return 1.0, True
+    return scale, False
+
+
+@njit(cache=True)
+def _evaporate_and_deposit(
+    tau_stored: np.ndarray,
+    scale: float,
+    delta: np.ndarray,
+    touched: np.ndarray,
+    n_touched: int,
+    keep: float,
+) -> float:
+    """Eq. 2's evaporation (the scale) and the deposits on the walked edges; the new scale. The
+    fold of a scale near underflow is the caller's (`pheromone_update`, or the run's lazy
+    `_fold_scale`)."""
     scale *= keep
     for i in range(n_touched):
         edge = touched[i]
         tau_stored[edge] += delta[edge] / scale
         delta[edge] = 0.0
-    if scale < scale_floor:
-        renormalise(tau_stored, scale)
-        return 1.0, True
-    return scale, False
+    return scale
 
 
 @njit(cache=True)
@@ -294,23 +310,6 @@ def _branching(
 
 
 @njit(cache=True)
-def _smooth(
-    tau_stored: np.ndarray,
-    scale: float,
-    tau_floor: float,
-    tau_max: float,
-    share: float,
-    legal: np.ndarray,
-) -> None:
-    """MAX-MIN's trail smoothing, tau <- tau + share (tau_max - tau) on every legal edge, with
-    the lazy lower bound folded in (share 0 folds it in alone); stores true values (the caller
-    sets the scale to 1)."""
-    for edge in range(tau_stored.size):
-        t = max(tau_stored[edge] * scale, tau_floor)
-        tau_stored[edge] = t + share * (tau_max - t) if legal[edge] else t
-
-
-@njit(cache=True)
 def _deposit_path(
     path: np.ndarray,
     path_dir: np.ndarray,
@@ -348,11 +347,10 @@ def bounded_update(
     touched: np.ndarray,
     n_touched: int,
     keep: float,
-    scale_floor: float,
     tau_min_old: float,
     tau_min: float,
     tau_max: float,
-) -> tuple[float, bool]:
+) -> float:
     """Eq. 2 with MAX-MIN bounds: tau <- min(max(keep * tau + deposit, tau_min), tau_max).
 
     The lower bound is kept lazily: the true value of an edge is max(stored * scale, tau_min),
@@ -360,7 +358,8 @@ def bounded_update(
     keep * tau_min_old < tau_min. tau_min does fall when a better path has more moves (it follows
     the best path's cost and its number of decisions): `_update_trails` then writes the old bound
     into every edge first. Only the walked edges are written here; the walk reads
-    max(weight, floor) instead of a pass over every edge.
+    max(weight, floor) instead of a pass over every edge. Returns the new scale (its fold near
+    underflow is the caller's).
     """
     old_scale = scale
     scale *= keep
@@ -370,10 +369,7 @@ def bounded_update(
         value = min(max(keep * old + delta[edge], tau_min), tau_max)
         tau_stored[edge] = value / scale
         delta[edge] = 0.0
-    if scale < scale_floor:
-        renormalise(tau_stored, scale)
-        return 1.0, True
-    return scale, False
+    return scale
 
 
 @njit(cache=True)
@@ -436,18 +432,6 @@ def nearest_neighbour_length(
         path_dir[plen] = best
         plen += 1
     return 0.0
-
-
-@njit(cache=True)
-def count_free(legal: np.ndarray, n_moves: int) -> int:
-    """Cells with at least one legal move (the graph's nodes, for ACS's tau0 = 1 / (n L_nn))."""
-    n = 0
-    for cell in range(legal.size // n_moves):
-        for k in range(n_moves):
-            if legal[cell * n_moves + k]:
-                n += 1
-                break
-    return n
 
 
 class MapTables(NamedTuple):
@@ -518,8 +502,33 @@ class RunQuery(NamedTuple):
     rng: np.ndarray  # uint64 (1): splitmix64 state, updated in place
     t0: float
     deadline: float  # perf_counter() value to stop at; inf for none
-    tau_stored: np.ndarray  # float64 (cells * moves): pheromone, updated in place
+    tau_stored: np.ndarray  # float64 (cells * moves): pheromone, updated in place; only the
+    # edges of the cells the run initialises (`Scratch.init_cells`) hold it, the rest read
+    # Scratch.bases
     frame_at: np.ndarray  # int64 (frames): 1-based iterations after which the best path is kept
+    free_cells: int  # cells with a legal move (ACS's n in tau0 = 1 / (n L_nn))
+    scratch: Scratch  # the per-run arrays, reused from run to run by the engine's worker
+
+
+class Scratch(NamedTuple):
+    """The arrays a run works in, reused by the next run in the same worker (`arena`), so that a
+    run's setup is in proportion to what it touches, not to the map's edges: nothing here is
+    cleared or filled per run. A cell's edges hold this run's pheromone and weights from the
+    first time the run reaches the cell (`_init_cell`); until then they read `bases`.
+    `closed` keeps the tabu stamps of earlier runs (all <= walks[0]), `delta` is all zero
+    between runs."""
+
+    closed: np.ndarray  # int64 (cells): tabu stamps and marks (`run_colony`), <= walks[0] before
+    weight: np.ndarray  # float64 (edges): tau^alpha * eta^beta in stored units
+    delta: np.ndarray  # float64 (edges): the iteration's deposits; all zero between runs
+    touched: np.ndarray  # int32 (edges): the edges with a deposit
+    init_cells: np.ndarray  # int64 (cells): the cells initialised in this run, in order
+    # int64 (3): the last walk number before the run (in), after it and the cells the run
+    # initialised (out)
+    walks: np.ndarray
+    # float64 (3): out: an uninitialised cell's legal and illegal edges' true pheromone, and
+    # MAX-MIN's tau_min written into the legal edges with eta > 0 at the end (0: none)
+    bases: np.ndarray
 
 
 class RunOutputs(NamedTuple):
@@ -548,6 +557,7 @@ class Work(NamedTuple):
     """The run's scratch arrays, allocated once per run (`_work`)."""
 
     closed: np.ndarray  # int64 (cells): tabu stamps and marks, see `run_colony`
+    init_cells: np.ndarray  # int64 (cells): the cells whose edges this run initialised
     path: np.ndarray  # int64 (cells): the walking ant's cells
     path_dir: np.ndarray  # int64 (cells): the move into each of them (no_heading first)
     first_path: np.ndarray  # int64 (cells): the iteration's first path to the goal
@@ -585,8 +595,12 @@ C_BEST_LEN = 12  # cells of the best path so far (0 = none yet)
 C_LAST_CHANGE = 13  # iteration of the last better path or reset (MAX-MIN reinitialisation)
 C_RB_LEN = 14  # cells of the best path since the last reset (0 = none)
 C_LAST_RESET = 15  # iteration of the last reset (0 before any)
+C_N_INIT = 16  # cells initialised so far in this run (Work.init_cells[:n])
+# the stamp of a cell initialised in this run (walks[0] + 1); the run's walks are numbered from
+# it + 1, so a stamp below it is an earlier run's and the cell is open and uninitialised
+C_WALK_BASE = 17
 C_ITERATION_COUNTS = 8  # slots 0..7 are reset at the start of every iteration
-N_COUNTS = 16
+N_COUNTS = 18
 
 # Slots of Work.floats.
 F_BEST_COST = 0  # planner cost of the best path so far
@@ -602,7 +616,9 @@ F_FLOOR_W = 9  # tau_min ** alpha in stored units (the walk's lower bound on a w
 F_TAU0 = 10  # the initial pheromone (ACS's nearest-neighbour rule may set it)
 F_RB_COST = 11  # deposit cost of the best path since the last reset
 F_BRANCHING = 12  # the iteration's lambda-branching factor (before a reset; nan before a path)
-N_FLOATS = 13
+F_BASE = 13  # stored pheromone of every legal edge of a cell not yet initialised in this run
+F_BASE_ILLEGAL = 14  # the same for its illegal edges (they differ after MAX-MIN's smoothing)
+N_FLOATS = 15
 
 
 @njit(cache=True)
@@ -616,30 +632,133 @@ def _mmas_bounds(q: float, keep: float, cost: float, decisions: int, n_moves: in
     return tau_max, min(tau_min, tau_max)
 
 
-@njit(cache=True)
-def _fill(tau_stored: np.ndarray, value: float) -> None:
-    for edge in range(tau_stored.size):
-        tau_stored[edge] = value
+@njit(cache=True, inline="always", _nrt=False)
+def _init_cell(run: ColonyRun, work: Work, cell: int) -> None:
+    """The first time this run reaches `cell`: its edges take the pheromone every untouched edge
+    holds (the bases) and their weights; the cell is stamped as initialised."""
+    tables, tau_stored = run.tables, run.query.tau_stored
+    legal, eta_beta, weight = tables.legal, tables.eta_beta, work.weight
+    alpha = run.settings.alpha
+    n_moves = tables.move_delta.size
+    base_legal, base_illegal = work.floats[F_BASE], work.floats[F_BASE_ILLEGAL]
+    first = cell * n_moves
+    for edge in range(first, first + n_moves):
+        tau = base_legal if legal[edge] else base_illegal
+        tau_stored[edge] = tau
+        weight[edge] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[edge]
+    work.closed[cell] = work.counts[C_WALK_BASE]
+    work.init_cells[work.counts[C_N_INIT]] = cell
+    work.counts[C_N_INIT] += 1
+
+
+@njit(cache=True, _nrt=False)
+def _fold_scale(run: ColonyRun, work: Work, scale: float) -> None:
+    """`renormalise` on the edges this run initialised, and on the bases (which stand for every
+    other edge): the same arithmetic per edge as a pass over all of them."""
+    tau_stored, cells = run.query.tau_stored, work.init_cells
+    n_moves = run.tables.move_delta.size
+    for i in range(work.counts[C_N_INIT]):
+        first = cells[i] * n_moves
+        for edge in range(first, first + n_moves):
+            value = tau_stored[edge] * scale
+            tau_stored[edge] = value if value > TAU_FLOOR else TAU_FLOOR
+    for slot in (F_BASE, F_BASE_ILLEGAL):
+        value = work.floats[slot] * scale
+        work.floats[slot] = value if value > TAU_FLOOR else TAU_FLOOR
+
+
+@njit(cache=True, _nrt=False)
+def _fill_all(run: ColonyRun, work: Work, value: float) -> None:
+    """Every edge to `value` (MAX-MIN's start at tau_max and its reset): the initialised edges
+    and the bases."""
+    tau_stored, cells = run.query.tau_stored, work.init_cells
+    n_moves = run.tables.move_delta.size
+    for i in range(work.counts[C_N_INIT]):
+        first = cells[i] * n_moves
+        for edge in range(first, first + n_moves):
+            tau_stored[edge] = value
+    work.floats[F_BASE] = value
+    work.floats[F_BASE_ILLEGAL] = value
+
+
+@njit(cache=True, _nrt=False)
+def _smooth_all(
+    run: ColonyRun, work: Work, scale: float, tau_floor: float, tau_max: float, share: float
+) -> None:
+    """MAX-MIN's trail smoothing, tau <- tau + share (tau_max - tau) on every legal edge, with
+    the lazy lower bound folded in (share 0 folds it in alone); stores true values (the caller
+    sets the scale to 1). On the initialised edges and on the bases."""
+    tau_stored, cells, legal = run.query.tau_stored, work.init_cells, run.tables.legal
+    n_moves = run.tables.move_delta.size
+    for i in range(work.counts[C_N_INIT]):
+        first = cells[i] * n_moves
+        for edge in range(first, first + n_moves):
+            t = max(tau_stored[edge] * scale, tau_floor)
+            tau_stored[edge] = t + share * (tau_max - t) if legal[edge] else t
+    t = max(work.floats[F_BASE] * scale, tau_floor)
+    work.floats[F_BASE] = t + share * (tau_max - t)
+    work.floats[F_BASE_ILLEGAL] = max(work.floats[F_BASE_ILLEGAL] * scale, tau_floor)
+
+
+@njit(cache=True, _nrt=False)
+def _refresh_initialised_weights(run: ColonyRun, work: Work) -> None:
+    """`refresh_all_weights` on the initialised cells (the others get theirs when initialised)."""
+    tau_stored, cells, weight = run.query.tau_stored, work.init_cells, work.weight
+    eta_beta, alpha = run.tables.eta_beta, run.settings.alpha
+    n_moves = run.tables.move_delta.size
+    for i in range(work.counts[C_N_INIT]):
+        first = cells[i] * n_moves
+        for edge in range(first, first + n_moves):
+            tau = tau_stored[edge]
+            weight[edge] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[edge]
 
 
 @njit(cache=True)
 def _work(tables: MapTables, settings: KernelSettings, tau_stored: np.ndarray) -> Work:
-    """The run's scratch arrays, and the weights of the starting pheromone."""
+    """Scratch arrays allocated afresh, with the weights of the starting pheromone on every
+    edge (for tests that drive a step alone; a run takes its arrays from `RunQuery.scratch`)."""
+    n_cells = tables.legal.size // tables.move_delta.size
+    work = _work_in(
+        tables,
+        settings,
+        np.zeros(n_cells, dtype=np.int64),
+        np.empty(n_cells, dtype=np.int64),
+        np.zeros(tau_stored.size, dtype=np.float64),
+        np.empty(tau_stored.size, dtype=np.int32),
+        np.empty(tau_stored.size, dtype=np.float64),
+    )
+    refresh_all_weights(work.weight, tau_stored, tables.eta_beta, settings.alpha)
+    return work
+
+
+@njit(cache=True)
+def _work_in(
+    tables: MapTables,
+    settings: KernelSettings,
+    closed: np.ndarray,
+    init_cells: np.ndarray,
+    delta: np.ndarray,
+    touched: np.ndarray,
+    weight: np.ndarray,
+) -> Work:
+    """The run's scratch: the edge-sized arrays given (reused between runs), the rest allocated
+    without being written (np.empty; the pocket rule's per-cell cache is zeroed)."""
     n_moves = tables.move_delta.size
     n_cells = tables.legal.size // n_moves
     ib_cells = n_cells if settings.deposit == DEPOSIT_ITERATION_BEST else 1
     rb_cells = n_cells if settings.gb_schedule else 1
     pocket_cells = n_cells if settings.mark_rule == MARK_POCKET else 1
-    work = Work(
-        closed=np.zeros(n_cells, dtype=np.int64),
+    return Work(
+        closed=closed,
+        init_cells=init_cells,
         path=np.empty(n_cells, dtype=np.int64),
         path_dir=np.empty(n_cells, dtype=np.int64),
         first_path=np.empty(n_cells, dtype=np.int64),
         ib_path=np.empty(ib_cells, dtype=np.int64),
         ib_dir=np.empty(ib_cells, dtype=np.int64),
-        delta=np.zeros(tau_stored.size, dtype=np.float64),
-        touched=np.empty(tau_stored.size, dtype=np.int32),
-        weight=np.empty(tau_stored.size, dtype=np.float64),
+        delta=delta,
+        touched=touched,
+        weight=weight,
         cum=np.empty(n_moves, dtype=np.float64),
         cand_w=np.empty(n_moves, dtype=np.float64),
         counts=np.zeros(N_COUNTS, dtype=np.int64),
@@ -651,23 +770,21 @@ def _work(tables: MapTables, settings: KernelSettings, tau_stored: np.ndarray) -
         ring_via=np.empty(9, dtype=np.float64),
         ring_dist=np.empty((9, 9), dtype=np.float64),
     )
-    refresh_all_weights(work.weight, tau_stored, tables.eta_beta, settings.alpha)
-    return work
 
 
 @njit(cache=True)
 def _initial_tau0(tables: MapTables, settings: KernelSettings, query: RunQuery) -> float:
-    """tau0, and with ACS's rule (tau0 = 1 / (free cells * L_nn)) every edge set to it."""
+    """tau0: as given, or by ACS's rule (tau0 = 1 / (free cells * L_nn)); every edge starts at
+    it (`run_colony` sets the bases)."""
     tau0 = settings.tau0
     if settings.tau0_nearest_neighbour:
         legal, move_delta = tables.legal, tables.move_delta
         l_nn = nearest_neighbour_length(
             legal, move_delta, tables.step_len, tables.eta_beta, query.start, query.goal
         )
-        n_free = max(1, count_free(legal, move_delta.size))
+        n_free = max(1, query.free_cells)
         if l_nn > 0.0:
             tau0 = 1.0 / (n_free * l_nn)
-            _fill(query.tau_stored, tau0)
     return tau0
 
 
@@ -907,7 +1024,10 @@ def _walk(
     max_steps = settings.max_steps
     stats = run.outputs.stats
 
+    walk_base = work.counts[C_WALK_BASE]
     cur = start
+    if closed[start] < walk_base:
+        _init_cell(run, work, start)
     path[0] = start
     path_dir[0] = n_moves  # no heading yet
     plen = 1
@@ -999,12 +1119,15 @@ def _walk(
         state, k = _choose_move(
             state, mode, total, count, cur, base, walk, closed, legal, move_delta, cum, cand_w
         )
+        nxt = cur + move_delta[k]
+        if closed[nxt] < walk_base:  # the first visit of this run: its edges are set up now
+            _init_cell(run, work, nxt)
         if local_update:
             _local_update(run, work, base + k, tau0, scale)
             if symmetric:
-                reverse_edge = (cur + move_delta[k]) * n_moves + reverse_move[k]
+                reverse_edge = nxt * n_moves + reverse_move[k]
                 _local_update(run, work, reverse_edge, tau0, scale)
-        cur = cur + move_delta[k]
+        cur = nxt
         path[plen] = cur
         path_dir[plen] = k
         plen += 1
@@ -1146,7 +1269,7 @@ def _update_trails(run: ColonyRun, work: Work, it: int, had_best: bool) -> None:
             # MAX-MIN starts every edge at tau_max; here from the first path on
             for i in range(n_touched):
                 delta[touched[i]] = 0.0
-            _fill(tau_stored, tau_max)
+            _fill_all(run, work, tau_max)
             scale = 1.0
             renormalised = True
         else:
@@ -1154,14 +1277,16 @@ def _update_trails(run: ColonyRun, work: Work, it: int, had_best: bool) -> None:
                 # tau_min falls when a better path has more moves (it follows the best path's
                 # cost and its number of decisions): the lazy lower bound would then under-read
                 # every edge resting on the old one, so the old bound is written in first
-                _smooth(tau_stored, scale, tau_min_old, 0.0, 0.0, tables.legal)
+                _smooth_all(run, work, scale, tau_min_old, 0.0, 0.0)
                 scale = 1.0
                 renormalised = True
-            scale, folded = bounded_update(
-                tau_stored, scale, delta, touched, n_touched, keep, query.scale_floor,
-                tau_min_old, tau_min, tau_max,
-            )  # fmt: skip
-            renormalised = renormalised or folded
+            scale = bounded_update(
+                tau_stored, scale, delta, touched, n_touched, keep, tau_min_old, tau_min, tau_max
+            )
+            if scale < query.scale_floor:
+                _fold_scale(run, work, scale)
+                scale = 1.0
+                renormalised = True
         # the trails this update left, before any reset (what the convergence test reads)
         floats[F_BRANCHING] = _branching(
             run.outputs.best_path, best_len, tables.legal, tau_stored, scale, tau_min,
@@ -1181,9 +1306,9 @@ def _update_trails(run: ColonyRun, work: Work, it: int, had_best: bool) -> None:
             )
         if reset:
             if settings.trail_smoothing >= 1.0:
-                _fill(tau_stored, tau_max)
+                _fill_all(run, work, tau_max)
             else:
-                _smooth(tau_stored, scale, tau_min, tau_max, settings.trail_smoothing, tables.legal)
+                _smooth_all(run, work, scale, tau_min, tau_max, settings.trail_smoothing)
             scale = 1.0
             renormalised = True
             stats[REINITIALISATIONS] += 1
@@ -1195,9 +1320,11 @@ def _update_trails(run: ColonyRun, work: Work, it: int, had_best: bool) -> None:
         floats[F_TAU_MAX] = tau_max
         floats[F_FLOOR_W] = (tau_min / scale) ** settings.alpha
     else:
-        scale, renormalised = pheromone_update(
-            tau_stored, scale, delta, touched, n_touched, keep, query.scale_floor
-        )
+        scale = _evaporate_and_deposit(tau_stored, scale, delta, touched, n_touched, keep)
+        if scale < query.scale_floor:
+            _fold_scale(run, work, scale)
+            scale = 1.0
+            renormalised = True
     floats[F_SCALE] = scale
     if not settings.bounded:
         # the colony's lower trail limit: ACS's tau0 (its local update pulls every walked edge
@@ -1209,7 +1336,7 @@ def _update_trails(run: ColonyRun, work: Work, it: int, had_best: bool) -> None:
         )  # fmt: skip
     if renormalised:
         stats[RENORMALISATIONS] += 1
-        refresh_all_weights(work.weight, tau_stored, tables.eta_beta, settings.alpha)
+        _refresh_initialised_weights(run, work)
     else:
         refresh_weights(
             work.weight, tau_stored, tables.eta_beta, settings.alpha, touched, n_touched
@@ -1278,7 +1405,8 @@ def _iteration(
     mode_early = staged and it < query.early_end
     mode_late = staged and it >= query.late_start
     lifetime = settings.mark_lifetime
-    mark_until = (it + lifetime) * settings.ants if lifetime > 0 else FOREVER
+    walk_base = counts[C_WALK_BASE]
+    mark_until = walk_base + (it + lifetime) * settings.ants if lifetime > 0 else FOREVER
     for slot in range(C_ITERATION_COUNTS):
         counts[slot] = 0
     counts[C_TOUCHED] = 0
@@ -1321,7 +1449,7 @@ def _iterations(run: ColonyRun, work: Work) -> tuple[int, int, bool]:
     query = run.query
     state = query.rng[0]
     timed = query.deadline < math.inf
-    walk = 0
+    walk = work.counts[C_WALK_BASE]  # the run's walks are numbered from the base + 1
     clock_countdown = STEPS_PER_CLOCK_READ
     stopped = False
     done = 0
@@ -1341,26 +1469,159 @@ def _iterations(run: ColonyRun, work: Work) -> tuple[int, int, bool]:
 
 @njit(cache=True)
 def _finish(run: ColonyRun, work: Work, walk: int, done: int, stopped: bool) -> None:
-    """The run's last stats, and tau_stored left holding true values (MAX-MIN's lower bound
-    written in), so that a caller or a test can read them directly."""
+    """The run's last stats; the initialised edges left holding true values (MAX-MIN's lower
+    bound written in) and the bases the true values of every other edge (`Scratch.bases`), so
+    that `materialise` and `incoming_field` can read them; the scratch left for the next run
+    (marks cleared, the last walk number in walks[1])."""
     stats, tau_stored, floats = run.outputs.stats, run.query.tau_stored, work.floats
+    scratch = run.query.scratch
     stats[ITERATIONS_RUN] = done
     still_marked = 0
     if stats[MARKS_PLACED] > 0:
-        marked = run.outputs.marked
-        for cell in range(work.closed.size):
-            marked[cell] = 1 if work.closed[cell] > walk else 0
+        marked, closed = run.outputs.marked, work.closed
+        for cell in range(closed.size):
+            marked[cell] = 1 if closed[cell] > walk else 0
             still_marked += marked[cell]
+            if marked[cell]:
+                closed[cell] = 0  # every stamp the next run meets is below its walks
     stats[CELLS_MARKED] = still_marked
     stats[STOPPED_BY_TIME] = 1 if stopped else 0
     scale, tau_min = floats[F_SCALE], floats[F_TAU_MIN]
     if scale != 1.0:
-        renormalise(tau_stored, scale)
+        _fold_scale(run, work, scale)
+    end_floor = 0.0
     if run.settings.bounded and tau_min > 0.0:
-        eta_beta = run.tables.eta_beta
-        for edge in range(tau_stored.size):
-            if eta_beta[edge] > 0.0 and tau_stored[edge] < tau_min:
-                tau_stored[edge] = tau_min
+        end_floor = tau_min
+        eta_beta, n_moves = run.tables.eta_beta, run.tables.move_delta.size
+        for i in range(work.counts[C_N_INIT]):
+            first = work.init_cells[i] * n_moves
+            for edge in range(first, first + n_moves):
+                if eta_beta[edge] > 0.0 and tau_stored[edge] < tau_min:
+                    tau_stored[edge] = tau_min
+    scratch.bases[0] = floats[F_BASE]
+    scratch.bases[1] = floats[F_BASE_ILLEGAL]
+    scratch.bases[2] = end_floor
+    scratch.walks[1] = walk
+    scratch.walks[2] = work.counts[C_N_INIT]
+
+
+@njit(cache=True)
+def _untouched_value(legal: bool, eta_beta: float, bases: np.ndarray) -> float:
+    """The true pheromone of an edge of a cell the run never initialised (after `_finish`)."""
+    if not legal:
+        return bases[1]
+    if bases[2] > 0.0 and eta_beta > 0.0 and bases[0] < bases[2]:
+        return bases[2]
+    return bases[0]
+
+
+@njit(cache=True)
+def materialise(
+    tau_stored: np.ndarray,
+    closed: np.ndarray,
+    walk_base: int,
+    legal: np.ndarray,
+    eta_beta: np.ndarray,
+    bases: np.ndarray,
+) -> np.ndarray:
+    """The true pheromone on every edge after a run, as a new array (a pass over every edge:
+    for tests and `engine.pheromone_after`, never in a solve)."""
+    n_moves = tau_stored.size // closed.size
+    out = np.empty(tau_stored.size, dtype=np.float64)
+    for cell in range(closed.size):
+        first = cell * n_moves
+        initialised = closed[cell] >= walk_base
+        for edge in range(first, first + n_moves):
+            if initialised:
+                out[edge] = tau_stored[edge]
+            else:
+                out[edge] = _untouched_value(legal[edge] != 0, eta_beta[edge], bases)
+    return out
+
+
+@njit(cache=True)
+def _incoming_at(
+    target: int,
+    height: int,
+    width: int,
+    tau_stored: np.ndarray,
+    closed: np.ndarray,
+    walk_base: int,
+    legal: np.ndarray,
+    eta_beta: np.ndarray,
+    move_rc: np.ndarray,
+    bases: np.ndarray,
+) -> float:
+    """The sum of the true pheromone on the legal moves into `target`, in the order of the
+    moves (the order `fields.incoming_pheromone` adds them in, so the same float64 sum)."""
+    n_moves = move_rc.shape[0]
+    row, col = target // width, target % width
+    total = 0.0
+    for k in range(n_moves):
+        src_row, src_col = row - move_rc[k, 0], col - move_rc[k, 1]
+        if src_row < 0 or src_row >= height or src_col < 0 or src_col >= width:
+            continue
+        source = src_row * width + src_col
+        edge = source * n_moves + k
+        if not legal[edge]:
+            continue
+        if closed[source] >= walk_base:
+            total += tau_stored[edge]
+        else:
+            total += _untouched_value(True, eta_beta[edge], bases)
+    return total
+
+
+@njit(cache=True)
+def incoming_field(
+    tau_stored: np.ndarray,
+    closed: np.ndarray,
+    walk_base: int,
+    init_cells: np.ndarray,
+    n_init: int,
+    tables: MapTables,
+    incoming: np.ndarray,
+    bases: np.ndarray,
+) -> np.ndarray:
+    """`fields.incoming_pheromone` of the run's true pheromone, float32 (height * width), equal
+    to it bit for bit, at a cost in proportion to the cells the run initialised: a cell whose
+    sources are all untouched holds its count of legal incoming moves (`incoming`, per map)
+    times the untouched value, summed as often, looked up; only the cells next to an initialised
+    one are summed. MAX-MIN's final floor on an untouched edge depends on its eta, so then
+    every cell is summed."""
+    legal, eta_beta, move_rc, width = tables.legal, tables.eta_beta, tables.move_rc, tables.width
+    n_cells = closed.size
+    height = n_cells // width
+    out = np.empty(n_cells, dtype=np.float32)
+    if bases[2] > 0.0 and bases[0] < bases[2]:
+        for cell in range(n_cells):
+            out[cell] = np.float32(
+                _incoming_at(
+                    cell, height, width, tau_stored, closed, walk_base, legal, eta_beta,
+                    move_rc, bases,
+                )
+            )  # fmt: skip
+        return out
+    n_moves = move_rc.shape[0]
+    lookup = np.empty(n_moves + 1, dtype=np.float32)
+    total = 0.0
+    for n in range(n_moves + 1):
+        lookup[n] = np.float32(total)
+        total += bases[0]
+    for cell in range(n_cells):
+        out[cell] = lookup[incoming[cell]]
+    for i in range(n_init):
+        source = init_cells[i]
+        for k in range(n_moves):
+            if legal[source * n_moves + k]:
+                target = source + tables.move_delta[k]
+                out[target] = np.float32(
+                    _incoming_at(
+                        target, height, width, tau_stored, closed, walk_base, legal, eta_beta,
+                        move_rc, bases,
+                    )
+                )  # fmt: skip
+    return out
 
 
 @njit(cache=True)
@@ -1373,10 +1634,17 @@ def run_colony(run: ColonyRun) -> int:
     moves point back at the ant's own cell, which is always closed, so the candidate loop has no
     branch on legality.
     """
-    query = run.query
+    query, scratch = run.query, run.query.scratch
     tau0 = _initial_tau0(run.tables, run.settings, query)
-    work = _work(run.tables, run.settings, query.tau_stored)
+    work = _work_in(
+        run.tables, run.settings, scratch.closed, scratch.init_cells, scratch.delta,
+        scratch.touched, scratch.weight,
+    )  # fmt: skip
     floats = work.floats
+    # every edge starts at tau0: the bases, until a cell is initialised (`_init_cell`)
+    floats[F_BASE] = tau0
+    floats[F_BASE_ILLEGAL] = tau0
+    work.counts[C_WALK_BASE] = scratch.walks[0] + 1
     floats[F_BEST_COST] = math.inf
     floats[F_BEST_LENGTH] = math.inf
     floats[F_BEST_DEPOSIT_COST] = math.inf

@@ -37,11 +37,13 @@ class MoveTables:
     step_len: np.ndarray  # float64 (moves,): length of move k
     reverse_move: np.ndarray  # int64 (moves,): the move that undoes move k
     move_rc: np.ndarray  # int64 (moves, 2): the (row, column) step of move k
+    incoming: np.ndarray  # uint8 (cells): legal moves into each cell (the pheromone field's)
+    free_cells: int  # cells with a legal move (ACS's n)
 
     @property
     def nbytes(self) -> int:
         arrays = (self.legal, self.move_delta, self.step_len, self.reverse_move, self.move_rc)
-        return sum(a.nbytes for a in arrays)
+        return sum(a.nbytes for a in arrays) + self.incoming.nbytes
 
 
 _cache: BoundedCache[object] = BoundedCache(SETUP_CACHE_SIZE, SETUP_CACHE_BYTES)
@@ -62,7 +64,8 @@ def move_tables(grid: GridMap) -> MoveTables:
     def build() -> MoveTables:
         width = grid.width
         offsets = grid.motion.offsets
-        legal = np.moveaxis(grid.move_mask, 0, -1).reshape(-1).astype(np.uint8)
+        mask = grid.move_mask  # (moves, height, width)
+        legal = np.moveaxis(mask, 0, -1).reshape(-1).astype(np.uint8)
         return MoveTables(
             legal=_read_only(legal),
             move_delta=_read_only(np.array([dr * width + dc for dr, dc in offsets], np.int64)),
@@ -71,10 +74,22 @@ def move_tables(grid: GridMap) -> MoveTables:
                 np.array([offsets.index((-dr, -dc)) for dr, dc in offsets], np.int64)
             ),
             move_rc=_read_only(np.array(offsets, np.int64).reshape(len(offsets), 2)),
+            incoming=_read_only(_incoming_counts(mask, offsets)),
+            free_cells=int(mask.any(axis=0).sum()),
         )
 
     found, _cached = _cache.get_or_build(("moves", grid.key), build, _nbytes)
     return found  # type: ignore[return-value]
+
+
+def _incoming_counts(mask: np.ndarray, offsets: tuple[tuple[int, int], ...]) -> np.ndarray:
+    """Per cell, the legal moves that end in it (flat uint8): with the untouched pheromone value
+    it gives the field of every cell no initialised edge leads into (`kernel.incoming_field`)."""
+    _moves, h, w = mask.shape
+    padded = np.zeros((h + 2, w + 2), dtype=np.uint8)
+    for k, (dr, dc) in enumerate(offsets):
+        padded[1 + dr : 1 + dr + h, 1 + dc : 1 + dc + w] += mask[k]
+    return padded[1:-1, 1:-1].reshape(-1).copy()
 
 
 def heuristic_weight(grid: GridMap, goal: tuple[int, int], kind: str, beta: float) -> np.ndarray:
