@@ -1610,11 +1610,13 @@ def incoming_field(
         total += bases[0]
     for cell in range(n_cells):
         out[cell] = lookup[incoming[cell]]
+    summed = np.zeros(n_cells, dtype=np.uint8)
     for i in range(n_init):
         source = init_cells[i]
         for k in range(n_moves):
-            if legal[source * n_moves + k]:
-                target = source + tables.move_delta[k]
+            target = source + tables.move_delta[k]
+            if legal[source * n_moves + k] and not summed[target]:
+                summed[target] = 1
                 out[target] = np.float32(
                     _incoming_at(
                         target, height, width, tau_stored, closed, walk_base, legal, eta_beta,
