@@ -149,7 +149,7 @@ def _run(
     frame_at = np.asarray([k for k in fields.FRAME_AT if k <= iterations], dtype=np.int64)
     frames = np.empty((frame_at.size, h * w), dtype=np.int64)  # only the paths' cells are touched
     frame_len = np.zeros(frame_at.size, dtype=np.int64)
-    marked = np.empty(h * w, dtype=np.uint8)  # written (and read) only when marks were placed
+    marked = np.zeros(h * w, dtype=np.uint8)  # the marked cells set at the end of the run
     # the edge-sized arrays, reused from this worker's last run on a map of this shape (arena)
     work = arena.take(h * w, n_moves)
     remaining = deadline.remaining_seconds()
@@ -199,6 +199,7 @@ def _run(
     field = kernel.incoming_field(
         work.tau, scratch.closed, walk_base, scratch.init_cells, int(scratch.walks[2]), run.tables,
         moves.incoming, scratch.bases,
+        setup_cache.heuristic_positive(grid, problem.goal, settings.heuristic, settings.beta),
     )  # fmt: skip
     tau = None
     if want_tau:

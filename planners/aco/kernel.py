@@ -1478,11 +1478,13 @@ def _finish(run: ColonyRun, work: Work, walk: int, done: int, stopped: bool) -> 
     stats[ITERATIONS_RUN] = done
     still_marked = 0
     if stats[MARKS_PLACED] > 0:
+        # a mark is on a cell an ant stood on, so on an initialised one; marked is all zeros
         marked, closed = run.outputs.marked, work.closed
-        for cell in range(closed.size):
-            marked[cell] = 1 if closed[cell] > walk else 0
-            still_marked += marked[cell]
-            if marked[cell]:
+        for i in range(work.counts[C_N_INIT]):
+            cell = work.init_cells[i]
+            if closed[cell] > walk:
+                marked[cell] = 1
+                still_marked += 1
                 closed[cell] = 0  # every stamp the next run meets is below its walks
     stats[CELLS_MARKED] = still_marked
     stats[STOPPED_BY_TIME] = 1 if stopped else 0
@@ -1582,18 +1584,23 @@ def incoming_field(
     tables: MapTables,
     incoming: np.ndarray,
     bases: np.ndarray,
+    eta_positive: bool,
 ) -> np.ndarray:
     """`fields.incoming_pheromone` of the run's true pheromone, float32 (height * width), equal
     to it bit for bit, at a cost in proportion to the cells the run initialised: a cell whose
     sources are all untouched holds its count of legal incoming moves (`incoming`, per map)
     times the untouched value, summed as often, looked up; only the cells next to an initialised
-    one are summed. MAX-MIN's final floor on an untouched edge depends on its eta, so then
-    every cell is summed."""
+    one are summed. MAX-MIN's final floor lifts an untouched edge only where its eta is above 0:
+    with `eta_positive` (eta > 0 on every legal edge, as the heuristics give unless beta
+    underflows) that is every legal one, else every cell is summed."""
     legal, eta_beta, move_rc, width = tables.legal, tables.eta_beta, tables.move_rc, tables.width
     n_cells = closed.size
     height = n_cells // width
     out = np.empty(n_cells, dtype=np.float32)
+    untouched = bases[0]
     if bases[2] > 0.0 and bases[0] < bases[2]:
+        untouched = bases[2]  # every untouched legal edge with eta > 0 holds the floor
+    if untouched != bases[0] and not eta_positive:
         for cell in range(n_cells):
             out[cell] = np.float32(
                 _incoming_at(
@@ -1607,7 +1614,7 @@ def incoming_field(
     total = 0.0
     for n in range(n_moves + 1):
         lookup[n] = np.float32(total)
-        total += bases[0]
+        total += untouched
     for cell in range(n_cells):
         out[cell] = lookup[incoming[cell]]
     summed = np.zeros(n_cells, dtype=np.uint8)

@@ -102,6 +102,19 @@ def heuristic_weight(grid: GridMap, goal: tuple[int, int], kind: str, beta: floa
     return eta  # type: ignore[return-value]
 
 
+def heuristic_positive(grid: GridMap, goal: tuple[int, int], kind: str, beta: float) -> bool:
+    """Whether eta^beta is above 0 on every legal move (it underflows to 0 only for a huge beta):
+    then MAX-MIN's final floor holds on every untouched legal edge (`kernel.incoming_field`)."""
+    key = ("eta>0", grid.key, None if kind == "step" else tuple(goal), kind, float(beta))
+
+    def build() -> bool:
+        eta = heuristic_weight(grid, goal, kind, beta)
+        return bool((eta[move_tables(grid).legal != 0] > 0.0).all())
+
+    found, _cached = _cache.get_or_build(key, build, lambda _flag: 0)
+    return bool(found)
+
+
 def turn_tables(
     offsets: tuple[tuple[int, int], ...],
     operator: tuple[float, ...] | None,
