@@ -278,6 +278,13 @@ class ColonyPlanner(Planner):
         choices={"fixed": False, "nearest_neighbour": True},
         target="tau0_nearest_neighbour",
     )
+    budget_rule: str = param(
+        "fixed",
+        "'fixed': ants, iterations and max_steps as given; 'scaled': iterations x max(1, n / 20) "
+        "and a walk capped at 64 n steps (unless max_steps is set), n the start-goal distance in "
+        "moves (the rule for maps of every size, docs/aco.md 'Scale')",
+        choices=("fixed", "scaled"),
+    )
 
     def __post_init__(self) -> None:
         given_bounds = self.stage_bounds  # as given, for the error: the check stores a tuple
@@ -325,6 +332,8 @@ class ColonyPlanner(Planner):
             beta=self.beta,
             turning_operator=self.turning_operator,
             stage_bounds=self.stage_bounds,
+            scaled=self.budget_rule == "scaled",
+            max_steps_set=self.max_steps is not None,
         )
 
     @property

@@ -15,7 +15,7 @@ import numpy as np
 
 from antbench.maps.grid import GridMap
 from antbench.maps.turning import PAPER_TURNING_OPERATOR
-from antbench.planners.aco import arena, fields, kernel, setup_cache
+from antbench.planners.aco import arena, fields, kernel, scaling, setup_cache
 from antbench.planners.aco.counters import COUNTERS
 from antbench.planners.aco.settings import ColonySettings
 from antbench.planners.api import Budget, Problem, Result, Status, Trace
@@ -125,6 +125,12 @@ def _run(
         return result, np.full(edges, own["tau0"]) if want_tau else None
 
     iterations = settings.iterations
+    kernel_settings = dict(own)
+    if settings.scaled:  # the budget rule for maps of every size (scaling.py)
+        route = scaling.route_moves(problem.start, problem.goal, grid.motion.connectivity)
+        iterations = scaling.iterations(iterations, route)
+        if not settings.max_steps_set:
+            kernel_settings["max_steps"] = scaling.max_steps(route)
     if budget.iterations is not None:
         iterations = min(iterations, int(budget.iterations))
     offsets = grid.motion.offsets
@@ -167,7 +173,7 @@ def _run(
             move_rc=moves.move_rc,
             width=w,
         ),
-        settings=kernel.KernelSettings(**own),
+        settings=kernel.KernelSettings(**kernel_settings),
         query=kernel.RunQuery(
             start=start,
             goal=goal,

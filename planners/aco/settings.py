@@ -31,3 +31,5 @@ class ColonySettings:
     beta: float
     turning_operator: tuple[float, ...] | None
     stage_bounds: tuple[float, float]  # fractions of the run's iterations
+    scaled: bool = False  # budget_rule "scaled": iterations and the walk cap from the query
+    max_steps_set: bool = False  # max_steps given: the scaled rule keeps it
