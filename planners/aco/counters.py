@@ -63,6 +63,19 @@ STAGNATION_ITERATION = MetricSpec(
     "one path; absent if never (ACO)",
     integer=True,
 )
+WALKS_CUT = MetricSpec(
+    "walks_cut",
+    "Walks cut",
+    description="walks ended by the step cap `max_steps` (ACO; the scaled rule's cap: 64 x the "
+    "start-goal moves)",
+    integer=True,
+)
+STOPPED_BY_TIME = MetricSpec(
+    "stopped_by_time",
+    "Stopped by the clock",
+    description="1 when the time budget ended the run before its iterations did (ACO)",
+    integer=True,
+)
 
 
 BRANCHING_MIN = MetricSpec(
@@ -107,16 +120,17 @@ COUNTERS: tuple[Counter, ...] = (
     Counter("roulette_moves"),
     Counter("greedy_moves"),
     Counter("ants_at_goal"),
-    Counter("walks_cut"),
+    Counter("walks_cut", WALKS_CUT),
     Counter("renormalisations"),
-    Counter("stopped_by_time"),
+    Counter("stopped_by_time", STOPPED_BY_TIME),
     Counter("reinitialisations"),
     Counter("stagnation_iteration", STAGNATION_ITERATION, absent_when_zero=True),
 )
 
-# The metrics of a colony's trials, in the order the report shows them: the work counter, then
-# the mechanism diagnostics (the two death rates and the two branching factors are worked out by
-# the engine from the counters and the trace; docs/aco.md, "The lambda-branching factor").
+# The metrics of a colony's trials, in the order the report shows them: the work counter, the
+# mechanism diagnostics (the two death rates and the two branching factors are worked out by the
+# engine from the counters and the trace; docs/aco.md, "The lambda-branching factor"), then what
+# ended a run's walks or the run itself (the step cap, the clock; docs/aco.md, "Scale").
 METRICS: tuple[MetricSpec, ...] = (
     ANT_STEPS,
     FIRST_DEATH_RATE,
@@ -128,4 +142,6 @@ METRICS: tuple[MetricSpec, ...] = (
     STAGNATION_ITERATION,
     BRANCHING_MIN,
     BRANCHING_FINAL,
+    WALKS_CUT,
+    STOPPED_BY_TIME,
 )

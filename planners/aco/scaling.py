@@ -19,11 +19,9 @@ Every figure is a function of the query alone, so a scaled run is reproducible f
 
 from __future__ import annotations
 
-import math
-
 REFERENCE_MOVES = 20  # a 20x20 map corner to corner: 19 moves, the paper's 200 iterations
 STEPS_PER_MOVE = 64  # a walk's cap: 64 n (1,216 on the 20x20 presets: above any walk there)
-SECONDS_PER_FREE_CELL = 25e-6  # the time budget: 25 us per free cell (5.2 s on 512x512 at 0.2)
+SECONDS_PER_FREE_CELL = 25e-6  # the time budget: 25 us per free cell (5 s on 512x512 at 0.2)
 MIN_SECONDS = 1.0  # and never less than the default suite's 1 s
 
 
@@ -46,5 +44,6 @@ def max_steps(moves: int) -> int:
 
 
 def time_budget(free_cells: int) -> float:
-    """Seconds per trial that a comparison at this map size gives every planner."""
-    return max(MIN_SECONDS, math.ceil(SECONDS_PER_FREE_CELL * free_cells * 10) / 10)
+    """Seconds per trial that a comparison at this map size gives every planner (whole seconds,
+    at least MIN_SECONDS)."""
+    return max(MIN_SECONDS, float(round(SECONDS_PER_FREE_CELL * free_cells)))
