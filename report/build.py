@@ -33,6 +33,7 @@ from antbench.report.figures.distributions import distributed_metrics, distribut
 from antbench.report.figures.gallery import gallery_figure
 from antbench.report.figures.overview import overview_figure
 from antbench.report.figures.paths import path_overlay_figure
+from antbench.report.figures.scale import scale_builders
 from antbench.report.figures.style import FORMATS, Styles, figure_stem, slug
 from antbench.report.figures.turns import turn_histogram_figure
 from antbench.report.findings import Evidence, findings
@@ -97,6 +98,7 @@ def _figure_builders(
             )
         )
     builders += anytime_builders(results, styles)
+    builders += scale_builders(results, styles)
     shown = distributed_metrics(results.metrics)
     for family in results.families:
         builders.append(
