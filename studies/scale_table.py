@@ -2,7 +2,7 @@
 suite (`python -m studies.scale_suite -o scale.db`), the success, the median gap of the solved
 runs, the median runtime, and for the colonies what ended their walks and runs.
 
-    python -m studies.scale_table scale.db [--labels A,B]
+    python -m studies.scale_table scale.db [--labels A,B] [--families random,trap]
 
 One row per label, one column per map in the order of its free cells; a cell reads
 "solved/trials, gap%, runtime s" and, for a colony, "died D%, cut C, clock K/N" (the median
@@ -40,10 +40,12 @@ def cell(trials: list[TrialRecord]) -> str:
     return text
 
 
-def table(results: Results, labels: list[str] | None = None) -> str:
+def table(
+    results: Results, labels: list[str] | None = None, families: list[str] | None = None
+) -> str:
     free = {k: int((~np.asarray(m.blocked, dtype=bool)).sum()) for k, m in results.maps.items()}
     problems = sorted(
-        {t.problem_key for t in results.trials},
+        {t.problem_key for t in results.trials if not families or results.family_of(t) in families},
         key=lambda k: (free[results.problems[k].map_key], results.problems[k].name),
     )
     head = [
@@ -65,9 +67,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("store")
     parser.add_argument("--labels", help="comma-separated labels (default: all)")
+    parser.add_argument("--families", help="comma-separated map families (default: all)")
     args = parser.parse_args(argv)
     labels = args.labels.split(",") if args.labels else None
-    print(table(load_results(args.store), labels))
+    families = args.families.split(",") if args.families else None
+    print(table(load_results(args.store), labels, families))
     return 0
 
 

@@ -79,3 +79,18 @@ def test_ant_step_rate_512_within_1_5x_of_20(benchmark, name):
             f"{name}: {rate_small / 1e6:.1f} M steps/s at 20x20, {rate_large / 1e6:.1f} at "
             f"512x512: ratio {ratio:.2f} > {MAX_RATIO}"
         )
+
+
+@pytest.mark.benchmark(group="colony-setup")
+@pytest.mark.parametrize("name", COLONIES)
+def test_setup_of_a_one_ant_solve(benchmark, name):
+    """A 1-ant, 1-iteration solve on the 20x20 map and on the 512x512 one (the same walk): what a
+    solve costs besides its walks (docs/aco.md, "Scale"). No target; extra_info has both."""
+    planner = make(name, ants=1, iterations=1)
+    small, large = _problems()
+    best = {}
+    for problem in (small, large):
+        planner.solve(problem, Budget(), 0)
+        best[problem.name] = min(_timed_solve(planner, problem)[0] for _ in range(3))
+    benchmark.pedantic(planner.solve, args=(large, Budget(), 0), rounds=1, iterations=1)
+    benchmark.extra_info.update(ms_20x20=1e3 * best["20x20"], ms_512=1e3 * best["512"])
