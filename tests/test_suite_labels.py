@@ -90,7 +90,9 @@ def test_a_run_without_label_rows_is_read_from_its_text(tmp_path):
             "VALUES (2, 'fixture', '', 'finished')"
         )
         conn.execute(
-            "INSERT INTO run_labels VALUES (2, 0, 'leftover', 'my-ants', '', '', '{}', 1, '[]')"
+            "INSERT INTO run_labels (run_id, position, planner_label, planner_name, family, "
+            "standing, params_json, defaults, metrics_json) "
+            "VALUES (2, 0, 'leftover', 'my-ants', '', '', '{}', 1, '[]')"
         )
     labels = suite_labels(load_results(path))
     assert labels.order[:4] == ("ants[beta=4,rho=0.5]", "ants[beta=4,rho=0.2]",
