@@ -37,8 +37,8 @@ GOLDEN = Path(__file__).parent / "golden" / "default_like"
 MECHANISMS_CAPTION = (
     "What the mechanisms of the ant colony planners did, per map family: median \\[first "
     "quartile, third quartile\\] of first-iteration death rate, death rate, ants died, steps "
-    "back, marks placed, cells marked at end, stagnation iteration, lowest branching and final "
-    "branching over all trials, "
+    "back, marks placed, cells marked at end, stagnation iteration, lowest branching, final "
+    "branching, walks cut and stopped by the clock over all trials, "
     "iterations to best over successful trials; a trial without the number has none "
     '(docs/metrics.md, "Mechanism diagnostics"). (CSV: `tables/mechanisms.csv`)'
 )
