@@ -1597,17 +1597,21 @@ def incoming_field(
     n_cells = closed.size
     height = n_cells // width
     out = np.empty(n_cells, dtype=np.float32)
+
+    def summed_at(target: int) -> np.float32:
+        return np.float32(
+            _incoming_at(
+                target, height, width, tau_stored, closed, walk_base, legal, eta_beta, move_rc,
+                bases,
+            )
+        )  # fmt: skip
+
     untouched = bases[0]
     if bases[2] > 0.0 and bases[0] < bases[2]:
         untouched = bases[2]  # every untouched legal edge with eta > 0 holds the floor
     if untouched != bases[0] and not eta_positive:
         for cell in range(n_cells):
-            out[cell] = np.float32(
-                _incoming_at(
-                    cell, height, width, tau_stored, closed, walk_base, legal, eta_beta,
-                    move_rc, bases,
-                )
-            )  # fmt: skip
+            out[cell] = summed_at(cell)
         return out
     n_moves = move_rc.shape[0]
     lookup = np.empty(n_moves + 1, dtype=np.float32)
@@ -1624,12 +1628,7 @@ def incoming_field(
             target = source + tables.move_delta[k]
             if legal[source * n_moves + k] and not summed[target]:
                 summed[target] = 1
-                out[target] = np.float32(
-                    _incoming_at(
-                        target, height, width, tau_stored, closed, walk_base, legal, eta_beta,
-                        move_rc, bases,
-                    )
-                )  # fmt: skip
+                out[target] = summed_at(target)
     return out
 
 
