@@ -25,7 +25,13 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from antbench.maps.anyangle import _sees, corners
-from antbench.maps.geometry import blocked_u8, segment_clear
+from antbench.maps.geometry import (
+    BLOCKED,
+    UNDECIDED,
+    blocked_u8,
+    exact_segment_clear,
+    segment_verdict,
+)
 from antbench.maps.grid import Cell, GridMap
 
 _QUADRANTS = ((-1, -1), (-1, 1), (1, -1), (1, 1))  # the cells NW, NE, SW, SE of a corner
@@ -65,17 +71,38 @@ def _lattice_points(blocked: np.ndarray, closed: bool) -> np.ndarray:
 
 
 @njit(cache=True)
-def _clear_edges(blocked: np.ndarray, points: np.ndarray, closed: bool):
+def _edge_verdicts(blocked: np.ndarray, points: np.ndarray, closed: bool):
+    """Every pair of points that is not surely blocked, and whether the compiled verdict left it
+    undecided (what floats cannot decide is decided after, in rational arithmetic)."""
     n = points.shape[0]
     source, target, length = [], [], []
+    undecided = [False for _ in range(0)]
     for i in range(n):
         for j in range(i + 1, n):
             a, b = points[i], points[j]
-            if segment_clear(blocked, a[0], a[1], b[0], b[1], closed):
+            found = segment_verdict(blocked, a[0], a[1], b[0], b[1], closed)
+            if found != BLOCKED:
                 source.append(i)
                 target.append(j)
                 length.append(math.hypot(a[0] - b[0], a[1] - b[1]))
-    return np.array(source, np.int64), np.array(target, np.int64), np.array(length)
+                undecided.append(found == UNDECIDED)
+    return (
+        np.array(source, np.int64),
+        np.array(target, np.int64),
+        np.array(length),
+        np.array(undecided, np.bool_),
+    )
+
+
+def _clear_edges(blocked: np.ndarray, points: np.ndarray, closed: bool):
+    """(source, target, length) of every clear pair, by the harness's own exact segment rule
+    (`segment_clear`: the compiled verdict, and exact arithmetic where it is undecided)."""
+    source, target, length, undecided = _edge_verdicts(blocked, points, closed)
+    keep = ~undecided
+    for k in np.flatnonzero(undecided):
+        a, b = points[source[k]], points[target[k]]
+        keep[k] = exact_segment_clear(blocked, a[0], a[1], b[0], b[1], closed)
+    return source[keep], target[keep], length[keep]
 
 
 def brute_force(
