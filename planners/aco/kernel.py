@@ -13,6 +13,11 @@ iteration is proportional to the ants' walks, never to the map's area:
   stamp beyond the current walk (until the mark expires), so decaying marks need no pass either.
 - move weights tau^alpha * eta^beta are cached per edge and refreshed only where pheromone was
   deposited (a common scale factor does not change a choice).
+- nothing is filled per run either: the edge-sized arrays come from the engine's worker
+  (`Scratch`, reused run after run), and a cell's edges get their pheromone and weights when the
+  run first reaches it (`_init_cell`); the untouched rest is two numbers (`bases`), so the passes
+  that were over every edge (the scale's fold, MAX-MIN's fills, the field) follow the cells the
+  run reached.
 
 A run is a sequence of named steps (`run_colony`): `_iteration` walks every ant (`_walk`, which
 calls `_choose_move` at every move and `_mark_dead_end` at a dead end), takes each path that
