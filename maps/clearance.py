@@ -1,0 +1,436 @@
+"""Clearance of a path: its least and its mean distance to the nearest blocked cell, exactly.
+
+Cell (r, c) is the closed square [r - 1/2, r + 1/2] x [c - 1/2, c + 1/2] (docs/metrics.md) and a
+path a polyline of (row, col) points. For a point p, d(p) is the Euclidean distance from p to the
+nearest blocked square (0 on or inside one), squares, not centres. `clearance_min` is the least
+d over the whole polyline; `clearance_mean` is (1 / L) * the integral of d along the arc length.
+
+Both are computed in closed form, nothing is sampled. Each segment is cut where it crosses a
+half-integer row or column, so that every piece lies in one closed cell. Seen from inside one
+free cell, every blocked square's nearest point is either on a line (a square in the same row or
+column: its facing edge) or one point (a square in another row and column: its facing corner),
+the same for the whole cell. So along a piece, d is the lower envelope of a few functions, each
+the distance to a line (linear in the arc length s) or to a point (sqrt((s - s0)^2 + h^2)). The
+envelope's breakpoints are where two of them are equal (a root of a quadratic in s); between
+them one function is least and its integral is closed form (linear, or u sqrt(u^2 + h^2) / 2 +
+h^2 asinh(u / h) / 2). The least value is each function's own minimum on the piece.
+
+Which squares can be nearest anywhere in a cell is bounded by the nearest blocked cell centre
+(distance e from the cell's centre, found by a ring search outward): no point of the cell is
+farther than e - 1/2 + sqrt(2)/2 from a blocked square, and no square whose centre lies farther
+than that plus sqrt(2) from the cell's centre comes that close. Of those, a square is dropped
+when another is at least as near in both coordinates (its corner) or an edge line is at least as
+near (a square beyond a nearer one in the same row or column). Everything works on the map's own
+blocked array: memory grows with the path, not with the map, and the work per path cell with
+the square of its clearance.
+
+Cells outside the map are not obstacles (`BORDER_IS_OBSTACLE`): the issue's "nearest blocked
+cell" and Bench-MR's default; an open map has no clearance at all (absent), and a path along the
+map's edge is not penalised for an edge no robot meets in the map's own terms.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from antbench.maps.metrics import ZERO_LENGTH
+
+# Whether the map's border counts as an obstacle for clearance (docs/metrics.md, "Clearance").
+BORDER_IS_OBSTACLE = False
+
+_HALF_DIAGONAL = math.sqrt(2.0) / 2.0
+_KIND_LINE, _KIND_POINT = 0, 1
+
+
+@dataclass(frozen=True)
+class Clearance:
+    """The least and the mean distance (cells) from a path to the nearest blocked square."""
+
+    minimum: float
+    mean: float
+
+
+# -- the nearest blocked centre and the candidate features of one cell ---------------------------
+@njit(cache=True, nogil=True)
+def _nearest_centre_sq(blocked: np.ndarray, r0: int, c0: int, limit: int) -> int:
+    """The squared distance from (r0, c0) to the nearest blocked cell's centre, searching rings
+    out to Chebyshev radius `limit`; -1 when there is none that near."""
+    height, width = blocked.shape
+    best = -1
+    for k in range(limit + 1):
+        if best >= 0 and k * k >= best:
+            break
+        for r in range(max(r0 - k, 0), min(r0 + k, height - 1) + 1):
+            top_or_bottom = r == r0 - k or r == r0 + k
+            step = 1 if top_or_bottom else 2 * k
+            c = c0 - k
+            while c <= c0 + k:
+                if 0 <= c < width and blocked[r, c]:
+                    d2 = (r - r0) * (r - r0) + (c - c0) * (c - c0)
+                    if best < 0 or d2 < best:
+                        best = d2
+                if step == 0:
+                    break
+                c += step
+    return best
+
+
+@njit(cache=True, nogil=True)
+def _cell_features(blocked: np.ndarray, r0: int, c0: int, border: bool, out: np.ndarray) -> int:
+    """The features of free cell (r0, c0): rows of `out` are (kind, y, x), a line (kind 0: y is
+    the direction 0 up, 1 down, 2 left, 3 right; x the line's coordinate) or a point (kind 1:
+    the corner (y, x)). Returns how many; -1 when no blocked square exists at all (and the
+    border is no obstacle). `out` must hold 4 + 4 * (2 * radius + 1) rows for the radius used."""
+    height, width = blocked.shape
+    span = max(r0, height - 1 - r0, c0, width - 1 - c0)
+    limit = span
+    if border:  # the nearest border line is at most this far: no need to look farther
+        b = min(r0, height - 1 - r0, c0, width - 1 - c0) + 1.0
+        limit = min(span, int(math.ceil(b + 1.0 + 2 * _HALF_DIAGONAL)) + 1)
+    best = _nearest_centre_sq(blocked, r0, c0, limit)
+    if best < 0 and not border:
+        return -1
+    far = 1e300
+    if best >= 0:
+        far = math.sqrt(best) - 0.5 + _HALF_DIAGONAL
+    if border:
+        far = min(far, min(r0, height - 1 - r0, c0, width - 1 - c0) + 1.0)
+    reach = far + 2 * _HALF_DIAGONAL + 1e-9
+    radius = min(int(math.floor(reach)), span)
+    reach2 = reach * reach
+    # the four lines: nearest blocked cell in the same column above/below, same row left/right
+    up, down, left, right = -np.inf, np.inf, -np.inf, np.inf
+    for k in range(1, radius + 1):
+        if r0 - k >= 0 and blocked[r0 - k, c0]:
+            up = r0 - k + 0.5
+            break
+    for k in range(1, radius + 1):
+        if r0 + k < height and blocked[r0 + k, c0]:
+            down = r0 + k - 0.5
+            break
+    for k in range(1, radius + 1):
+        if c0 - k >= 0 and blocked[r0, c0 - k]:
+            left = c0 - k + 0.5
+            break
+    for k in range(1, radius + 1):
+        if c0 + k < width and blocked[r0, c0 + k]:
+            right = c0 + k - 0.5
+            break
+    if border:
+        up, down = max(up, -0.5), min(down, height - 0.5)
+        left, right = max(left, -0.5), min(right, width - 0.5)
+    n = 0
+    for direction, value in ((0, up), (1, down), (2, left), (3, right)):
+        if math.isfinite(value):
+            out[n, 0], out[n, 1], out[n, 2] = _KIND_LINE, direction, value
+            n += 1
+    # corners, quadrant by quadrant, rows from the nearest outward: in each row only the nearest
+    # blocked cell on each side matters, and only when it is nearer in columns than every corner
+    # of a nearer row (otherwise that corner is at least as near in both coordinates); rows beyond
+    # the same-column line, and columns beyond the same-row lines, are dominated by those lines
+    for vertical in (-1, 1):
+        line_row = up if vertical < 0 else down
+        for horizontal in (-1, 1):
+            line_col = left if horizontal < 0 else right
+            nearest_col = -np.inf if horizontal < 0 else np.inf  # the running staircase
+            for k in range(1, radius + 1):
+                r = r0 + vertical * k
+                if r < 0 or r >= height:
+                    break
+                corner_r = r - vertical * 0.5
+                if (vertical < 0 and corner_r <= line_row) or (
+                    vertical > 0 and corner_r >= line_row
+                ):
+                    break
+                for j in range(1, radius + 1):
+                    c = c0 + horizontal * j
+                    if c < 0 or c >= width:
+                        break
+                    corner_c = c - horizontal * 0.5
+                    if horizontal < 0 and (corner_c <= nearest_col or corner_c <= line_col):
+                        break
+                    if horizontal > 0 and (corner_c >= nearest_col or corner_c >= line_col):
+                        break
+                    if k * k + j * j > reach2:
+                        break
+                    if blocked[r, c]:
+                        out[n, 0], out[n, 1], out[n, 2] = _KIND_POINT, corner_r, corner_c
+                        n += 1
+                        nearest_col = corner_c
+                        break
+    return n
+
+
+# -- one piece: the envelope of the features along it ---------------------------------------------
+@njit(cache=True, nogil=True)
+def _line_form(
+    feature: np.ndarray, ay: float, ax: float, uy: float, ux: float
+) -> tuple[float, float]:
+    """(a, b) with distance a + b s to the feature's line along the piece A + s u."""
+    direction, value = int(feature[1]), feature[2]
+    if direction == 0:
+        return ay - value, uy
+    if direction == 1:
+        return value - ay, -uy
+    if direction == 2:
+        return ax - value, ux
+    return value - ax, -ux
+
+
+@njit(cache=True, nogil=True)
+def _distance(kind: int, p: float, q: float, s: float) -> float:
+    """The feature's distance at arc length s: a line (a = p, b = q) or a point (s0 = p, h = q)."""
+    if kind == _KIND_LINE:
+        return max(p + q * s, 0.0)
+    return math.sqrt((s - p) * (s - p) + q * q)
+
+
+@njit(cache=True, nogil=True)
+def _point_primitive(u: float, h: float) -> float:
+    """An antiderivative of sqrt(u^2 + h^2) in u."""
+    if h <= 0.0:
+        return 0.5 * u * abs(u)
+    return 0.5 * (u * math.sqrt(u * u + h * h) + h * h * math.asinh(u / h))
+
+
+@njit(cache=True, nogil=True)
+def _integral(kind: int, p: float, q: float, s0: float, s1: float) -> float:
+    """The integral of the feature's distance over [s0, s1]."""
+    if kind == _KIND_LINE:
+        return 0.5 * (s1 - s0) * (_distance(kind, p, q, s0) + _distance(kind, p, q, s1))
+    return _point_primitive(s1 - p, q) - _point_primitive(s0 - p, q)
+
+
+@njit(cache=True, nogil=True)
+def _add_root(roots: np.ndarray, n: int, s: float, length: float) -> int:
+    if 0.0 < s < length:
+        roots[n] = s
+        return n + 1
+    return n
+
+
+@njit(cache=True, nogil=True)
+def _quadratic_roots(a: float, b: float, c: float, roots: np.ndarray, n: int, length: float) -> int:
+    """Append the real roots of a s^2 + b s + c in (0, length) (stable formulas)."""
+    scale = max(abs(a), abs(b), abs(c))
+    if scale == 0.0:
+        return n
+    if abs(a) <= 1e-14 * scale:
+        if b != 0.0:
+            n = _add_root(roots, n, -c / b, length)
+        return n
+    disc = b * b - 4.0 * a * c
+    if disc < 0.0:
+        return n
+    root = math.sqrt(disc)
+    qq = -0.5 * (b + root) if b >= 0.0 else -0.5 * (b - root)
+    if qq != 0.0:
+        n = _add_root(roots, n, qq / a, length)
+        n = _add_root(roots, n, c / qq, length)
+    else:
+        n = _add_root(roots, n, 0.0, length)
+    return n
+
+
+@njit(cache=True, nogil=True)
+def _crossings(kind_i: int, p_i: float, q_i: float, kind_j: int, p_j: float, q_j: float,
+               roots: np.ndarray, n: int, length: float) -> int:  # fmt: skip
+    """Append where the two features' squared distances are equal, in (0, length)."""
+    if kind_i == _KIND_LINE and kind_j == _KIND_LINE:  # a_i + b_i s = a_j + b_j s
+        if q_i != q_j:
+            n = _add_root(roots, n, (p_j - p_i) / (q_i - q_j), length)
+        return n
+    if kind_i == _KIND_POINT and kind_j == _KIND_POINT:  # (s-si)^2+hi^2 = (s-sj)^2+hj^2
+        if p_i != p_j:
+            s = (p_i * p_i + q_i * q_i - p_j * p_j - q_j * q_j) / (2.0 * (p_i - p_j))
+            n = _add_root(roots, n, s, length)
+        return n
+    if kind_i == _KIND_POINT:
+        kind_i, p_i, q_i, kind_j, p_j, q_j = kind_j, p_j, q_j, kind_i, p_i, q_i
+    # (a + b s)^2 = (s - s0)^2 + h^2
+    a, b, s0, h = p_i, q_i, p_j, q_j
+    return _quadratic_roots(b * b - 1.0, 2.0 * (a * b + s0), a * a - s0 * s0 - h * h, roots, n,
+                            length)  # fmt: skip
+
+
+@njit(cache=True, nogil=True)
+def _feature_minimum(kind: int, p: float, q: float, length: float) -> float:
+    """The feature's least distance over [0, length]."""
+    if kind == _KIND_LINE:
+        return min(_distance(kind, p, q, 0.0), _distance(kind, p, q, length))
+    if 0.0 <= p <= length:
+        return q
+    return min(_distance(kind, p, q, 0.0), _distance(kind, p, q, length))
+
+
+@njit(cache=True, nogil=True)
+def _piece(
+    features: np.ndarray, count: int, ay: float, ax: float, by: float, bx: float,
+    kinds: np.ndarray, ps: np.ndarray, qs: np.ndarray,
+) -> tuple[float, float]:  # fmt: skip
+    """(least distance, integral of the distance) along the piece A -> B inside one free cell."""
+    length = math.hypot(by - ay, bx - ax)
+    uy, ux = (by - ay) / length, (bx - ax) / length
+    # every feature in arc-length form; the envelope is never above `bound` on the piece (the
+    # least of the features' maxima, at an end since each distance is convex)
+    bound = np.inf
+    for i in range(count):
+        if int(features[i, 0]) == _KIND_LINE:
+            p, q = _line_form(features[i], ay, ax, uy, ux)
+        else:
+            dy, dx = features[i, 1] - ay, features[i, 2] - ax
+            p, q = dy * uy + dx * ux, abs(uy * dx - ux * dy)
+        kinds[i], ps[i], qs[i] = int(features[i, 0]), p, q
+        top = max(_distance(kinds[i], p, q, 0.0), _distance(kinds[i], p, q, length))
+        bound = min(bound, top)
+    kept = 0
+    least = np.inf
+    for i in range(count):  # a feature whose own least is above `bound` is never the nearest
+        low = _feature_minimum(kinds[i], ps[i], qs[i], length)
+        if low <= bound + 1e-12:
+            kinds[kept], ps[kept], qs[kept] = kinds[i], ps[i], qs[i]
+            kept += 1
+            least = min(least, low)
+    roots = np.empty(kept * kept + 1)  # at most two per pair
+    n = 0
+    for i in range(kept):
+        for j in range(i + 1, kept):
+            n = _crossings(kinds[i], ps[i], qs[i], kinds[j], ps[j], qs[j], roots, n, length)
+    marks = np.sort(roots[:n])
+    total = 0.0
+    s0 = 0.0
+    for m in range(n + 1):
+        s1 = marks[m] if m < n else length
+        if s1 <= s0:
+            continue
+        middle = 0.5 * (s0 + s1)
+        chosen, chosen_value = 0, np.inf
+        for i in range(kept):
+            value = _distance(kinds[i], ps[i], qs[i], middle)
+            if value < chosen_value:
+                chosen, chosen_value = i, value
+        total += _integral(kinds[chosen], ps[chosen], qs[chosen], s0, s1)
+        s0 = s1
+    return least, total
+
+
+@njit(cache=True, nogil=True)
+def _point_distance(features: np.ndarray, count: int, y: float, x: float) -> float:
+    """The distance from the point (y, x) of the cell to the nearest of its features."""
+    best = np.inf
+    for i in range(count):
+        if int(features[i, 0]) == _KIND_LINE:
+            direction, value = int(features[i, 1]), features[i, 2]
+            if direction == 0:
+                d = y - value
+            elif direction == 1:
+                d = value - y
+            elif direction == 2:
+                d = x - value
+            else:
+                d = value - x
+            best = min(best, max(d, 0.0))
+        else:
+            best = min(best, math.hypot(y - features[i, 1], x - features[i, 2]))
+    return best
+
+
+@njit(cache=True, nogil=True)
+def _cuts(a: float, b: float, out: np.ndarray, n: int) -> int:
+    """Append the t in (0, 1) where a + t (b - a) crosses a half-integer."""
+    if a == b:
+        return n
+    lo, hi = min(a, b), max(a, b)
+    k = math.floor(lo - 0.5) + 0.5
+    while k <= hi:
+        if lo < k < hi:
+            out[n] = (k - a) / (b - a)
+            n += 1
+        k += 1.0
+    return n
+
+
+@njit(cache=True, nogil=True)
+def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[float, float, float]:
+    """(least distance, integral of the distance, length) over the polyline; the least is -1 when
+    the map has no blocked square (nor border); a one-point path has length 0 and its point's
+    distance as the least."""
+    height, width = blocked.shape
+    radius = max(height, width)
+    features = np.empty((4 + 4 * (2 * radius + 1), 3))
+    kinds = np.empty(features.shape[0], dtype=np.int64)
+    ps = np.empty(features.shape[0])
+    qs = np.empty(features.shape[0])
+    cuts = np.empty(2 * (height + width) + 4)
+    cell_r, cell_c, count = -1, -1, 0
+    least, total, length = np.inf, 0.0, 0.0
+    if points.shape[0] == 1:
+        r0 = min(max(int(math.floor(points[0, 0] + 0.5)), 0), height - 1)
+        c0 = min(max(int(math.floor(points[0, 1] + 0.5)), 0), width - 1)
+        if blocked[r0, c0]:
+            return 0.0, 0.0, 0.0
+        count = _cell_features(blocked, r0, c0, border, features)
+        if count < 0:
+            return -1.0, 0.0, 0.0
+        return _point_distance(features, count, points[0, 0], points[0, 1]), 0.0, 0.0
+    for i in range(points.shape[0] - 1):
+        ay, ax, by, bx = points[i, 0], points[i, 1], points[i + 1, 0], points[i + 1, 1]
+        if math.hypot(by - ay, bx - ax) <= 1e-12:
+            continue
+        n = _cuts(ay, by, cuts, 0)
+        n = _cuts(ax, bx, cuts, n)
+        ts = np.sort(cuts[:n])
+        t0 = 0.0
+        for m in range(n + 1):
+            t1 = ts[m] if m < n else 1.0
+            if t1 <= t0:
+                continue
+            py0, px0 = ay + t0 * (by - ay), ax + t0 * (bx - ax)
+            py1, px1 = ay + t1 * (by - ay), ax + t1 * (bx - ax)
+            t0 = t1
+            piece = math.hypot(py1 - py0, px1 - px0)
+            if piece <= 0.0:
+                continue
+            length += piece
+            r0 = min(max(int(math.floor(0.5 * (py0 + py1) + 0.5)), 0), height - 1)
+            c0 = min(max(int(math.floor(0.5 * (px0 + px1) + 0.5)), 0), width - 1)
+            if blocked[r0, c0]:  # on a blocked cell's edge (corner cutting): distance 0
+                least = 0.0
+                continue
+            if r0 != cell_r or c0 != cell_c:
+                cell_r, cell_c = r0, c0
+                count = _cell_features(blocked, r0, c0, border, features)
+                if count < 0:
+                    return -1.0, 0.0, 0.0
+            low, integral = _piece(features, count, py0, px0, py1, px1, kinds, ps, qs)
+            least = min(least, low)
+            total += integral
+    return least, total, length
+
+
+def path_clearance(
+    blocked: np.ndarray, path: Any, *, border_is_obstacle: bool = BORDER_IS_OBSTACLE
+) -> Clearance | None:
+    """The clearance of `path` (an (N, 2) array of (row, col) points inside the map) on the map
+    whose blocked cells are `blocked`; None when there is no blocked square to be near (and the
+    border is no obstacle) or the path is empty. Meant for valid paths (the harness measures
+    nothing else); a point inside a blocked cell has distance 0."""
+    points = np.ascontiguousarray(path, dtype=np.float64)
+    if points.ndim != 2 or points.shape[1] != 2 or not np.all(np.isfinite(points)):
+        raise ValueError("path must be a finite (N, 2) array of (row, col) points")
+    if len(points) == 0:
+        return None
+    steps = np.hypot(*np.diff(points, axis=0).T)
+    kept = np.concatenate(([True], steps > ZERO_LENGTH))
+    least, total, length = _clearance(np.ascontiguousarray(blocked, dtype=np.bool_),
+                                      points[kept], bool(border_is_obstacle))  # fmt: skip
+    if least < 0:
+        return None
+    return Clearance(
+        minimum=float(least), mean=float(total / length) if length > 0 else float(least)
+    )
