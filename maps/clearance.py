@@ -91,7 +91,7 @@ def _cell_features(blocked: np.ndarray, r0: int, c0: int, border: bool, out: np.
     limit = span
     if border:  # the nearest border line is at most this far: no need to look farther
         b = min(r0, height - 1 - r0, c0, width - 1 - c0) + 1.0
-        limit = min(span, int(math.ceil(b + 1.0 + 2 * _HALF_DIAGONAL)) + 1)
+        limit = min(span, math.ceil(b + 1.0 + 2 * _HALF_DIAGONAL) + 1)
     best = _nearest_centre_sq(blocked, r0, c0, limit)
     if best < 0 and not border:
         return -1
@@ -101,7 +101,7 @@ def _cell_features(blocked: np.ndarray, r0: int, c0: int, border: bool, out: np.
     if border:
         far = min(far, min(r0, height - 1 - r0, c0, width - 1 - c0) + 1.0)
     reach = far + 2 * _HALF_DIAGONAL + 1e-9
-    radius = min(int(math.floor(reach)), span)
+    radius = min(math.floor(reach), span)
     reach2 = reach * reach
     # the four lines: nearest blocked cell in the same column above/below, same row left/right
     up, down, left, right = -np.inf, np.inf, -np.inf, np.inf
@@ -356,6 +356,12 @@ def _cuts(a: float, b: float, out: np.ndarray, n: int) -> int:
 
 
 @njit(cache=True, nogil=True)
+def _index(value: float, size: int) -> int:
+    """The cell whose closed extent holds `value` (the upper one on a boundary), in 0..size-1."""
+    return min(max(math.floor(value + 0.5), 0), size - 1)
+
+
+@njit(cache=True, nogil=True)
 def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[float, float, float]:
     """(least distance, integral of the distance, length) over the polyline; the least is -1 when
     the map has no blocked square (nor border); a one-point path has length 0 and its point's
@@ -370,8 +376,8 @@ def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[f
     cell_r, cell_c, count = -1, -1, 0
     least, total, length = np.inf, 0.0, 0.0
     if points.shape[0] == 1:
-        r0 = min(max(int(math.floor(points[0, 0] + 0.5)), 0), height - 1)
-        c0 = min(max(int(math.floor(points[0, 1] + 0.5)), 0), width - 1)
+        r0 = _index(points[0, 0], height)
+        c0 = _index(points[0, 1], width)
         if blocked[r0, c0]:
             return 0.0, 0.0, 0.0
         count = _cell_features(blocked, r0, c0, border, features)
@@ -397,8 +403,8 @@ def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[f
             if piece <= 0.0:
                 continue
             length += piece
-            r0 = min(max(int(math.floor(0.5 * (py0 + py1) + 0.5)), 0), height - 1)
-            c0 = min(max(int(math.floor(0.5 * (px0 + px1) + 0.5)), 0), width - 1)
+            r0 = _index(0.5 * (py0 + py1), height)
+            c0 = _index(0.5 * (px0 + px1), width)
             if blocked[r0, c0]:  # on a blocked cell's edge (corner cutting): distance 0
                 least = 0.0
                 continue
