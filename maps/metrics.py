@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from antbench.maps.grid import Cell, GridMap
-from antbench.maps.turning import TURN_OPERATORS
+from antbench.maps.turning import CUSP_THRESHOLD_DEG, TURN_OPERATORS
 
 _OPERATOR_ANGLES = np.array(sorted(TURN_OPERATORS), dtype=np.float64)
 _OPERATOR_VALUES = np.array([TURN_OPERATORS[a] for a in sorted(TURN_OPERATORS)], dtype=np.float64)
@@ -97,6 +97,42 @@ def weighted_turn_cost(changes: np.ndarray) -> float:
     return float(np.sum(1.0 - turn_operator(changes)))
 
 
+def cusp_count(changes: np.ndarray) -> int:
+    """Heading changes of more than `CUSP_THRESHOLD_DEG` (beyond the straight-line tolerance, so
+    that a 90 degree turn that floats put a hair over 90 is not one)."""
+    return int(np.count_nonzero(np.abs(changes) > CUSP_THRESHOLD_DEG + STRAIGHT_TOLERANCE_DEG))
+
+
+def turning_per_length(path: Any) -> tuple[float, float] | None:
+    """(mean, max) turning per unit length, radians per cell; None for a path of length 0.
+
+    The mean is the sum of |heading change| over the path's length (Bench-MR's "angle over
+    length"). The max is the largest 2 |theta| / (a + b) over the turning vertices, a and b the
+    lengths of the straight runs the vertex joins (collinear segments merged, as `heading_changes`
+    snaps them): the discrete curvature OMPL's smoothness squares, independent of how many
+    collinear points a straight stretch has. 0 for a straight path.
+    """
+    pts = _as_points(path)
+    if pts is None:
+        raise ValueError("path must be a finite (N, 2) array of (row, col) points")
+    steps = np.diff(pts, axis=0)
+    lengths = np.hypot(steps[:, 0], steps[:, 1])
+    lengths = lengths[lengths > ZERO_LENGTH]
+    total = math.fsum(lengths.tolist())
+    if total == 0:
+        return None
+    angles = np.radians(np.abs(heading_changes(pts)))
+    turning = np.flatnonzero(angles)  # vertex i joins segments i and i + 1
+    if len(turning) == 0:
+        return 0.0, 0.0
+    # run j ends at turning vertex j: its length is the sum of segments up to and including it
+    ends = np.concatenate((turning, [len(lengths) - 1]))
+    cumulative = np.concatenate(([0.0], np.cumsum(lengths)))
+    runs = np.diff(cumulative[np.concatenate(([0], ends + 1))])
+    rates = 2.0 * angles[turning] / (runs[:-1] + runs[1:])
+    return float(np.sum(angles)) / total, float(np.max(rates))
+
+
 def path_length(path: Any) -> float:
     """Sum of Euclidean segment lengths (math.fsum, so it does not depend on summation order)."""
     pts = _as_points(path)
@@ -127,6 +163,9 @@ class PathMetrics:
     total_turning_deg: float = 0.0
     weighted_turn_cost: float = 0.0
     gap: float | None = None
+    turning_per_length_mean: float | None = None
+    turning_per_length_max: float | None = None
+    cusps: int = 0
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON values: histogram keys as strings, non-finite floats as None."""
@@ -143,6 +182,9 @@ class PathMetrics:
             "total_turning_deg": finite(self.total_turning_deg),
             "weighted_turn_cost": finite(self.weighted_turn_cost),
             "gap": finite(self.gap),
+            "turning_per_length_mean": finite(self.turning_per_length_mean),
+            "turning_per_length_max": finite(self.turning_per_length_max),
+            "cusps": self.cusps,
         }
 
     __hash__ = None  # type: ignore[assignment]
@@ -166,6 +208,7 @@ def path_metrics(path: Any, *, valid: bool, optimal_cost: float | None = None) -
         )
     changes = heading_changes(pts)
     length = path_length(pts)
+    rates = turning_per_length(pts)
     return PathMetrics(
         valid=valid,
         invalid_reason=reason,
@@ -175,6 +218,9 @@ def path_metrics(path: Any, *, valid: bool, optimal_cost: float | None = None) -
         total_turning_deg=float(np.sum(np.abs(changes))),
         weighted_turn_cost=weighted_turn_cost(changes),
         gap=optimality_gap(length, optimal_cost) if valid else None,
+        turning_per_length_mean=None if rates is None else rates[0],
+        turning_per_length_max=None if rates is None else rates[1],
+        cusps=cusp_count(changes),
     )
 
 

@@ -29,6 +29,7 @@ from functools import cached_property
 from typing import TYPE_CHECKING, Any, Literal
 
 from antbench.maps.checks import unknown_name
+from antbench.maps.turning import CUSP_THRESHOLD_DEG
 from antbench.results.errors import ResultsError
 
 if TYPE_CHECKING:  # numpy only where a metric is computed: `compare --help` lists names
@@ -232,6 +233,16 @@ class Observation:
         return path_metrics(self.path, valid=bool(self.valid), optimal_cost=self.optimal_cost)
 
     @cached_property
+    def clearance(self) -> Any:
+        """`antbench.maps.clearance.Clearance` of a valid path on the harness's own map (None
+        without a valid path, or on a map with nothing blocked)."""
+        if not self.has_path or not self.valid or self.grid is None:
+            return None
+        from antbench.maps.clearance import path_clearance
+
+        return path_clearance(self.grid.blocked, self.path)
+
+    @cached_property
     def smoothed_metrics(self) -> Any:
         """`PathMetrics` of the smoothed path (None when the suite smooths nothing)."""
         if self.smoothed_path is None:
@@ -292,6 +303,16 @@ def _turn_bin(angle: int) -> Callable[[Observation], float | None]:
     def compute(obs: Observation) -> float | None:
         metrics = obs.path_metrics
         return None if metrics is None or not metrics.valid else metrics.turn_histogram[angle]
+
+    return compute
+
+
+def _clearance_value(field_name: str) -> Callable[[Observation], float | None]:
+    """The clearance's `minimum` or `mean` (valid paths on a map with a blocked cell)."""
+
+    def compute(obs: Observation) -> float | None:
+        clearance = obs.clearance
+        return None if clearance is None else getattr(clearance, field_name)
 
     return compute
 
@@ -399,6 +420,40 @@ HARNESS: tuple[Metric, ...] = (
         "total_turning_deg", "Total turning", "deg", "sum of absolute heading changes",
         paired=True, ompl_property="total turning deg", aliases=("turning",),
         compute=_valid_path_value("total_turning_deg"),
+    ),
+    Metric(
+        "clearance_min", "Least clearance", "cells",
+        "least distance from the path to the nearest blocked cell's square (exact; 0 where it "
+        "touches one; absent on a map with nothing blocked; docs/metrics.md, \"Clearance\")",
+        better="higher", summarised=True, paired=True, ompl_property="clearance min",
+        compute=_clearance_value("minimum"),
+    ),
+    Metric(
+        "clearance_mean", "Mean clearance", "cells",
+        "mean over the path's length of the distance to the nearest blocked cell's square "
+        "(exact integral; absent on a map with nothing blocked)",
+        better="higher", summarised=True, paired=True, ompl_property="clearance mean",
+        compute=_clearance_value("mean"),
+    ),
+    Metric(
+        "turning_per_length_mean", "Mean turning per length", "rad/cell",
+        "sum of absolute heading changes over the path's length (Bench-MR's angle over length)",
+        summarised=True, paired=True, ompl_property="turning per length mean",
+        aliases=("smoothness",), compute=_valid_path_value("turning_per_length_mean"),
+    ),
+    Metric(
+        "turning_per_length_max", "Max turning per length", "rad/cell",
+        "largest 2 |theta| / (a + b) over the turns, a and b the straight runs a turn joins "
+        "(the sharpest turn for its room)",
+        summarised=True, paired=True, ompl_property="turning per length max",
+        compute=_valid_path_value("turning_per_length_max"),
+    ),
+    Metric(
+        "cusps", "Cusps", "",
+        f"heading changes of more than {CUSP_THRESHOLD_DEG:g} degrees (on a grid path: the 135 "
+        "and 180 degree turns; Bench-MR's default threshold, 60, would count 90 degree turns)",
+        integer=True, summarised=True, paired=True, ompl_property="cusps",
+        compute=_valid_path_value("cusps"),
     ),
     *(
         Metric(

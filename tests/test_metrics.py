@@ -324,6 +324,9 @@ def test_to_dict_is_strict_json_with_string_histogram_keys():
         "total_turning_deg",
         "weighted_turn_cost",
         "gap",
+        "turning_per_length_mean",
+        "turning_per_length_max",
+        "cusps",
     }
     assert data["turn_histogram"] == {"45": 1, "90": 0, "135": 0, "180": 0}
     assert data["gap"] == pytest.approx(0.0, abs=1e-12)

@@ -1,0 +1,273 @@
+"""Clearance against hand-computed values and a brute force over every blocked square, and the
+smoothness and cusp metrics as the harness's judge records them."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from antbench.benchmarks.judge import judge
+from antbench.maps.clearance import BORDER_IS_OBSTACLE, path_clearance
+from antbench.maps.grid import GridMap, MotionModel
+from antbench.maps.metrics import path_metrics
+
+NEW = ("clearance_min", "clearance_mean", "turning_per_length_mean", "turning_per_length_max",
+       "cusps")  # fmt: skip
+
+
+def blocked_of(rows: list[str]) -> np.ndarray:
+    return np.array([[ch == "#" for ch in row] for row in rows])
+
+
+def along(h: float, a: float) -> float:
+    """The integral of sqrt(h^2 + u^2) for u from 0 to a (by hand: an antiderivative)."""
+    return 0.5 * (a * math.hypot(a, h) + h * h * math.asinh(a / h))
+
+
+# -- the brute force: every blocked square, no pruning, numerical quadrature ---------------------
+def square_distance(point: np.ndarray, cells: np.ndarray) -> float:
+    rows = np.maximum(np.abs(point[0] - cells[:, 0]) - 0.5, 0.0)
+    cols = np.maximum(np.abs(point[1] - cells[:, 1]) - 0.5, 0.0)
+    return float(np.hypot(rows, cols).min())
+
+
+def segment_square_distance(a: np.ndarray, b: np.ndarray, cell: np.ndarray) -> float:
+    """Exact distance between segment ab and the closed square of `cell` (clip, then the ends
+    against the square and the square's corners against the segment)."""
+    lo, hi, step = cell - 0.5, cell + 0.5, b - a
+    t0, t1 = 0.0, 1.0
+    for k in range(2):
+        if step[k] == 0:
+            if not lo[k] <= a[k] <= hi[k]:
+                t0, t1 = 1.0, 0.0
+        else:
+            u0, u1 = sorted(((lo[k] - a[k]) / step[k], (hi[k] - a[k]) / step[k]))
+            t0, t1 = max(t0, u0), min(t1, u1)
+    if t0 <= t1:
+        return 0.0
+    corners = np.array([(lo[0], lo[1]), (lo[0], hi[1]), (hi[0], lo[1]), (hi[0], hi[1])])
+    ends = [square_distance(p, cell[None, :]) for p in (a, b)]
+    length2 = float(step @ step)
+    for corner in corners:
+        t = min(max(float((corner - a) @ step) / length2, 0.0), 1.0)
+        ends.append(float(np.linalg.norm(corner - (a + t * step))))
+    return min(ends)
+
+
+def brute_force(blocked: np.ndarray, path: np.ndarray) -> tuple[float, float]:
+    cells = np.argwhere(blocked).astype(float)
+    if len(path) == 1:
+        d = square_distance(path[0], cells)
+        return d, d
+    least = min(
+        segment_square_distance(a, b, cell) for a, b in itertools.pairwise(path) for cell in cells
+    )
+    total = length = 0.0
+    for a, b in itertools.pairwise(path):
+        seg = float(np.linalg.norm(b - a))
+        if seg == 0:
+            continue
+        marks = np.linspace(0.0, 1.0, 41)
+        total += seg * sum(
+            quad(lambda t, a=a, b=b: square_distance(a + t * (b - a), cells), t0, t1, epsabs=1e-13,
+                 epsrel=1e-13, limit=200)[0]
+            for t0, t1 in itertools.pairwise(marks)
+        )  # fmt: skip
+        length += seg
+    return least, total / length if length else least
+
+
+# -- hand-computed values --------------------------------------------------------------------------
+def test_a_straight_path_along_a_one_cell_corridor_keeps_half_a_cell():
+    blocked = blocked_of(["###", "...", "###"])
+    got = path_clearance(blocked, [(1, 0), (1, 1), (1, 2)])
+    assert got.minimum == 0.5 and got.mean == pytest.approx(0.5, abs=1e-15)
+
+
+def test_parallel_to_a_wall_and_past_one_blocked_cell():
+    wall = path_clearance(blocked_of(["###", "...", "..."]), [(2, 0), (2, 1), (2, 2)])
+    assert wall.minimum == 1.5 and wall.mean == pytest.approx(1.5, abs=1e-15)
+    # one blocked cell (0, 0): d = 3/2 for c <= 1/2, sqrt(9/4 + (c - 1/2)^2) beyond
+    one = path_clearance(blocked_of(["#..", "...", "..."]), [(2, 0), (2, 1), (2, 2)])
+    assert one.minimum == 1.5
+    assert one.mean == pytest.approx((0.75 + along(1.5, 1.5)) / 2, abs=1e-12)
+    assert one.mean == pytest.approx(1.666267771533, abs=1e-12)
+
+
+def test_an_l_turn_is_the_sum_of_its_legs():
+    got = path_clearance(blocked_of(["...", "...", "#.."]), [(0, 0), (0, 2), (2, 2)])
+    assert got.minimum == 1.5
+    assert got.mean == pytest.approx((0.75 + along(1.5, 1.5)) / 2, abs=1e-12)
+
+
+def test_corner_cutting_touches_the_corner_and_without_it_the_path_goes_round():
+    blocked = blocked_of(["...", "#..", "..."])
+    diagonal = [(0, 0), (1, 1), (2, 2)]
+    cut = GridMap(blocked, motion=MotionModel(8, corner_cutting=True))
+    verdict = judge(cut, (0, 0), (2, 2), optimal_cost=None, path=diagonal, solved=True,
+                    continuous=False)  # fmt: skip
+    assert verdict.valid
+    assert verdict.metrics["clearance_min"] == 0.0  # the corner (0.5, 0.5) of cell (1, 0)
+    # along the diagonal, d = the distance to that corner until the point passes it; the second
+    # leg, (1,1)->(2,2), is the first's mirror image about the corner's row
+    assert verdict.metrics["clearance_mean"] == pytest.approx(0.6324821067610686, abs=1e-12)
+    assert verdict.metrics["clearance_mean"] == pytest.approx(
+        brute_force(blocked, np.array(diagonal, float))[1], abs=1e-9
+    )
+    no_cut = GridMap(blocked, motion=MotionModel(8, corner_cutting=False))
+    refused = judge(no_cut, (0, 0), (2, 2), optimal_cost=None, path=diagonal, solved=True,
+                    continuous=False)  # fmt: skip
+    assert refused.valid is False and not set(NEW) & set(refused.metrics)
+    around = judge(no_cut, (0, 0), (2, 2), optimal_cost=None,
+                   path=[(0, 0), (0, 1), (1, 1), (2, 2)], solved=True,
+                   continuous=False)  # fmt: skip
+    assert around.valid and around.metrics["clearance_min"] == 0.5
+
+
+def test_a_four_connected_path_by_hand():
+    blocked = blocked_of(["...", "#..", "..."])  # the square [0.5, 1.5] x [-0.5, 0.5]
+    grid = GridMap(blocked, motion=MotionModel(4))
+    path = [(0, 0), (0, 1), (1, 1), (2, 1), (2, 2)]
+    verdict = judge(grid, (0, 0), (2, 2), optimal_cost=4.0, path=path, solved=True,
+                    continuous=False)  # fmt: skip
+    # each of the first three legs: half a cell at 0.5 and half along sqrt(1/4 + u^2), u to 1/2;
+    # the last: sqrt(1/4 + u^2) for u from 1/2 to 3/2
+    leg = 0.25 + along(0.5, 0.5)
+    last = along(0.5, 1.5) - along(0.5, 0.5)
+    assert verdict.metrics["clearance_min"] == 0.5
+    assert verdict.metrics["clearance_mean"] == pytest.approx((3 * leg + last) / 4, abs=1e-12)
+
+
+def test_a_one_point_path_has_its_points_distance_and_an_open_map_none():
+    got = path_clearance(blocked_of(["#..", "...", "..."]), [(2, 2)])
+    assert got.minimum == got.mean == pytest.approx(math.hypot(1.5, 1.5))
+    assert path_clearance(np.zeros((3, 3), bool), [(0, 0), (2, 2)]) is None
+    grid = GridMap(np.zeros((3, 3), bool))
+    verdict = judge(grid, (0, 0), (0, 2), optimal_cost=2.0, path=[(0, 0), (0, 1), (0, 2)],
+                    solved=True, continuous=False)  # fmt: skip
+    assert "clearance_min" not in verdict.metrics and "clearance_mean" not in verdict.metrics
+    assert verdict.metrics["cusps"] == 0 and verdict.metrics["turning_per_length_max"] == 0.0
+
+
+def test_far_from_the_one_blocked_cell_of_a_large_map():
+    blocked = np.zeros((512, 512), bool)
+    blocked[0, 0] = True
+    got = path_clearance(blocked, [(511, 0), (511, 511)])
+    h = 510.5
+    assert got.minimum == h
+    assert got.mean == pytest.approx((0.5 * h + along(h, 510.5)) / 511, rel=1e-13)
+
+
+def test_the_border_is_no_obstacle_unless_asked_and_then_a_wall_of_blocked_cells():
+    assert BORDER_IS_OBSTACLE is False
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        rows, cols = rng.integers(2, 9, size=2)
+        blocked = rng.random((rows, cols)) < 0.2
+        path = np.column_stack([rng.uniform(-0.5, rows - 0.5, 3), rng.uniform(-0.5, cols - 0.5, 3)])
+        walled = np.pad(blocked, 1, constant_values=True)
+        got = path_clearance(blocked, path, border_is_obstacle=True)
+        want = path_clearance(walled, path + 1.0)
+        assert got.minimum == pytest.approx(want.minimum, abs=1e-12)
+        assert got.mean == pytest.approx(want.mean, abs=1e-12)
+    corridor = path_clearance(np.zeros((3, 5), bool), [(1, 0), (1, 4)], border_is_obstacle=True)
+    # d(c) = min(3/2, c + 1/2, 9/2 - c) along row 1: (1 + 3 + 1) / 4
+    assert corridor.minimum == 0.5 and corridor.mean == pytest.approx(1.25, abs=1e-12)
+
+
+# -- properties ------------------------------------------------------------------------------------
+@pytest.mark.parametrize("seed", range(3))
+def test_equals_a_brute_force_over_every_blocked_square(seed):
+    """Random maps and paths (grid paths and any-angle ones, through blocked cells too: a point
+    inside one has distance 0): least and mean as the brute force, which prunes nothing."""
+    rng = np.random.default_rng(seed)
+    for _ in range(8):
+        rows, cols = rng.integers(2, 12, size=2)
+        blocked = rng.random((rows, cols)) < rng.uniform(0.05, 0.5)
+        if not blocked.any():
+            continue
+        k = int(rng.integers(1, 5))
+        if rng.random() < 0.5:
+            path = np.column_stack([rng.uniform(-0.5, rows - 0.5, k),
+                                    rng.uniform(-0.5, cols - 0.5, k)])  # fmt: skip
+        else:
+            path = np.column_stack([rng.integers(0, rows, k), rng.integers(0, cols, k)]) * 1.0
+        got = path_clearance(blocked, path)
+        least, mean = brute_force(blocked, path)
+        assert got.minimum == pytest.approx(least, abs=1e-12)
+        assert got.mean == pytest.approx(mean, abs=1e-9)
+
+
+def test_the_least_clearance_never_exceeds_the_distance_to_any_blocked_cell():
+    rng = np.random.default_rng(11)
+    for _ in range(30):
+        rows, cols = rng.integers(3, 15, size=2)
+        blocked = rng.random((rows, cols)) < 0.3
+        if not blocked.any():
+            continue
+        path = np.column_stack([rng.uniform(-0.5, rows - 0.5, 4), rng.uniform(-0.5, cols - 0.5, 4)])
+        got = path_clearance(blocked, path)
+        distances = [
+            segment_square_distance(a, b, cell)
+            for a, b in itertools.pairwise(path)
+            for cell in np.argwhere(blocked).astype(float)
+        ]
+        assert all(got.minimum <= d + 1e-12 for d in distances)
+        assert got.minimum == pytest.approx(min(distances), abs=1e-12)
+        assert got.minimum <= got.mean + 1e-12
+
+
+def test_a_path_through_a_blocked_cell_is_not_valid_so_not_measured():
+    blocked = blocked_of(["...", ".#.", "..."])
+    grid = GridMap(blocked)
+    verdict = judge(grid, (1, 0), (1, 2), optimal_cost=None, path=[(1, 0), (1, 1), (1, 2)],
+                    solved=True, continuous=False)  # fmt: skip
+    assert verdict.valid is False and not set(NEW) & set(verdict.metrics)
+
+
+# -- smoothness and cusps as the judge records them ------------------------------------------------
+def test_zig_zag_and_u_turn_by_hand():
+    grid = GridMap(np.zeros((3, 3), bool))
+    zig = judge(grid, (0, 0), (2, 2), optimal_cost=None,
+                path=[(0, 0), (0, 1), (1, 1), (1, 2), (2, 2)], solved=True,
+                continuous=False)  # fmt: skip
+    assert zig.metrics["turning_per_length_mean"] == pytest.approx(3 * math.pi / 2 / 4)
+    assert zig.metrics["turning_per_length_max"] == pytest.approx(math.pi / 2)
+    assert zig.metrics["cusps"] == 0
+    sharp = judge(grid, (0, 0), (1, 0), optimal_cost=None, path=[(0, 0), (0, 1), (1, 0)],
+                  solved=True, continuous=False)  # fmt: skip
+    assert sharp.metrics["turning_per_length_mean"] == pytest.approx(0.75 * math.pi / (1 + 2**0.5))
+    assert sharp.metrics["turning_per_length_max"] == pytest.approx(1.5 * math.pi / (1 + 2**0.5))
+    assert sharp.metrics["cusps"] == 1
+    u_turn = judge(grid, (0, 0), (0, 0), optimal_cost=None, path=[(0, 0), (0, 1), (0, 0)],
+                   solved=True, continuous=False)  # fmt: skip
+    assert u_turn.metrics["turning_per_length_mean"] == pytest.approx(math.pi / 2)
+    assert u_turn.metrics["turning_per_length_max"] == pytest.approx(math.pi)
+    assert u_turn.metrics["cusps"] == 1
+
+
+def test_runs_are_merged_and_a_one_point_path_has_no_turning_rate():
+    # the L of four unit steps: one 90 degree turn joining runs of 2 and 2
+    corner = path_metrics([(0, 0), (0, 1), (0, 2), (1, 2), (2, 2)], valid=True)
+    assert corner.turning_per_length_mean == pytest.approx(math.pi / 8)
+    assert corner.turning_per_length_max == pytest.approx(math.pi / 4)
+    repeated = path_metrics([(0, 0), (0, 0), (0, 1), (0, 2), (0, 2), (1, 2), (2, 2)], valid=True)
+    assert repeated.turning_per_length_max == pytest.approx(math.pi / 4)
+    alone = path_metrics([(1, 1)], valid=True)
+    assert alone.turning_per_length_mean is None and alone.turning_per_length_max is None
+
+
+def test_on_grid_paths_cusps_are_the_135_and_180_degree_turns():
+    rng = np.random.default_rng(2)
+    moves = np.array([(0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1)])
+    for _ in range(50):
+        path = np.cumsum(np.vstack([(0, 0), moves[rng.integers(0, 8, 12)]]), axis=0)
+        m = path_metrics(path, valid=True)
+        assert m.cusps == m.turn_histogram[135] + m.turn_histogram[180]
+        assert m.turning_per_length_mean == pytest.approx(
+            math.radians(m.total_turning_deg) / m.length
+        )
