@@ -1,7 +1,7 @@
 """Importing this module loads what every trial needs, compiled code included: the exact segment
-test the judge uses, the colony kernel of both ACO planners (numba caches: about a second to load;
-on a fresh install, a first compile of about 20 s, announced on stderr), and networkx with the A*
-planner warmed.
+test and the clearance the judge uses, the colony kernel of both ACO planners (numba caches:
+about a second to load; on a fresh install, a first compile of about 20 s, announced on stderr),
+and networkx with the A* planner warmed.
 
 The worker pool's fork server imports it once (`antbench.benchmarks.pool.PRELOAD`), so each new
 worker process is forked with the kernels in memory and A* already warm
@@ -20,6 +20,7 @@ import numpy as np
 import antbench.benchmarks.execute
 import antbench.planners.api  # noqa: F401
 from antbench.benchmarks.warmup import announcing_compiles, ensure_warm, warm_problem
+from antbench.maps.clearance import path_clearance
 from antbench.maps.grid import GridMap
 from antbench.maps.metrics import measure
 
@@ -33,6 +34,9 @@ def preload() -> None:
             (0, 0),
             (1, 1),
             grid_moves=True,
+        )
+        path_clearance(
+            np.array([[True, False], [False, False]]), np.array([[0.0, 1.0], [1.0, 1.0]])
         )
         try:
             from antbench.planners.aco.configs import ClassicACO

@@ -271,7 +271,7 @@ def _feature_minimum(kind: int, p: float, q: float, length: float) -> float:
 @njit(cache=True, nogil=True)
 def _piece(
     features: np.ndarray, count: int, ay: float, ax: float, by: float, bx: float,
-    kinds: np.ndarray, ps: np.ndarray, qs: np.ndarray,
+    kinds: np.ndarray, ps: np.ndarray, qs: np.ndarray, spare: np.ndarray,
 ) -> tuple[float, float]:  # fmt: skip
     """(least distance, integral of the distance) along the piece A -> B inside one free cell."""
     length = math.hypot(by - ay, bx - ax)
@@ -296,7 +296,8 @@ def _piece(
             kinds[kept], ps[kept], qs[kept] = kinds[i], ps[i], qs[i]
             kept += 1
             least = min(least, low)
-    roots = np.empty(kept * kept + 1)  # at most two per pair
+    # at most two roots per pair: `spare` unless the piece has an unusual number of features
+    roots = spare if kept * kept + 1 <= spare.shape[0] else np.empty(kept * kept + 1)
     n = 0
     for i in range(kept):
         for j in range(i + 1, kept):
@@ -373,6 +374,7 @@ def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[f
     ps = np.empty(features.shape[0])
     qs = np.empty(features.shape[0])
     cuts = np.empty(2 * (height + width) + 4)
+    spare = np.empty(1025)
     cell_r, cell_c, count = -1, -1, 0
     least, total, length = np.inf, 0.0, 0.0
     if points.shape[0] == 1:
@@ -413,7 +415,7 @@ def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[f
                 count = _cell_features(blocked, r0, c0, border, features)
                 if count < 0:
                     return -1.0, 0.0, 0.0
-            low, integral = _piece(features, count, py0, px0, py1, px1, kinds, ps, qs)
+            low, integral = _piece(features, count, py0, px0, py1, px1, kinds, ps, qs, spare)
             least = min(least, low)
             total += integral
     return least, total, length
