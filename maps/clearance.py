@@ -302,7 +302,8 @@ def _piece(
     for i in range(kept):
         for j in range(i + 1, kept):
             n = _crossings(kinds[i], ps[i], qs[i], kinds[j], ps[j], qs[j], roots, n, length)
-    marks = np.sort(roots[:n])
+    marks = roots[:n]
+    marks.sort()
     total = 0.0
     s0 = 0.0
     for m in range(n + 1):
@@ -392,7 +393,8 @@ def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[f
             continue
         n = _cuts(ay, by, cuts, 0)
         n = _cuts(ax, bx, cuts, n)
-        ts = np.sort(cuts[:n])
+        ts = cuts[:n]
+        ts.sort()
         t0 = 0.0
         for m in range(n + 1):
             t1 = ts[m] if m < n else 1.0
