@@ -115,13 +115,18 @@ def turning_per_length(path: Any) -> tuple[float, float] | None:
     pts = _as_points(path)
     if pts is None:
         raise ValueError("path must be a finite (N, 2) array of (row, col) points")
+    return _turning_rates(pts, heading_changes(pts))
+
+
+def _turning_rates(pts: np.ndarray, changes: np.ndarray) -> tuple[float, float] | None:
+    """`turning_per_length` of the points `pts` whose `heading_changes` are `changes`."""
     steps = np.diff(pts, axis=0)
     lengths = np.hypot(steps[:, 0], steps[:, 1])
     lengths = lengths[lengths > ZERO_LENGTH]
     total = math.fsum(lengths.tolist())
     if total == 0:
         return None
-    angles = np.radians(np.abs(heading_changes(pts)))
+    angles = np.radians(np.abs(changes))
     turning = np.flatnonzero(angles)  # vertex i joins segments i and i + 1
     if len(turning) == 0:
         return 0.0, 0.0
@@ -208,7 +213,7 @@ def path_metrics(path: Any, *, valid: bool, optimal_cost: float | None = None) -
         )
     changes = heading_changes(pts)
     length = path_length(pts)
-    rates = turning_per_length(pts)
+    rates = _turning_rates(pts, changes)
     return PathMetrics(
         valid=valid,
         invalid_reason=reason,
