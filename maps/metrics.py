@@ -103,8 +103,9 @@ def cusp_count(changes: np.ndarray) -> int:
     return int(np.count_nonzero(np.abs(changes) > CUSP_THRESHOLD_DEG + STRAIGHT_TOLERANCE_DEG))
 
 
-def turning_per_length(path: Any) -> tuple[float, float] | None:
-    """(mean, max) turning per unit length, radians per cell; None for a path of length 0.
+def _turning_rates(pts: np.ndarray, changes: np.ndarray) -> tuple[float, float] | None:
+    """(mean, max) turning per unit length of the points `pts` whose `heading_changes` are
+    `changes`, radians per cell; None for a path of length 0.
 
     The mean is the sum of |heading change| over the path's length (Bench-MR's "angle over
     length"). The max is the largest 2 |theta| / (a + b) over the turning vertices, a and b the
@@ -112,14 +113,6 @@ def turning_per_length(path: Any) -> tuple[float, float] | None:
     snaps them): the discrete curvature OMPL's smoothness squares, independent of how many
     collinear points a straight stretch has. 0 for a straight path.
     """
-    pts = _as_points(path)
-    if pts is None:
-        raise ValueError("path must be a finite (N, 2) array of (row, col) points")
-    return _turning_rates(pts, heading_changes(pts))
-
-
-def _turning_rates(pts: np.ndarray, changes: np.ndarray) -> tuple[float, float] | None:
-    """`turning_per_length` of the points `pts` whose `heading_changes` are `changes`."""
     steps = np.diff(pts, axis=0)
     lengths = np.hypot(steps[:, 0], steps[:, 1])
     lengths = lengths[lengths > ZERO_LENGTH]
