@@ -88,18 +88,19 @@ def _cell_features(blocked: np.ndarray, r0: int, c0: int, border: bool, out: np.
     border is no obstacle). `out` must hold 4 + 4 * (2 * radius + 1) rows for the radius used."""
     height, width = blocked.shape
     span = max(r0, height - 1 - r0, c0, width - 1 - c0)
+    # no point of the cell is farther than this from the nearest border line
+    border_far = min(r0, height - 1 - r0, c0, width - 1 - c0) + 0.5 + _HALF_DIAGONAL
     limit = span
-    if border:  # the nearest border line is at most this far: no need to look farther
-        b = min(r0, height - 1 - r0, c0, width - 1 - c0) + 1.0
-        limit = min(span, math.ceil(b + 1.0 + 2 * _HALF_DIAGONAL) + 1)
+    if border:  # no blocked square beyond this can be nearer than the border anywhere in the cell
+        limit = min(span, math.ceil(border_far + 2 * _HALF_DIAGONAL) + 1)
     best = _nearest_centre_sq(blocked, r0, c0, limit)
     if best < 0 and not border:
         return -1
-    far = 1e300
+    far = 1e300  # no point of the cell is farther than this from a blocked square (or the border)
     if best >= 0:
         far = math.sqrt(best) - 0.5 + _HALF_DIAGONAL
     if border:
-        far = min(far, min(r0, height - 1 - r0, c0, width - 1 - c0) + 1.0)
+        far = min(far, border_far)
     reach = far + 2 * _HALF_DIAGONAL + 1e-9
     radius = min(math.floor(reach), span)
     reach2 = reach * reach

@@ -1,6 +1,6 @@
 """An independent computation of a path's clearance, for tests/test_clearance.py: the distance to
 *every* blocked square (no pruning, no envelope), the least by exact segment-square distances,
-the mean by scipy's adaptive quadrature on 40 subintervals of each segment."""
+the mean by scipy's adaptive quadrature on pieces of at most 0.01 cell, cut at cell boundaries."""
 
 from __future__ import annotations
 
@@ -58,9 +58,20 @@ def brute_force(blocked: np.ndarray, path: np.ndarray) -> tuple[float, float]:
         seg = float(np.linalg.norm(b - a))
         if seg == 0:
             continue
-        marks = np.linspace(0.0, 1.0, 41)
+        # pieces of at most 0.01 cell, cut where the segment crosses a cell boundary too (where
+        # the distance has kinks quad's error estimate can miss)
+        crossings = [
+            (k + 0.5 - a[axis]) / (b[axis] - a[axis])
+            for axis in (0, 1)
+            if b[axis] != a[axis]
+            for k in range(
+                math.floor(min(a[axis], b[axis]) - 0.5), math.ceil(max(a[axis], b[axis]))
+            )
+        ]
+        marks = np.unique(np.clip([*np.linspace(0.0, 1.0, math.ceil(seg / 0.01) + 1), *crossings],
+                                  0.0, 1.0))  # fmt: skip
         total += seg * sum(
-            quad(lambda t, a=a, b=b: square_distance(a + t * (b - a), cells), t0, t1, epsabs=1e-13,
+            quad(lambda t, a=a, b=b: square_distance(a + t * (b - a), cells), t0, t1, epsabs=1e-14,
                  epsrel=1e-13, limit=200)[0]
             for t0, t1 in itertools.pairwise(marks)
         )  # fmt: skip

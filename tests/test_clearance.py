@@ -58,7 +58,7 @@ def test_corner_cutting_touches_the_corner_and_without_it_the_path_goes_round():
     # leg, (1,1)->(2,2), is the first's mirror image about the corner's row
     assert verdict.metrics["clearance_mean"] == pytest.approx(0.6324821067610686, abs=1e-12)
     assert verdict.metrics["clearance_mean"] == pytest.approx(
-        brute_force(blocked, np.array(diagonal, float))[1], abs=1e-9
+        brute_force(blocked, np.array(diagonal, float))[1], abs=1e-11
     )
     no_cut = GridMap(blocked, motion=MotionModel(8, corner_cutting=False))
     refused = judge(no_cut, (0, 0), (2, 2), optimal_cost=None, path=diagonal, solved=True,
@@ -141,7 +141,21 @@ def test_equals_a_brute_force_over_every_blocked_square(seed):
         got = path_clearance(blocked, path)
         least, mean = brute_force(blocked, path)
         assert got.minimum == pytest.approx(least, abs=1e-12)
-        assert got.mean == pytest.approx(mean, abs=1e-9)
+        assert got.mean == pytest.approx(mean, abs=1e-11)
+
+
+def test_equals_the_brute_force_on_sparse_maps_where_the_nearest_square_is_far():
+    """Few blocked cells on maps up to 40 a side: the candidate bound and pruning reach far."""
+    rng = np.random.default_rng(9)
+    for _ in range(6):
+        rows, cols = rng.integers(10, 40, size=2)
+        blocked = rng.random((rows, cols)) < rng.choice([0.003, 0.01, 0.03])
+        blocked[rng.integers(rows), rng.integers(cols)] = True
+        path = np.column_stack([rng.uniform(-0.5, rows - 0.5, 3), rng.uniform(-0.5, cols - 0.5, 3)])
+        got = path_clearance(blocked, path)
+        least, mean = brute_force(blocked, path)
+        assert got.minimum == pytest.approx(least, abs=1e-12)
+        assert got.mean == pytest.approx(mean, abs=1e-11)
 
 
 def test_the_least_clearance_never_exceeds_the_distance_to_any_blocked_cell():

@@ -66,7 +66,7 @@ def test_plan_json_and_text_carry_them_measured_on_the_harness_map(capsys):
     path = np.array(data["path"], dtype=float)
     least, mean = brute_force(grid.blocked, path)
     assert metrics["clearance_min"] == pytest.approx(least, abs=1e-12)
-    assert metrics["clearance_mean"] == pytest.approx(mean, abs=1e-9)
+    assert metrics["clearance_mean"] == pytest.approx(mean, abs=1e-11)
     assert metrics["turning_per_length_mean"] == pytest.approx(
         math.radians(metrics["total_turning_deg"]) / metrics["length"]
     )
