@@ -122,36 +122,36 @@ def test_the_border_is_no_obstacle_unless_asked_and_then_a_wall_of_blocked_cells
 
 
 # -- properties ------------------------------------------------------------------------------------
-@pytest.mark.parametrize("seed", range(3))
-def test_equals_a_brute_force_over_every_blocked_square(seed):
-    """Random maps and paths (grid paths and any-angle ones, through blocked cells too: a point
-    inside one has distance 0): least and mean as the brute force, which prunes nothing."""
+def dense_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """A small map of any density and a grid or any-angle path of 1-4 points, through blocked
+    cells too (a point inside one has distance 0)."""
+    rows, cols = rng.integers(2, 12, size=2)
+    blocked = rng.random((rows, cols)) < rng.uniform(0.05, 0.5)
+    blocked[rng.integers(rows), rng.integers(cols)] = True
+    k = int(rng.integers(1, 5))
+    if rng.random() < 0.5:
+        return blocked, np.column_stack([rng.uniform(-0.5, rows - 0.5, k),
+                                         rng.uniform(-0.5, cols - 0.5, k)])  # fmt: skip
+    return blocked, np.column_stack([rng.integers(0, rows, k), rng.integers(0, cols, k)]) * 1.0
+
+
+def sparse_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Few blocked cells on a map up to 40 a side: the candidate bound and pruning reach far."""
+    rows, cols = rng.integers(10, 40, size=2)
+    blocked = rng.random((rows, cols)) < rng.choice([0.003, 0.01, 0.03])
+    blocked[rng.integers(rows), rng.integers(cols)] = True
+    return blocked, np.column_stack([rng.uniform(-0.5, rows - 0.5, 3),
+                                     rng.uniform(-0.5, cols - 0.5, 3)])  # fmt: skip
+
+
+@pytest.mark.parametrize(("case", "seed", "count"),
+                         [(dense_case, 0, 8), (dense_case, 1, 8), (dense_case, 2, 8),
+                          (sparse_case, 9, 6)])  # fmt: skip
+def test_equals_a_brute_force_over_every_blocked_square(case, seed, count):
+    """Least and mean as the brute force, which prunes nothing and integrates numerically."""
     rng = np.random.default_rng(seed)
-    for _ in range(8):
-        rows, cols = rng.integers(2, 12, size=2)
-        blocked = rng.random((rows, cols)) < rng.uniform(0.05, 0.5)
-        if not blocked.any():
-            continue
-        k = int(rng.integers(1, 5))
-        if rng.random() < 0.5:
-            path = np.column_stack([rng.uniform(-0.5, rows - 0.5, k),
-                                    rng.uniform(-0.5, cols - 0.5, k)])  # fmt: skip
-        else:
-            path = np.column_stack([rng.integers(0, rows, k), rng.integers(0, cols, k)]) * 1.0
-        got = path_clearance(blocked, path)
-        least, mean = brute_force(blocked, path)
-        assert got.minimum == pytest.approx(least, abs=1e-12)
-        assert got.mean == pytest.approx(mean, abs=1e-11)
-
-
-def test_equals_the_brute_force_on_sparse_maps_where_the_nearest_square_is_far():
-    """Few blocked cells on maps up to 40 a side: the candidate bound and pruning reach far."""
-    rng = np.random.default_rng(9)
-    for _ in range(6):
-        rows, cols = rng.integers(10, 40, size=2)
-        blocked = rng.random((rows, cols)) < rng.choice([0.003, 0.01, 0.03])
-        blocked[rng.integers(rows), rng.integers(cols)] = True
-        path = np.column_stack([rng.uniform(-0.5, rows - 0.5, 3), rng.uniform(-0.5, cols - 0.5, 3)])
+    for _ in range(count):
+        blocked, path = case(rng)
         got = path_clearance(blocked, path)
         least, mean = brute_force(blocked, path)
         assert got.minimum == pytest.approx(least, abs=1e-12)

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "plugins"))
-from harness_support import OPEN_MAP, WALL_MAP, parse_trusted, use_plugins
+from harness_support import OPEN_MAP, WALL_MAP, parse_trusted, store_suite_run, use_plugins
 
 from antbench.benchmarks.cli import main
 from antbench.benchmarks.pool import run_local
@@ -33,14 +33,7 @@ SUITE = (
 
 @pytest.fixture(scope="module")
 def db(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("export") / "r.db"
-    suite = parse_trusted(SUITE)
-    env = {"antbench_version": "9.9", "host": "testhost", "cpu": "cpu x 2"}
-    with ResultStore(path) as store:
-        run_id = store.begin_run(suite, env, backend="local", workers=2, planned=14, skipped=0)
-        run_local(suite.trials(), lambda row: store.add_trial(run_id, row), workers=2)
-        store.end_run(run_id, "finished")
-    return path
+    return store_suite_run(tmp_path_factory.mktemp("export") / "r.db", SUITE, workers=2)
 
 
 # 2 problems x 3 seeds x 2 seed-dependent labels, and the deterministic "good" once per problem

@@ -15,12 +15,10 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "plugins"))
 from clearance_oracles import along, brute_force
-from harness_support import OPEN_MAP, WALL_MAP, parse_trusted, use_plugins
+from harness_support import OPEN_MAP, WALL_MAP, store_suite_run, use_plugins
 
 from antbench.benchmarks.cli import main
-from antbench.benchmarks.pool import run_local
 from antbench.maps.presets import load as load_preset
-from antbench.results.store import ResultStore
 
 use_plugins()
 NEW = ("clearance_min", "clearance_mean", "turning_per_length_mean", "turning_per_length_max",
@@ -42,14 +40,7 @@ WALL_CLEARANCE_MEAN = (4 * along(0.5, 0.5) + 2.5) / 7
 
 @pytest.fixture(scope="module")
 def db(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("quality") / "r.db"
-    suite = parse_trusted(SUITE)
-    env = {"antbench_version": "9.9", "host": "testhost", "cpu": "cpu x 2"}
-    with ResultStore(path) as store:
-        run_id = store.begin_run(suite, env, backend="local", workers=1, planned=6, skipped=0)
-        run_local(suite.trials(), lambda row: store.add_trial(run_id, row), workers=1)
-        store.end_run(run_id, "finished")
-    return path
+    return store_suite_run(tmp_path_factory.mktemp("quality") / "r.db", SUITE)
 
 
 def read_csv(path: Path) -> list[dict[str, str]]:

@@ -63,6 +63,24 @@ def load_trusted(path: Path):
     return load_suite(path, trusted())
 
 
+def store_suite_run(path: Path, text: str, *, workers: int = 1) -> Path:
+    """Run every trial of a trusted suite's TOML `text` locally into a new store at `path`, as
+    one finished run."""
+    from antbench.benchmarks.pool import run_local
+    from antbench.results.store import ResultStore
+
+    suite = parse_trusted(text)
+    trials = suite.trials()
+    env = {"antbench_version": "9.9", "host": "testhost", "cpu": "cpu x 2"}
+    with ResultStore(path) as store:
+        run_id = store.begin_run(
+            suite, env, backend="local", workers=workers, planned=len(trials), skipped=0
+        )
+        run_local(trials, lambda row: store.add_trial(run_id, row), workers=workers)
+        store.end_run(run_id, "finished")
+    return path
+
+
 def write_suite(folder: Path, body: str, name: str = "t") -> Path:
     path = folder / f"{name}.toml"
     path.write_text(f'name = "{name}"\n' + body)
