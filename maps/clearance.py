@@ -21,12 +21,12 @@ farther than e - 1/2 + sqrt(2)/2 from a blocked square, and no square whose cent
 than that plus sqrt(2) from the cell's centre comes that close. Of those, a square is dropped
 when another is at least as near in both coordinates (its corner) or an edge line is at least as
 near (a square beyond a nearer one in the same row or column). Everything works on the map's own
-blocked array: memory grows with the path, not with the map, and the work per path cell with
-the square of its clearance.
+blocked array: besides it, memory is a few arrays as long as the map's side (not its area), and
+the work per path cell grows with the square of its clearance.
 
-Cells outside the map are not obstacles (`BORDER_IS_OBSTACLE`): the issue's "nearest blocked
-cell" and Bench-MR's default; an open map has no clearance at all (absent), and a path along the
-map's edge is not penalised for an edge no robot meets in the map's own terms.
+Cells outside the map are not obstacles (`BORDER_IS_OBSTACLE`): "the nearest blocked cell", and
+Bench-MR's default. A map with nothing blocked has no clearance at all (absent), and a path along
+the map's edge is not marked down for an edge the map does not draw as blocked.
 """
 
 from __future__ import annotations
