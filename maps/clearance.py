@@ -55,37 +55,107 @@ class Clearance:
     mean: float
 
 
-# -- the nearest blocked centre and the candidate features of one cell ---------------------------
+# -- the nearest blocked cells of one row, by scanning or from an index of the blocked runs -----
+# Up to this many rows out from a cell the blocked cells are found by scanning the map; a cell
+# whose nearest blocked centre lies farther looks rows up in the index of blocked runs instead
+# (built once per path, when first needed): scanning would cost the square of the distance.
+_SCAN_ROWS = 24
+
+
 @njit(cache=True, nogil=True)
-def _nearest_centre_sq(blocked: np.ndarray, r0: int, c0: int, limit: int) -> int:
-    """The squared distance from (r0, c0) to the nearest blocked cell's centre, searching rings
-    out to Chebyshev radius `limit`; -1 when there is none that near."""
+def _run_index(blocked: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per row, the sorted columns of the blocked cells with a free cell left or right of them
+    (the ends of the row's blocked runs): `cols[ptr[r]:ptr[r + 1]]`. The nearest blocked cell on
+    either side of a free cell of the row is always one of them."""
+    height, width = blocked.shape
+    ptr = np.zeros(height + 1, dtype=np.int64)
+    for step in range(2):  # count, then fill
+        cols = np.empty(ptr[height] if step else 0, dtype=np.int32)
+        for r in range(height):
+            at = ptr[r]
+            for c in range(width):
+                if blocked[r, c] and (
+                    (c > 0 and not blocked[r, c - 1]) or (c < width - 1 and not blocked[r, c + 1])
+                ):
+                    if step:
+                        cols[at] = c
+                    at += 1
+            if not step:
+                ptr[r + 1] = at
+    return ptr, cols
+
+
+@njit(cache=True, nogil=True)
+def _row_sides(
+    blocked: np.ndarray, ptr: np.ndarray, cols: np.ndarray, r: int, c0: int, reach: int
+) -> tuple[int, int]:
+    """The nearest blocked columns left (< c0) and right (> c0) of c0 in row r, at most `reach`
+    columns away (-1 and the width when there is none), from the run index when it is built."""
+    width = blocked.shape[1]
+    left, right = -1, width
+    if ptr.shape[0] > 0:
+        lo, hi = ptr[r], ptr[r + 1]
+        i = lo + np.searchsorted(cols[lo:hi], c0)
+        if i > lo and c0 - cols[i - 1] <= reach:
+            left = cols[i - 1]
+        if i < hi and cols[i] == c0:
+            i += 1
+        if i < hi and cols[i] - c0 <= reach:
+            right = cols[i]
+        return left, right
+    for j in range(1, min(reach, c0) + 1):
+        if blocked[r, c0 - j]:
+            left = c0 - j
+            break
+    for j in range(1, min(reach, width - 1 - c0) + 1):
+        if blocked[r, c0 + j]:
+            right = c0 + j
+            break
+    return left, right
+
+
+@njit(cache=True, nogil=True)
+def _nearest_centre_sq(
+    blocked: np.ndarray, ptr: np.ndarray, cols: np.ndarray, r0: int, c0: int, limit: int
+) -> int:
+    """The squared distance from (r0, c0) to the nearest blocked cell's centre, looking at most
+    `limit` rows up and down; -1 when there is none that near; -2 when the run index is not
+    built and the nearest is more than `_SCAN_ROWS` rows away (then build it and ask again)."""
     height, width = blocked.shape
     best = -1
     for k in range(limit + 1):
         if best >= 0 and k * k >= best:
             break
-        for r in range(max(r0 - k, 0), min(r0 + k, height - 1) + 1):
-            top_or_bottom = r == r0 - k or r == r0 + k
-            step = 1 if top_or_bottom else 2 * k
-            c = c0 - k
-            while c <= c0 + k:
-                if 0 <= c < width and blocked[r, c]:
-                    d2 = (r - r0) * (r - r0) + (c - c0) * (c - c0)
-                    if best < 0 or d2 < best:
-                        best = d2
-                if step == 0:
-                    break
-                c += step
+        if ptr.shape[0] == 0 and k > _SCAN_ROWS:
+            return -2
+        for r in (r0 - k, r0 + k):
+            if r < 0 or r >= height or (k == 0 and r != r0 - k):  # row r0 once
+                continue
+            if blocked[r, c0]:
+                dc = 0
+            else:
+                reach = width if best < 0 else math.floor(math.sqrt(best - k * k)) + 1
+                left, right = _row_sides(blocked, ptr, cols, r, c0, reach)
+                if left < 0 and right >= width:
+                    continue
+                dc = min(c0 - left if left >= 0 else width, right - c0 if right < width else width)
+            d2 = k * k + dc * dc
+            if best < 0 or d2 < best:
+                best = d2
     return best
 
 
+# -- the candidate features of one cell ------------------------------------------------------------
 @njit(cache=True, nogil=True)
-def _cell_features(blocked: np.ndarray, r0: int, c0: int, border: bool, out: np.ndarray) -> int:
+def _cell_features(
+    blocked: np.ndarray, ptr: np.ndarray, cols: np.ndarray, r0: int, c0: int, border: bool,
+    out: np.ndarray,
+) -> int:  # fmt: skip
     """The features of free cell (r0, c0): rows of `out` are (kind, y, x), a line (kind 0: y is
     the direction 0 up, 1 down, 2 left, 3 right; x the line's coordinate) or a point (kind 1:
     the corner (y, x)). Returns how many; -1 when no blocked square exists at all (and the
-    border is no obstacle). `out` must hold 4 + 4 * (2 * radius + 1) rows for the radius used."""
+    border is no obstacle); -2 when the run index is needed (`_nearest_centre_sq`). `out` must
+    hold 4 + 4 * (2 * radius + 1) rows for the radius used."""
     height, width = blocked.shape
     span = max(r0, height - 1 - r0, c0, width - 1 - c0)
     # no point of the cell is farther than this from the nearest border line
@@ -93,7 +163,9 @@ def _cell_features(blocked: np.ndarray, r0: int, c0: int, border: bool, out: np.
     limit = span
     if border:  # no blocked square beyond this can be nearer than the border anywhere in the cell
         limit = min(span, math.ceil(border_far + 2 * _HALF_DIAGONAL) + 1)
-    best = _nearest_centre_sq(blocked, r0, c0, limit)
+    best = _nearest_centre_sq(blocked, ptr, cols, r0, c0, limit)
+    if best == -2:
+        return -2
     if best < 0 and not border:
         return -1
     far = 1e300  # no point of the cell is farther than this from a blocked square (or the border)
@@ -114,14 +186,11 @@ def _cell_features(blocked: np.ndarray, r0: int, c0: int, border: bool, out: np.
         if r0 + k < height and blocked[r0 + k, c0]:
             down = r0 + k - 0.5
             break
-    for k in range(1, radius + 1):
-        if c0 - k >= 0 and blocked[r0, c0 - k]:
-            left = c0 - k + 0.5
-            break
-    for k in range(1, radius + 1):
-        if c0 + k < width and blocked[r0, c0 + k]:
-            right = c0 + k - 0.5
-            break
+    row_left, row_right = _row_sides(blocked, ptr, cols, r0, c0, radius)
+    if row_left >= 0:
+        left = row_left + 0.5
+    if row_right < width:
+        right = row_right - 0.5
     if border:
         up, down = max(up, -0.5), min(down, height - 0.5)
         left, right = max(left, -0.5), min(right, width - 0.5)
@@ -130,40 +199,38 @@ def _cell_features(blocked: np.ndarray, r0: int, c0: int, border: bool, out: np.
         if math.isfinite(value):
             out[n, 0], out[n, 1], out[n, 2] = _KIND_LINE, direction, value
             n += 1
-    # corners, quadrant by quadrant, rows from the nearest outward: in each row only the nearest
-    # blocked cell on each side matters, and only when it is nearer in columns than every corner
-    # of a nearer row (otherwise that corner is at least as near in both coordinates); rows beyond
-    # the same-column line, and columns beyond the same-row lines, are dominated by those lines
+    # corners, rows from the nearest outward: in each row only the nearest blocked cell on each
+    # side matters, and only when it is nearer in columns than every corner of a nearer row on
+    # that side (otherwise that corner is at least as near in both coordinates); rows beyond the
+    # same-column line, and columns beyond the same-row lines, are dominated by those lines
     for vertical in (-1, 1):
         line_row = up if vertical < 0 else down
-        for horizontal in (-1, 1):
-            line_col = left if horizontal < 0 else right
-            nearest_col = -np.inf if horizontal < 0 else np.inf  # the running staircase
-            for k in range(1, radius + 1):
-                r = r0 + vertical * k
-                if r < 0 or r >= height:
-                    break
-                corner_r = r - vertical * 0.5
-                if (vertical < 0 and corner_r <= line_row) or (
-                    vertical > 0 and corner_r >= line_row
-                ):
-                    break
-                for j in range(1, radius + 1):
-                    c = c0 + horizontal * j
-                    if c < 0 or c >= width:
-                        break
-                    corner_c = c - horizontal * 0.5
-                    if horizontal < 0 and (corner_c <= nearest_col or corner_c <= line_col):
-                        break
-                    if horizontal > 0 and (corner_c >= nearest_col or corner_c >= line_col):
-                        break
-                    if k * k + j * j > reach2:
-                        break
-                    if blocked[r, c]:
-                        out[n, 0], out[n, 1], out[n, 2] = _KIND_POINT, corner_r, corner_c
-                        n += 1
-                        nearest_col = corner_c
-                        break
+        staircase_left, staircase_right = -np.inf, np.inf
+        for k in range(1, radius + 1):
+            r = r0 + vertical * k
+            if r < 0 or r >= height:
+                break
+            corner_r = r - vertical * 0.5
+            if (vertical < 0 and corner_r <= line_row) or (vertical > 0 and corner_r >= line_row):
+                break
+            if reach2 < k * k + 1:
+                break
+            sides = _row_sides(blocked, ptr, cols, r, c0, math.floor(math.sqrt(reach2 - k * k)) + 1)
+            for c in sides:
+                if c < 0 or c >= width:
+                    continue
+                if c < c0:
+                    corner_c = c + 0.5
+                    if corner_c <= staircase_left or corner_c <= left:
+                        continue
+                    staircase_left = corner_c
+                else:
+                    corner_c = c - 0.5
+                    if corner_c >= staircase_right or corner_c >= right:
+                        continue
+                    staircase_right = corner_c
+                out[n, 0], out[n, 1], out[n, 2] = _KIND_POINT, corner_r, corner_c
+                n += 1
     return n
 
 
@@ -379,12 +446,16 @@ def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[f
     spare = np.empty(1025)
     cell_r, cell_c, count = -1, -1, 0
     least, total, length = np.inf, 0.0, 0.0
+    index = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int32))  # built when first needed
     if points.shape[0] == 1:
         r0 = _index(points[0, 0], height)
         c0 = _index(points[0, 1], width)
         if blocked[r0, c0]:
             return 0.0, 0.0, 0.0
-        count = _cell_features(blocked, r0, c0, border, features)
+        count = _cell_features(blocked, index[0], index[1], r0, c0, border, features)
+        if count == -2:
+            index = _run_index(blocked)
+            count = _cell_features(blocked, index[0], index[1], r0, c0, border, features)
         if count < 0:
             return -1.0, 0.0, 0.0
         return _point_distance(features, count, points[0, 0], points[0, 1]), 0.0, 0.0
@@ -415,7 +486,10 @@ def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[f
                 continue
             if r0 != cell_r or c0 != cell_c:
                 cell_r, cell_c = r0, c0
-                count = _cell_features(blocked, r0, c0, border, features)
+                count = _cell_features(blocked, index[0], index[1], r0, c0, border, features)
+                if count == -2:
+                    index = _run_index(blocked)
+                    count = _cell_features(blocked, index[0], index[1], r0, c0, border, features)
                 if count < 0:
                     return -1.0, 0.0, 0.0
             low, integral = _piece(features, count, py0, px0, py1, px1, kinds, ps, qs, spare)
