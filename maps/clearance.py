@@ -95,6 +95,8 @@ def _row_sides(
     left, right = -1, width
     if ptr.shape[0] > 0:
         lo, hi = ptr[r], ptr[r + 1]
+        if lo == hi:  # no blocked run ends in this row (most rows far from every obstacle)
+            return left, right
         i = lo + np.searchsorted(cols[lo:hi], c0)
         if i > lo and c0 - cols[i - 1] <= reach:
             left = cols[i - 1]
