@@ -145,16 +145,16 @@ def sparse_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
 
 
 def far_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """Two or three blocked cells on a 60x60 map: most path cells are farther from them than the
+    """Two or three blocked cells on a 50x50 map: most path cells are farther from them than the
     scan reaches, so their rows come from the index of blocked runs."""
-    blocked = np.zeros((60, 60), dtype=bool)
-    blocked[tuple(rng.integers(0, 60, size=(2, int(rng.integers(2, 4)))))] = True
-    return blocked, rng.uniform(-0.5, 59.5, size=(3, 2))
+    blocked = np.zeros((50, 50), dtype=bool)
+    blocked[tuple(rng.integers(0, 50, size=(2, int(rng.integers(2, 4)))))] = True
+    return blocked, rng.uniform(-0.5, 49.5, size=(2, 2))
 
 
 @pytest.mark.parametrize(("case", "seed", "count"),
                          [(dense_case, 0, 8), (dense_case, 1, 8), (dense_case, 2, 8),
-                          (sparse_case, 9, 6), (far_case, 4, 2)])  # fmt: skip
+                          (sparse_case, 9, 6), (far_case, 4, 3)])  # fmt: skip
 def test_equals_a_brute_force_over_every_blocked_square(case, seed, count):
     """Least and mean as the brute force, which prunes nothing and integrates numerically."""
     rng = np.random.default_rng(seed)
