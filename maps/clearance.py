@@ -121,22 +121,23 @@ def _nearest_centre_sq(
     blocked: np.ndarray, ptr: np.ndarray, cols: np.ndarray, r0: int, c0: int, limit: int
 ) -> int:
     """The squared distance from (r0, c0) to the nearest blocked cell's centre, looking at most
-    `limit` rows up and down; -1 when there is none that near; -2 when the run index is not
-    built and the nearest is more than `_SCAN_ROWS` rows away (then build it and ask again)."""
+    `limit` rows and columns away; -1 when there is none that near. Without the run index only
+    the cells at most `_SCAN_ROWS` rows and columns away are scanned: -2 when that cannot tell
+    (the nearest is farther; then build the index and ask again)."""
     height, width = blocked.shape
+    scanning = ptr.shape[0] == 0
+    window = min(limit, _SCAN_ROWS) if scanning else limit
     best = -1
-    for k in range(limit + 1):
+    for k in range(window + 1):
         if best >= 0 and k * k >= best:
             break
-        if ptr.shape[0] == 0 and k > _SCAN_ROWS:
-            return -2
         for r in (r0 - k, r0 + k):
             if r < 0 or r >= height or (k == 0 and r != r0 - k):  # row r0 once
                 continue
             if blocked[r, c0]:
                 dc = 0
             else:
-                reach = width if best < 0 else math.floor(math.sqrt(best - k * k)) + 1
+                reach = window if best < 0 else min(window, math.floor(math.sqrt(best - k * k)) + 1)
                 left, right = _row_sides(blocked, ptr, cols, r, c0, reach)
                 if left < 0 and right >= width:
                     continue
@@ -144,6 +145,8 @@ def _nearest_centre_sq(
             d2 = k * k + dc * dc
             if best < 0 or d2 < best:
                 best = d2
+    if scanning and window < limit and (best < 0 or best > window * window):
+        return -2  # a cell outside the window scanned may be nearer
     return best
 
 
