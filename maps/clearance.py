@@ -16,13 +16,16 @@ them one function is least and its integral is closed form (linear, or u sqrt(u^
 h^2 asinh(u / h) / 2). The least value is each function's own minimum on the piece.
 
 Which squares can be nearest anywhere in a cell is bounded by the nearest blocked cell centre
-(distance e from the cell's centre, found by a ring search outward): no point of the cell is
-farther than e - 1/2 + sqrt(2)/2 from a blocked square, and no square whose centre lies farther
-than that plus sqrt(2) from the cell's centre comes that close. Of those, a square is dropped
-when another is at least as near in both coordinates (its corner) or an edge line is at least as
-near (a square beyond a nearer one in the same row or column). Everything works on the map's own
-blocked array: besides it, memory is a few arrays as long as the map's side (not its area), and
-the work per path cell grows with the square of its clearance.
+(distance e from the cell's centre, searched row by row outward): no point of the cell is farther
+than e - 1/2 + sqrt(2)/2 from a blocked square, and no square whose centre lies farther than that
+plus sqrt(2) from the cell's centre comes that close. In each row only the nearest blocked cell on
+either side of the cell's column can matter; of those, a square is dropped when another is at
+least as near in both coordinates (its corner) or an edge line is at least as near (a square
+beyond a nearer one in the same row or column). Near obstacles the map's own blocked array is
+scanned; a cell farther than `_SCAN_ROWS` from every blocked cell looks rows up in an index of the
+ends of the blocked runs instead (built once per path, when first needed), so the work per path
+cell grows with its clearance, not its square. Besides that index, memory is a few arrays as long
+as the map's side (not its area).
 
 Cells outside the map are not obstacles (`BORDER_IS_OBSTACLE`): "the nearest blocked cell", and
 Bench-MR's default. A map with nothing blocked has no clearance at all (absent), and a path along
