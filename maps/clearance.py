@@ -440,6 +440,19 @@ def _index(value: float, size: int) -> int:
 
 
 @njit(cache=True, nogil=True)
+def _features_of(
+    blocked: np.ndarray, index: tuple[np.ndarray, np.ndarray], r0: int, c0: int, border: bool,
+    out: np.ndarray,
+) -> tuple[int, tuple[np.ndarray, np.ndarray]]:  # fmt: skip
+    """`_cell_features` of (r0, c0), and the run index, built now if this cell needs it."""
+    count = _cell_features(blocked, index[0], index[1], r0, c0, border, out)
+    if count == -2:
+        index = _run_index(blocked)
+        count = _cell_features(blocked, index[0], index[1], r0, c0, border, out)
+    return count, index
+
+
+@njit(cache=True, nogil=True)
 def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[float, float, float]:
     """(least distance, integral of the distance, length) over the polyline; the least is -1 when
     the map has no blocked square (nor border); a one-point path has length 0 and its point's
@@ -460,10 +473,7 @@ def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[f
         c0 = _index(points[0, 1], width)
         if blocked[r0, c0]:
             return 0.0, 0.0, 0.0
-        count = _cell_features(blocked, index[0], index[1], r0, c0, border, features)
-        if count == -2:
-            index = _run_index(blocked)
-            count = _cell_features(blocked, index[0], index[1], r0, c0, border, features)
+        count, index = _features_of(blocked, index, r0, c0, border, features)
         if count < 0:
             return -1.0, 0.0, 0.0
         return _point_distance(features, count, points[0, 0], points[0, 1]), 0.0, 0.0
@@ -494,10 +504,7 @@ def _clearance(blocked: np.ndarray, points: np.ndarray, border: bool) -> tuple[f
                 continue
             if r0 != cell_r or c0 != cell_c:
                 cell_r, cell_c = r0, c0
-                count = _cell_features(blocked, index[0], index[1], r0, c0, border, features)
-                if count == -2:
-                    index = _run_index(blocked)
-                    count = _cell_features(blocked, index[0], index[1], r0, c0, border, features)
+                count, index = _features_of(blocked, index, r0, c0, border, features)
                 if count < 0:
                     return -1.0, 0.0, 0.0
             low, integral = _piece(features, count, py0, px0, py1, px1, kinds, ps, qs, spare)
