@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from antbench.benchmarks.suite_attribution import read_attribution
 from antbench.benchmarks.suite_values import SuiteChecker
 from antbench.maps.checks import unknown_name
 from antbench.results.catalogue import (
@@ -22,7 +23,7 @@ from antbench.results.catalogue import (
 from antbench.results.claims import CLAIM_KEYS, EVERY_FAMILY
 from antbench.results.fields import DEFAULT_POLICY, POLICIES
 
-REPORT_KEYS = ("pheromone", "baseline", "compare", "metrics", "claims")
+REPORT_KEYS = ("pheromone", "baseline", "compare", "metrics", "claims", "attribution")
 SUCCESS = "success"  # the trial's outcome, paired by McNemar's test beside the metrics
 
 
@@ -37,6 +38,8 @@ class ReportPlan:
     # claim key -> the map families that test it (`antbench.results.claims`); the others keep
     # their defaults
     claims: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    # which label adds or removes which mechanism (`antbench.benchmarks.suite_attribution`)
+    attribution: dict[str, Any] | None = None
 
     def stored(self) -> dict[str, Any]:
         """What the store keeps: the keys the suite set (pheromone always)."""
@@ -49,6 +52,8 @@ class ReportPlan:
             out["metrics"] = list(self.metrics)
         if self.claims:
             out["claims"] = {key: list(families) for key, families in self.claims}
+        if self.attribution:
+            out["attribution"] = self.attribution
         return out
 
 
@@ -86,6 +91,9 @@ def read_report(
         compare=tuple(pairs),
         metrics=_metrics(check, table.get("metrics", []), known),
         claims=_claims(check, table.get("claims", {})),
+        attribution=read_attribution(check, table["attribution"], labels)
+        if "attribution" in table
+        else None,
     )
 
 
