@@ -67,6 +67,8 @@ class ClaimResult:
     candidate: str = ""
     tested_as: str = ""  # what the pair tests besides the whole method ("": the method)
     iteration_unit: str = ""  # both labels' iteration unit, when the claim counts iterations
+    # which mechanisms carry the claim, as its sentence says it (`antbench.report.attribution`)
+    credit: str = ""
 
     @property
     def pooled(self) -> Row | None:
@@ -248,11 +250,13 @@ def evaluate_claims(
     comparison: Comparison | None = None,
     alpha: float = 0.05,
     seed: int = 0,
+    tested_as: str = "",
 ) -> list[ClaimResult]:
     """Every claim judged on `results` with `pair` = (baseline, candidate) labels (the report's
     `Roles.claims_pair()`), each on the maps of its families (`settings`: the suite's `[report]`
     table). `comparison` (the report's own, of the same two labels on every map) is reused for a
-    claim tested on every map, so its numbers are the tables'."""
+    claim tested on every map, so its numbers are the tables'. `tested_as` says what the pair
+    tests besides the method against its reference."""
     settings = settings or {}
     if pair is None:
         why = "no two labels of the store are a reference planner and a candidate of its family"
@@ -261,21 +265,29 @@ def evaluate_claims(
     out = []
     for claim in CLAIMS:
         families = claim_families(claim, settings)
-        result = _evaluate(results, claim, families, baseline, candidate, comparison, alpha, seed)
-        out.append(dataclasses.replace(result, baseline=baseline, candidate=candidate))
+        result = evaluate_pair(
+            results, claim, families, baseline, candidate, comparison=comparison, alpha=alpha,
+            seed=seed,
+        )  # fmt: skip
+        out.append(
+            dataclasses.replace(result, baseline=baseline, candidate=candidate, tested_as=tested_as)
+        )
     return out
 
 
-def _evaluate(
+def evaluate_pair(
     results: Results,
     claim: ClaimSpec,
     families: tuple[str, ...],
     baseline: str,
     candidate: str,
-    comparison: Comparison | None,
-    alpha: float,
-    seed: int,
+    *,
+    comparison: Comparison | None = None,
+    alpha: float = 0.05,
+    seed: int = 0,
 ) -> ClaimResult:
+    """`claim` judged for one pair of labels on the maps of `families` that both ran
+    (`comparison`: theirs on every map, reused when the claim is tested on every map)."""
     labels = set(results.labels)
     if baseline not in labels or candidate not in labels:
         why = f"the store has no trials of both {baseline!r} and {candidate!r}"
