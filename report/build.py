@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from antbench.report import tables, views
+from antbench.report import attribution, tables, views
 from antbench.report.compare import COLUMNS as COMPARISON_COLUMNS
 from antbench.report.compare import (
     Comparison,
@@ -259,10 +259,14 @@ def _tables(
     claims = evaluate_claims(
         results, claimed, settings=roles.settings, comparison=same[0] if same else None, seed=seed
     )
+    attributed = attribution.evaluate_attribution(results, claims, roles.settings, seed=seed)
+    claims = attributed.claims if attributed is not None else claims
+    credited: list = []
     if any(claim.verdict != NOT_TESTED for claim in claims):
         csv = tables.write_csv(as_claim_dicts(claims), folder / "claims.csv", CLAIM_COLUMNS)
         content.csv_files.append(csv)
         content.tables.append(views.claims_table(claims, results.metrics, csv))
+        credited = attribution.add_to_report(content, attributed, results.metrics, folder)
     else:
         claims = []
     content.verdict = verdict_table(family_rows, results.metrics, content.csv_files[0])
@@ -278,7 +282,7 @@ def _tables(
         requested=roles.summary_pairs(pairs, given=not content.suite_pairs),
         family=roles.family,
     )
-    content.findings = findings(evidence)
+    content.findings = findings(evidence) + credited
 
 
 def check_formats(formats: Sequence[str] | str | None) -> tuple[str, ...]:

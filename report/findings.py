@@ -183,7 +183,8 @@ def paper_claims(evidence: Evidence) -> list[Finding]:
         findings.append(
             Finding(
                 question=f"The paper's claim: {result.claim.name}{tested}",
-                text=f"{result.verdict}: {result.reason}{numbers}.",
+                text=f"{result.verdict}: {result.reason}{numbers}"
+                f"{'; ' + result.credit if result.credit else ''}.",
                 evidence=evidence.claims_anchor,
             )
         )

@@ -90,7 +90,7 @@ CSV_TEST_COLUMNS = (
 )  # fmt: skip
 CSV_COLUMNS = ("claim", "metric", "verdict", "reason", "families", "maps", "better_maps",
                "worse_maps", "n_problems", "baseline_label", "candidate_label", "tested_as",
-               *CSV_TEST_COLUMNS)  # fmt: skip
+               "credit", *CSV_TEST_COLUMNS)  # fmt: skip
 
 
 def family_words(families: Sequence[str], count: int = 2) -> str:
@@ -124,6 +124,7 @@ def as_dicts(claims: Sequence[ClaimResult]) -> list[dict[str, Any]]:
                 "baseline_label": result.baseline,
                 "candidate_label": result.candidate,
                 "tested_as": result.tested_as,
+                "credit": result.credit,
                 **{key: getattr(row, key) if row is not None else None for key in CSV_TEST_COLUMNS},
             }
         )

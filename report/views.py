@@ -296,6 +296,9 @@ def claims_table(
     """One row per claim (and pair): the maps that test it, the deciding test, the verdict; the
     two labels the claims were tested on head the median columns."""
     baseline, candidate = (claims[0].baseline, claims[0].candidate) if claims else ("", "")
+    # claims judged against more than one baseline (Ant System as published and stepping back):
+    # the median columns are the row's own pair's, each named in its claim cell
+    several = len({(r.baseline, r.candidate) for r in claims}) > 1
     rows, classes = [], []
     for result in claims:
         shown = claim_numbers(result, metrics)
@@ -318,7 +321,9 @@ def claims_table(
         title=CLAIMS_TITLE,
         anchor=CLAIMS_ANCHOR,
         caption=(
-            f"each claim of Zhang, Chen and Liu tested as {candidate} against {baseline} on the "
+            f"each claim of Zhang, Chen and Liu tested as {candidate} against {baseline}"
+            + (" (and against the baseline its row names)" if several else "")
+            + " on the "
             "maps of the families chosen for it before the results (every map; the trap family "
             "for the escape from traps; a suite's [report] claims may name others; the CSV names "
             "every map); the test over those maps pooled (problems as units; the one map's test "
@@ -326,7 +331,8 @@ def claims_table(
             "the maps, and worse in none (docs/statistics.md)"
         ),
         columns=(
-            "Claim (metric)", "Maps that test it", "Test", baseline, candidate,
+            "Claim (metric)", "Maps that test it", "Test",
+            "Baseline" if several else baseline, "Candidate" if several else candidate,
             "Difference [95% CI]", "Holm p", "Verdict", "Why",
         ),
         rows=rows,

@@ -1,6 +1,8 @@
 """Reads a written report as a reader would and checks every sentence of its summary against its
 tables: each comparison's direction and n against the rows of `comparisons.csv`, each claim's
-verdict and counts against `claims.csv`, the verdict table's marks and numbers against
+verdict and counts against `claims.csv` (and the mechanisms it names as carrying it against
+`attribution.csv`), each attribution sentence's groups, numbers, n and verdicts against
+`attribution.csv`, the verdict table's marks and numbers against
 `by_family.csv`. It parses the text; it does not ask the report's code what the text meant.
 
 `check_summary(out_dir, db)` returns what it checked (clauses, claims, verdict rows) and raises
@@ -36,11 +38,27 @@ TALLY = re.compile(
 NONE_OF = re.compile(r"^no detectable difference on any of (?P<total>\d+) maps?$")
 
 
+ATTRIBUTION_QUESTION = "Which mechanisms carry it: "
+LEADS = {
+    "Carried by": "carries",
+    "Works against it": "works against",
+    "Helps one colony and hurts the other": "helps one colony and hurts the other",
+    "No effect shown": "no effect shown",
+}
+LEAD = re.compile(r"(?:^|(?<=\. ))(" + "|".join(LEADS) + r"): ")
+ATTRIBUTION_CLAUSE = re.compile(
+    r"^(?P<diff>[+−]?[0-9.]+|0)(?P<unit> [a-z ]+?)?(?: \[(?P<lo>[^,\]]+), (?P<hi>[^\]]+)\])? "
+    r"over (?P<n>\d+) (?P<what>problems?|pairs?), Holm p (?P<p>[^,]+), (?P<verdict>.+)$"
+)
+
+
 @dataclass
 class Checked:
     clauses: list[tuple[str, str, str, str]] = field(default_factory=list)  # pair, metric, dir, n
     claims: list[tuple[str, str]] = field(default_factory=list)
     verdict_rows: int = 0
+    # claim, mechanism, its standing, the pairs whose numbers the sentence gives
+    attributions: list[tuple[str, str, str, int]] = field(default_factory=list)
 
 
 def _csv(path: Path) -> list[dict[str, str]]:
@@ -177,7 +195,15 @@ def _check_comparison(
     return checked
 
 
-def _check_claim(name: str, text: str, claims: dict[str, dict[str, str]]) -> tuple[str, str]:
+def _claim_key(row: dict[str, str]) -> str:
+    """How a claim's bullet names it: 'shorter paths', 'shorter paths (against X)'."""
+    tested = row.get("tested_as", "")
+    return f"{row['claim']} ({tested})" if tested else row["claim"]
+
+
+def _check_claim(
+    name: str, text: str, claims: dict[str, dict[str, str]], attribution: list[dict[str, str]]
+) -> tuple[str, str]:
     row = claims[name]
     verdict, _, reason = text.partition(": ")
     assert verdict == row["verdict"], f"{name}: {verdict!r} against {row['verdict']!r}"
@@ -196,7 +222,117 @@ def _check_claim(name: str, text: str, claims: dict[str, dict[str, str]]) -> tup
     over = re.search(r"over (\d+) problems", text)
     if over and row["n_problems"]:
         assert int(over[1]) == int(row["n_problems"]), name
+    if row.get("credit"):
+        assert text.removesuffix(".").endswith("; " + row["credit"]), f"{name}: credit not said"
+    if attribution and not row.get("tested_as"):
+        carried = re.search(
+            r"; the mechanisms that carry it: (.+?)(?:; works against it|\.$)", text
+        )
+        against = re.search(r"; works against it: (.+)\.$", text)
+        mine = [r for r in attribution if r["claim"] == row["claim"]]
+        for found, standing in ((carried, "carries"), (against, "works against")):
+            said = set(_names(found[1])) if found else set()
+            expected = {r["mechanism"] for r in mine if r["standing"] == standing}
+            assert said == expected, f"{name}: {standing} {sorted(said)}, not {sorted(expected)}"
+        if not carried:
+            assert "no single mechanism carries it" in text, name
     return name, verdict
+
+
+def _top_level(text: str) -> list[str]:
+    """Items of a list 'a (x, y), b and c (z)': split at ', ' and ' and ' outside parentheses."""
+    items, depth, start, i = [], 0, 0, 0
+    while i < len(text):
+        ch = text[i]
+        depth += (ch == "(") - (ch == ")")
+        for sep in (", ", " and "):
+            if depth == 0 and text.startswith(sep, i):
+                items.append(text[start:i])
+                start = i + len(sep)
+                i += len(sep) - 1
+                break
+        i += 1
+    items.append(text[start:])
+    return [item for item in items if item]
+
+
+def _names(text: str) -> list[str]:
+    """The mechanisms a list names, each without its parenthesis."""
+    return [item.split(" (", 1)[0] for item in _top_level(text)]
+
+
+def _close(shown: str, value: float, scale: float) -> bool:
+    """A shown number rounds `value` (times `scale`) to its own decimals."""
+    number = float(shown.replace("−", "-"))
+    places = len(shown.split(".")[1]) if "." in shown else 0
+    return abs(number - scale * value) <= 0.5 * 10**-places + 1e-9
+
+
+def _check_attribution(
+    claim: str, text: str, rows: list[dict[str, str]], names: dict[str, str]
+) -> list[tuple[str, str, str, int]]:
+    mine = [r for r in rows if r["claim"] == claim]
+    assert mine, f"{claim}: no rows in attribution.csv"
+    labels = {v: k for k, v in names.items() if not k.startswith("absolute ")}
+    out = []
+    leads = list(LEAD.finditer(text))
+    assert leads and leads[0].start() == 0, f"{claim}: {text[:60]!r}"
+    said: dict[str, str] = {}
+    for lead, after in zip(leads, [*leads[1:], None], strict=True):
+        body = text[lead.end() : after.start() if after else len(text)].strip().removesuffix(".")
+        standing = LEADS[lead[1]]
+        for item in _top_level(body):
+            name, _, inner = item.partition(" (")
+            assert name not in said, f"{claim}: {name} named twice"
+            said[name] = standing
+            pairs = [r for r in mine if r["mechanism"] == name]
+            assert pairs, f"{claim}: {name!r} is no declared mechanism"
+            assert {r["standing"] for r in pairs} == {standing}, f"{claim}: {name} {standing}"
+            effects = {r["effect"] for r in pairs}
+            expected = (
+                (
+                    "helps one colony and hurts the other"
+                    if "works against" in effects
+                    else "carries"
+                )
+                if "carries" in effects
+                else "works against"
+                if "works against" in effects
+                else "no effect shown"
+            )
+            assert standing == expected, f"{claim}: {name} is {standing}, its pairs {effects}"
+            for r in pairs:  # a pair carries exactly when it supports the claim
+                assert (r["effect"] == "carries") == (r["kind"] == "supported"), f"{claim}: {r}"
+            if standing == "no effect shown":
+                assert not inner, f"{claim}: {name} has numbers but no effect"
+                out.append((claim, name, standing, 0))
+                continue
+            parts = re.split(r"; (?=added to |removed from )", inner.removesuffix(")"))
+            reading = pairs[0]["reading"]
+            if reading:
+                assert parts[0] == reading, f"{claim}: {name}: the reading is not said"
+                parts = parts[1:]
+            assert len(parts) == len(pairs), f"{claim}: {name}: {len(parts)} of {len(pairs)} pairs"
+            for part, r in zip(parts, pairs, strict=True):
+                how = f"{'added to' if r['way'] == 'adds' else 'removed from'} {r['base']}: "
+                label = labels.get(r["metric"], r["metric"])
+                assert part.startswith(how + label + " "), f"{claim}: {part!r}"
+                parsed = ATTRIBUTION_CLAUSE.match(part[len(how + label + " ") :])
+                assert parsed, f"{claim}: {part!r}"
+                scale = 100.0 if r["metric"] == "success" else 1.0
+                assert _close(parsed["diff"], float(r["difference"]), scale), f"{claim}: {part!r}"
+                if parsed["lo"]:
+                    assert _close(parsed["lo"], float(r["ci_low"]), scale), part
+                    assert _close(parsed["hi"], float(r["ci_high"]), scale), part
+                if parsed["what"].startswith("problem"):
+                    assert int(parsed["n"]) == int(r["n_problems"]), part
+                else:
+                    assert int(parsed["n"]) == int(r["n_pairs"]), part
+                assert parsed["p"] == pvalue_text(float(r["p_holm"])), part
+                assert parsed["verdict"] == r["verdict"], part
+            out.append((claim, name, standing, len(pairs)))
+    assert set(said) == {r["mechanism"] for r in mine}, f"{claim}: mechanisms {sorted(said)}"
+    return out
 
 
 def _verdict_table(summary: str) -> list[list[str]]:
@@ -253,7 +389,9 @@ def check_summary(out_dir: Path, db: Path, alpha: float = 0.05) -> Checked:
     summary = _summary(text)
     rows = _csv(out_dir / "tables" / "comparisons.csv")
     claims_csv = out_dir / "tables" / "claims.csv"
-    claims = {r["claim"]: r for r in _csv(claims_csv)} if claims_csv.exists() else {}
+    claims = {_claim_key(r): r for r in _csv(claims_csv)} if claims_csv.exists() else {}
+    attribution_csv = out_dir / "tables" / "attribution.csv"
+    attribution = _csv(attribution_csv) if attribution_csv.exists() else []
     names = _metric_names(db)
     out = Checked(verdict_rows=_check_verdict_table(summary, out_dir))
     for line in summary.splitlines():
@@ -262,7 +400,11 @@ def check_summary(out_dir: Path, db: Path, alpha: float = 0.05) -> Checked:
             continue
         question, sentence = _unescape(bullet["question"]), _unescape(bullet["text"])
         if question.startswith("The paper's claim: "):
-            out.claims.append(_check_claim(question.split(": ", 1)[1], sentence, claims))
+            name = question.split(": ", 1)[1]
+            out.claims.append(_check_claim(name, sentence, claims, attribution))
+        elif question.startswith(ATTRIBUTION_QUESTION):
+            claim = question.removeprefix(ATTRIBUTION_QUESTION)
+            out.attributions += _check_attribution(claim, sentence, attribution, names)
         else:
             out.clauses += _check_comparison(question, sentence, rows, names, alpha)
     return out
