@@ -27,7 +27,13 @@ from antbench.report import rounding, tables
 from antbench.report.compare import SUCCESS, compare_labels
 from antbench.report.content import Cell, Finding, ReportContent, TableItem, counted
 from antbench.report.errors import ReportError
-from antbench.report.paper_claims import SUPPORTED, ClaimResult, evaluate_claims, family_words
+from antbench.report.paper_claims import (
+    PARTLY,
+    SUPPORTED,
+    ClaimResult,
+    evaluate_claims,
+    family_words,
+)
 from antbench.report.views import anchor, difference_unit
 from antbench.results.catalogue import Catalogue
 from antbench.results.claims import CLAIMS, EVERY_FAMILY, ClaimSpec
@@ -36,13 +42,15 @@ from antbench.results.reader import Results
 ADDS, REMOVES = "adds", "removes"
 # a mechanism's standing on one claim, over all its declared pairs
 CARRIES = "carries"
+SOME_MAPS = "carries on some maps"
 AGAINST = "works against"
 DEPENDS = "helps one colony and hurts the other"
 NO_EFFECT = "no effect shown"
-STANDINGS = (CARRIES, AGAINST, DEPENDS, NO_EFFECT)
+STANDINGS = (CARRIES, SOME_MAPS, AGAINST, DEPENDS, NO_EFFECT)
 # how a claim's sentence opens each group of mechanisms
 LEADS = {
     CARRIES: "Carried by",
+    SOME_MAPS: "Carried on some maps by",
     AGAINST: "Works against it",
     DEPENDS: "Helps one colony and hurts the other",
     NO_EFFECT: "No effect shown",
@@ -88,9 +96,12 @@ class Credit:
 
     @property
     def effect(self) -> str:
-        """CARRIES (the pair supports the claim), AGAINST, or NO_EFFECT."""
+        """CARRIES (the pair supports the claim), SOME_MAPS (supports it on some of its maps
+        only), AGAINST, or NO_EFFECT."""
         if self.result.kind == SUPPORTED:
             return CARRIES
+        if self.result.kind == PARTLY:
+            return SOME_MAPS
         return AGAINST if _goes_against(self.result) else NO_EFFECT
 
 
@@ -106,15 +117,16 @@ class Attribution:
         effects = {
             c.effect for c in self.credits if c.claim == claim and c.entry.mechanism == mechanism
         }
-        if CARRIES in effects:
-            return DEPENDS if AGAINST in effects else CARRIES
+        helps = CARRIES if CARRIES in effects else SOME_MAPS if SOME_MAPS in effects else ""
+        if helps:
+            return DEPENDS if AGAINST in effects else helps
         return AGAINST if AGAINST in effects else NO_EFFECT
 
     def mechanisms(self) -> list[str]:
         return list(dict.fromkeys(c.entry.mechanism for c in self.credits))
 
-    def carriers(self, claim: ClaimSpec) -> list[str]:
-        return [m for m in self.mechanisms() if self.standing(claim, m) == CARRIES]
+    def carriers(self, claim: ClaimSpec, standing: str = CARRIES) -> list[str]:
+        return [m for m in self.mechanisms() if self.standing(claim, m) == standing]
 
 
 def _goes_against(result: ClaimResult) -> bool:
@@ -206,12 +218,15 @@ def _credit(attribution: Attribution, result: ClaimResult) -> str:
         return f"{mechanism} ({reading.split(':')[0]})" if reading else mechanism
 
     carriers = attribution.carriers(claim)
-    against = [m for m in attribution.mechanisms() if attribution.standing(claim, m) == AGAINST]
+    some = attribution.carriers(claim, SOME_MAPS)
+    against = attribution.carriers(claim, AGAINST)
     text = (
         f"the mechanisms that carry it: {_joined([named(m) for m in carriers])}"
         if carriers
         else "no single mechanism carries it in the attribution pairs"
     )
+    if some:
+        text += f"; on some of its maps: {_joined([named(m) for m in some])}"
     if against:
         text += f"; works against it: {_joined([named(m) for m in against])}"
     return text

@@ -41,6 +41,7 @@ NONE_OF = re.compile(r"^no detectable difference on any of (?P<total>\d+) maps?$
 ATTRIBUTION_QUESTION = "Which mechanisms carry it: "
 LEADS = {
     "Carried by": "carries",
+    "Carried on some maps by": "carries on some maps",
     "Works against it": "works against",
     "Helps one colony and hurts the other": "helps one colony and hurts the other",
     "No effect shown": "no effect shown",
@@ -225,12 +226,13 @@ def _check_claim(
     if row.get("credit"):
         assert text.removesuffix(".").endswith("; " + row["credit"]), f"{name}: credit not said"
     if attribution and not row.get("tested_as"):
-        carried = re.search(
-            r"; the mechanisms that carry it: (.+?)(?:; works against it|\.$)", text
-        )
+        end = r"(?:; on some of its maps|; works against it|\.$)"
+        carried = re.search(r"; the mechanisms that carry it: (.+?)" + end, text)
+        some = re.search(r"; on some of its maps: (.+?)(?:; works against it|\.$)", text)
         against = re.search(r"; works against it: (.+)\.$", text)
         mine = [r for r in attribution if r["claim"] == row["claim"]]
-        for found, standing in ((carried, "carries"), (against, "works against")):
+        said_of = ((carried, "carries"), (some, "carries on some maps"), (against, "works against"))
+        for found, standing in said_of:
             said = set(_names(found[1])) if found else set()
             expected = {r["mechanism"] for r in mine if r["standing"] == standing}
             assert said == expected, f"{name}: {standing} {sorted(said)}, not {sorted(expected)}"
@@ -289,20 +291,17 @@ def _check_attribution(
             assert pairs, f"{claim}: {name!r} is no declared mechanism"
             assert {r["standing"] for r in pairs} == {standing}, f"{claim}: {name} {standing}"
             effects = {r["effect"] for r in pairs}
-            expected = (
-                (
-                    "helps one colony and hurts the other"
-                    if "works against" in effects
-                    else "carries"
-                )
-                if "carries" in effects
-                else "works against"
-                if "works against" in effects
-                else "no effect shown"
-            )
+            helps = next((e for e in ("carries", "carries on some maps") if e in effects), "")
+            against = "works against" in effects
+            if helps:
+                expected = "helps one colony and hurts the other" if against else helps
+            else:
+                expected = "works against" if against else "no effect shown"
             assert standing == expected, f"{claim}: {name} is {standing}, its pairs {effects}"
             for r in pairs:  # a pair carries exactly when it supports the claim
                 assert (r["effect"] == "carries") == (r["kind"] == "supported"), f"{claim}: {r}"
+                some = r["effect"] == "carries on some maps"
+                assert some == (r["kind"] == "partly supported"), f"{claim}: {r}"
             if standing == "no effect shown":
                 assert not inner, f"{claim}: {name} has numbers but no effect"
                 out.append((claim, name, standing, 0))
