@@ -408,7 +408,11 @@ def test_default_suite_has_the_card(tmp_path):
     # every planner at one equal wall-time budget, none with an iteration budget of its own
     budgets = {b for p in suite.planners for b in p.budgets()}
     assert len(budgets) == 1 and next(iter(budgets))[0] is None
-    assert all(p.params == {} for p in suite.planners)  # each planner's own defaults
+    # each planner of the card with its own defaults; the other labels are those the suite's
+    # [report.attribution] declares (one mechanism added to Ant System each)
+    declared = {row["label"] for row in suite.report.stored()["attribution"]["labels"]}
+    assert all(p.params == {} for p in suite.planners if p.label not in declared)
+    assert declared <= {p.label for p in suite.planners if p.planner == "aco-classic" and p.params}
 
 
 def test_the_budget_sweep_suite_has_the_default_maps_and_every_planner():
