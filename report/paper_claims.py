@@ -67,6 +67,8 @@ class ClaimResult:
     candidate: str = ""
     tested_as: str = ""  # what the pair tests besides the whole method ("": the method)
     iteration_unit: str = ""  # both labels' iteration unit, when the claim counts iterations
+    # which mechanisms carry the claim, as its sentence says it (`antbench.report.attribution`)
+    credit: str = ""
 
     @property
     def pooled(self) -> Row | None:
@@ -88,7 +90,7 @@ CSV_TEST_COLUMNS = (
 )  # fmt: skip
 CSV_COLUMNS = ("claim", "metric", "verdict", "reason", "families", "maps", "better_maps",
                "worse_maps", "n_problems", "baseline_label", "candidate_label", "tested_as",
-               *CSV_TEST_COLUMNS)  # fmt: skip
+               "credit", *CSV_TEST_COLUMNS)  # fmt: skip
 
 
 def family_words(families: Sequence[str], count: int = 2) -> str:
@@ -122,6 +124,7 @@ def as_dicts(claims: Sequence[ClaimResult]) -> list[dict[str, Any]]:
                 "baseline_label": result.baseline,
                 "candidate_label": result.candidate,
                 "tested_as": result.tested_as,
+                "credit": result.credit,
                 **{key: getattr(row, key) if row is not None else None for key in CSV_TEST_COLUMNS},
             }
         )
@@ -248,11 +251,13 @@ def evaluate_claims(
     comparison: Comparison | None = None,
     alpha: float = 0.05,
     seed: int = 0,
+    tested_as: str = "",
 ) -> list[ClaimResult]:
     """Every claim judged on `results` with `pair` = (baseline, candidate) labels (the report's
     `Roles.claims_pair()`), each on the maps of its families (`settings`: the suite's `[report]`
     table). `comparison` (the report's own, of the same two labels on every map) is reused for a
-    claim tested on every map, so its numbers are the tables'."""
+    claim tested on every map, so its numbers are the tables'. `tested_as` says what the pair
+    tests besides the method against its reference."""
     settings = settings or {}
     if pair is None:
         why = "no two labels of the store are a reference planner and a candidate of its family"
@@ -261,21 +266,29 @@ def evaluate_claims(
     out = []
     for claim in CLAIMS:
         families = claim_families(claim, settings)
-        result = _evaluate(results, claim, families, baseline, candidate, comparison, alpha, seed)
-        out.append(dataclasses.replace(result, baseline=baseline, candidate=candidate))
+        result = evaluate_pair(
+            results, claim, families, baseline, candidate, comparison=comparison, alpha=alpha,
+            seed=seed,
+        )  # fmt: skip
+        out.append(
+            dataclasses.replace(result, baseline=baseline, candidate=candidate, tested_as=tested_as)
+        )
     return out
 
 
-def _evaluate(
+def evaluate_pair(
     results: Results,
     claim: ClaimSpec,
     families: tuple[str, ...],
     baseline: str,
     candidate: str,
-    comparison: Comparison | None,
-    alpha: float,
-    seed: int,
+    *,
+    comparison: Comparison | None = None,
+    alpha: float = 0.05,
+    seed: int = 0,
 ) -> ClaimResult:
+    """`claim` judged for one pair of labels on the maps of `families` that both ran
+    (`comparison`: theirs on every map, reused when the claim is tested on every map)."""
     labels = set(results.labels)
     if baseline not in labels or candidate not in labels:
         why = f"the store has no trials of both {baseline!r} and {candidate!r}"
