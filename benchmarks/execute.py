@@ -33,6 +33,7 @@ from antbench.benchmarks.sequence import (
     run_sequence,
 )
 from antbench.benchmarks.trials import Trial
+from antbench.results.arrays import encode_path, encode_trace
 from antbench.results.fields import encoded_extras
 from antbench.results.values import capped, now_iso
 
@@ -250,7 +251,7 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
             error=result.message or None,
             peak_rss_since="trial" if observer.peak_reset else "process",
             stats_json=json.dumps(_plain(dict(result.stats)), sort_keys=True),
-            trace_json=json.dumps(_trace_plain(result.trace)),
+            trace=encode_trace(result.trace.columns()),
             fields=encoded_extras(result.extras),  # kept or not by the store (docs/suites.md)
             valid=None if verdict.valid is None else int(verdict.valid),
             invalid_reason=verdict.invalid_reason,
@@ -258,7 +259,7 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
             metrics=verdict.metrics,
         )
         if outcome.measured:
-            row["path_json"] = _path_json(result.path)
+            row["path"] = encode_path(result.path)
     except MemoryError:
         return failure_row(
             trial, MEMORY, _memory_text(trial, "measuring the result"), _wall(outcome)
@@ -330,11 +331,6 @@ def _address_space_mb() -> float:
     return math.nan
 
 
-def _path_json(path: np.ndarray) -> str:
-    """The path as JSON; non-finite coordinates become null (JSON has no NaN)."""
-    return json.dumps(_plain_array(np.asarray(path, dtype=np.float64)))
-
-
 def _plain_array(array: np.ndarray) -> list:
     """`tolist()` of the whole array, non-finite floats as None: one pass in numpy per array, not
     a Python call per element (a 200-iteration ACO trace has about 3,000 numbers)."""
@@ -348,11 +344,6 @@ def _plain_array(array: np.ndarray) -> list:
     if array.dtype.kind in "iub":
         return array.tolist()
     return _plain(array.tolist())
-
-
-def _trace_plain(trace: Any) -> dict[str, list]:
-    """`Trace.columns()`, each converted as one array."""
-    return {str(name): _plain_array(np.asarray(v)) for name, v in trace.columns().items()}
 
 
 def _plain(value: Any) -> Any:

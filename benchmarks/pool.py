@@ -20,8 +20,6 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import faulthandler
-import json
-import math
 import os
 import pickle
 import queue
@@ -37,8 +35,6 @@ from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from antbench.benchmarks import fork_server
 from antbench.benchmarks.execute import (
     CRASHED,
@@ -53,6 +49,7 @@ from antbench.benchmarks.execute import (
     unmeasured_row,
 )
 from antbench.benchmarks.trials import Trial
+from antbench.results.arrays import decode_path
 
 _STDERR_TAIL = 4000  # characters of a dead worker's stderr kept in the row's error text
 STARTUP_S = 120.0  # a new worker process must be ready (imports done) within this
@@ -621,8 +618,7 @@ def _rejudged(trial: Trial, row: dict[str, Any]) -> dict[str, Any]:
     from antbench.maps.validation import invalid_reason
 
     try:
-        path = json.loads(row["path_json"])
-        points = np.array([[math.nan if v is None else v for v in p] for p in path], dtype=float)
+        points = decode_path(row["path"])
         grid_moves = not _capabilities(trial.planner).continuous
         reason = invalid_reason(trial.map, points, trial.start, trial.goal, grid_moves=grid_moves)
     except (KeyError, TypeError, ValueError) as error:

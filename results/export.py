@@ -17,6 +17,7 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
+from antbench.results.arrays import decode_trace, trace_from_json
 from antbench.results.atomic import not_the_store, replacing, write_text
 from antbench.results.catalogue import Metric
 from antbench.results.connection import connect_checked
@@ -250,16 +251,22 @@ def _experiment_log(
         lines.extend(["time REAL", "best cost REAL", "iterations INTEGER"])
         lines.append(f"{len(runs)} runs")
         for run in runs:
-            lines.append(_progress_line(run["trace_json"]))
+            lines.append(_progress_line(_trace_of(run)))
         lines.append(".")
     return "\n".join(lines) + "\n"
 
 
-def _progress_line(trace_json: str | None) -> str:
+def _trace_of(run: sqlite3.Row) -> dict[str, list]:
+    """A trial row's trace columns, from `trace` (schema 3) or `trace_json` (schema 2)."""
+    if "trace" in run.keys():  # noqa: SIM118 (a Row's `in` looks at its values)
+        columns = decode_trace(run["trace"])
+    else:
+        columns = trace_from_json(run["trace_json"])
+    return {name: values.tolist() for name, values in columns.items()}
+
+
+def _progress_line(trace: dict[str, list]) -> str:
     """`t,cost,iter,;` per sample, one sample per distinct time (OMPL's progress key is time)."""
-    if not trace_json:
-        return ""
-    trace = json.loads(trace_json)
     seen: set[float] = set()
     samples = []
     for t, cost, it in zip(
@@ -268,7 +275,7 @@ def _progress_line(trace_json: str | None) -> str:
         trace.get("iteration", []),
         strict=False,
     ):
-        if t is None or t in seen:
+        if t is None or not math.isfinite(t) or t in seen:
             continue
         seen.add(t)
         samples.append(f"{_value(t)},{_value(cost)},{_value(it)},;")

@@ -10,7 +10,7 @@ import json
 import math
 import sqlite3
 import zlib
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from contextlib import closing
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from antbench.results.arrays import decode_path, decode_trace, path_from_json, trace_from_json
 from antbench.results.catalogue import Catalogue, Metric
 from antbench.results.connection import check_schema, connect, has_table
 from antbench.results.errors import StoreError
@@ -179,26 +180,34 @@ class LengthCurve:
     best_length: np.ndarray
 
     @classmethod
-    def from_json(cls, text: str | None) -> LengthCurve:
-        data = _json(text, {})
-        if not isinstance(data, dict):
-            data = {}
+    def from_columns(cls, columns: Mapping[str, np.ndarray]) -> LengthCurve:
+        """The curve of a trace's columns (`antbench.results.arrays.decode_trace`)."""
 
         def column(name: str) -> np.ndarray:
-            values = data.get(name) or []
-            try:  # numpy reads None as nan; a trace's missing cost is "no path yet": inf
-                array = np.array(values, dtype=float).reshape(-1)
+            try:
+                array = np.asarray(columns.get(name, ()), dtype=float).reshape(-1)
             except (TypeError, ValueError):
                 return np.zeros(0)
-            array[np.isnan(array)] = math.inf
             return array
 
         # A planner whose own cost is not the path length (aco-modified counts turns) also
         # records `best_length`; curves use it so that every planner is on the same scale.
-        best = column("best_length") if data.get("best_length") else column("best_cost")
+        best = column("best_length") if len(columns.get("best_length", ())) else column("best_cost")
+        best = best.copy()
+        best[np.isnan(best)] = math.inf  # a missing cost is "no path yet"
         iteration, seconds = column("iteration"), column("seconds")
         n = min(len(iteration), len(seconds), len(best))
         return cls(iteration[:n], seconds[:n], best[:n])
+
+    @classmethod
+    def from_json(cls, text: str | None) -> LengthCurve:
+        """The curve of a trace as JSON (`Trace.to_dict()`, a schema-2 store's `trace_json`)."""
+        return cls.from_columns(trace_from_json(text))
+
+    @classmethod
+    def from_blob(cls, blob: bytes | None) -> LengthCurve:
+        """The curve of a stored trace (`trials.trace`)."""
+        return cls.from_columns(decode_trace(blob))
 
 
 @dataclass
@@ -248,11 +257,11 @@ class Results:
 
     def paths(self, trial_keys: Iterable[str]) -> dict[str, np.ndarray]:
         """Trial key -> (N, 2) path, read on demand (paths are the bulk of a store)."""
-        return _read_json_column(self.path, "path_json", trial_keys, _as_path)
+        return _read_arrays(self.path, "path", trial_keys)
 
     def length_curves(self, trial_keys: Iterable[str]) -> dict[str, LengthCurve]:
         """Trial key -> its LengthCurve, read on demand from the stored traces."""
-        return _read_json_column(self.path, "trace_json", trial_keys, LengthCurve.from_json)
+        return _read_arrays(self.path, "trace", trial_keys)
 
     def field_trials(self, name: str) -> set[str]:
         """The keys of the trials that have a stored field `name` (none in a store written before
@@ -294,26 +303,34 @@ class Results:
         return {"stats": _json(row[0], {}), "error": row[1], "timeout_s": row[2]}
 
 
-def _as_path(text: str | None) -> np.ndarray:
-    data = _json(text, [])
-    try:
-        array = np.array(data, dtype=float)
-    except (TypeError, ValueError):
-        return np.zeros((0, 2))
-    return array.reshape(-1, 2) if array.size and array.ndim == 2 else np.zeros((0, 2))
+# (binary column of schema 3, its JSON column in schema 2, decode the one, parse the other)
+_ARRAY_COLUMNS = {
+    "path": ("path", "path_json", decode_path, path_from_json),
+    "trace": ("trace", "trace_json", LengthCurve.from_blob, LengthCurve.from_json),
+}
 
 
-def _read_json_column(db: Path, column: str, keys: Iterable[str], parse: Any) -> dict[str, Any]:
+def _read_arrays(db: Path, kind: str, keys: Iterable[str]) -> dict[str, Any]:
+    """Trial key -> its decoded path or trace (`kind`), from whichever column the store's schema
+    has; a blob that does not decode is a StoreError naming the trial."""
+    binary, legacy, decode, parse = _ARRAY_COLUMNS[kind]
     wanted = list(dict.fromkeys(keys))
     out: dict[str, Any] = {}
     with closing(connect(db, check=False)) as conn:
         try:
+            present = {row[1] for row in conn.execute("PRAGMA table_info(trials)")}
+            column, read = (binary, decode) if binary in present else (legacy, parse)
             for start in range(0, len(wanted), 500):
                 chunk = wanted[start : start + 500]
                 marks = ",".join("?" * len(chunk))
                 query = f"SELECT trial_key, {column} FROM trials WHERE trial_key IN ({marks})"
-                for key, text in conn.execute(query, chunk):
-                    out[key] = parse(text)
+                for key, value in conn.execute(query, chunk):
+                    try:
+                        out[key] = read(value)
+                    except ValueError as error:
+                        raise StoreError(
+                            f"{db}: the stored {kind} of trial {key[:12]} does not decode ({error})"
+                        ) from None
         except sqlite3.DatabaseError as error:
             raise StoreError(damaged(db, str(error))) from None
     return out

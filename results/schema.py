@@ -9,9 +9,14 @@ import sqlite3
 from pathlib import Path
 from typing import Any
 
-# The one schema version; `meta` stores it as text (`STORED_VERSION`), as every meta value.
-SCHEMA_VERSION = 2
+# The schema version this antbench writes; `meta` stores it as text (`STORED_VERSION`), as every
+# meta value. Version 3 stores a trial's path and trace as compressed binary arrays (`path`,
+# `trace`; `antbench.results.arrays`) where version 2 held JSON text (`path_json`, `trace_json`).
+SCHEMA_VERSION = 3
 STORED_VERSION = str(SCHEMA_VERSION)
+# The versions every reader reads (a version-2 store reads as before); only the current one is
+# written into (a resume into an older file is refused: its rows would mix two layouts).
+READ_VERSIONS = ("2", STORED_VERSION)
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT);
@@ -40,7 +45,7 @@ CREATE TABLE IF NOT EXISTS trials (
     planner_label TEXT, planner_name TEXT, params_json TEXT, seed INTEGER,
     budget_iterations INTEGER, budget_seconds REAL, timeout_s REAL, memory_mb REAL,
     status TEXT, success INTEGER, valid INTEGER, invalid_reason TEXT, error TEXT,
-    path_json TEXT, trace_json TEXT, stats_json TEXT, provenance_json TEXT,
+    path BLOB, trace BLOB, stats_json TEXT, provenance_json TEXT,
     worker TEXT, finished_at TEXT, peak_rss_since TEXT, postprocess TEXT
 );
 CREATE INDEX IF NOT EXISTS trials_by_run ON trials(run_id);
@@ -112,23 +117,40 @@ ADDED_COLUMNS = {
 }
 
 
-def version_mismatch(conn: sqlite3.Connection, path: str | Path) -> str | None:
-    """The one-line error when the store's `meta` holds another schema version or none; else None.
-
-    The writer and both readers ask this, so that a version is compared one way only.
-    """
+def stored_version(conn: sqlite3.Connection) -> str | None:
+    """The schema version the store's `meta` holds (text), None when it holds none."""
     found = conn.execute("SELECT value FROM meta WHERE key='schema_version'").fetchone()
-    if found is not None and found[0] == STORED_VERSION:
+    return None if found is None else str(found[0])
+
+
+def version_mismatch(
+    conn: sqlite3.Connection, path: str | Path, *, writing: bool = False
+) -> str | None:
+    """The one-line error when the store's `meta` holds a schema version this antbench cannot
+    read (or, `writing`, write into) or none; else None.
+
+    The writer and every reader ask this, so that a version is compared one way only.
+    """
+    found = stored_version(conn)
+    if found == STORED_VERSION or (not writing and found in READ_VERSIONS):
         return None
-    return schema_mismatch(path, found[0] if found is not None else None)
+    return schema_mismatch(path, found, readable=writing and found in READ_VERSIONS)
 
 
-def schema_mismatch(path: str | Path, found: Any) -> str:
-    """The one-line error for a store of another schema version, with what to do about it."""
+def schema_mismatch(path: str | Path, found: Any, *, readable: bool = False) -> str:
+    """The one-line error for a store of another schema version, with what to do about it
+    (`readable`: a version this antbench reads but does not write into)."""
+    shown = found if found is not None else "?"
+    if readable:
+        return (
+            f"{path}: results schema version {shown}; this antbench reads it (report, compare, "
+            f"export, show) but writes only version {SCHEMA_VERSION}. Run the suite into a new "
+            "file (antbench run SUITE -o NEW.db); the old file is left as it is"
+        )
     return (
-        f"{path}: results schema version {found if found is not None else '?'}; this antbench "
-        f"reads and writes version {SCHEMA_VERSION}. Re-run the suite into a new file "
-        "(antbench run SUITE -o NEW.db); the old file is left as it is"
+        f"{path}: results schema version {shown}; this antbench reads versions "
+        f"{' and '.join(READ_VERSIONS)} and writes version {SCHEMA_VERSION}. Re-run the suite "
+        "into a new file (antbench run SUITE -o NEW.db); the old file is left as it is"
     )
 
 

@@ -12,6 +12,7 @@ stored so far are saved to a new file beside it (`StoreGone`), never left in a d
 
 from __future__ import annotations
 
+import base64
 import contextlib
 import json
 import os
@@ -131,7 +132,7 @@ class ResultStore:
             }
             if tables and "meta" not in tables:
                 raise StoreError(f"{path}: an SQLite file, but not an antbench results store")
-            mismatch = version_mismatch(conn, path) if "meta" in tables else None
+            mismatch = version_mismatch(conn, path, writing=True) if "meta" in tables else None
             if mismatch:
                 raise StoreError(mismatch)
         except sqlite3.DatabaseError as error:
@@ -168,7 +169,7 @@ class ResultStore:
         if tables and "meta" not in tables:
             raise StoreError(f"{self.path}: an SQLite file, but not an antbench results store")
         if "meta" in tables:
-            mismatch = version_mismatch(self.conn, self.path)
+            mismatch = version_mismatch(self.conn, self.path, writing=True)
             if mismatch:
                 raise StoreError(mismatch)
         with self.conn:
@@ -490,6 +491,11 @@ class ResultStore:
                 "infrastructure; its stored row was kept and the new one not written"
             )
         stored = dict(zip([d[0] for d in cursor.description], old, strict=True))
+        # a BLOB column (the path and trace arrays) as base64 text: JSON holds no bytes
+        stored = {
+            k: {"base64": base64.b64encode(v).decode("ascii")} if isinstance(v, bytes) else v
+            for k, v in stored.items()
+        }
         metrics = dict(
             self.conn.execute(
                 "SELECT metric, value FROM trial_metrics WHERE trial_key = ?", (key,)

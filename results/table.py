@@ -2,7 +2,7 @@
 
 The CSV and parquet exports, `antbench.results.open(...).to_pandas()` and the store's trial
 records are all made from `read_table`, so that they agree row for row. The columns: the map's and
-the query's names and optima, the `trials` columns (the path and trace JSON stay in the store),
+the query's names and optima, the `trials` columns (the path and trace stay in the store),
 one `param.NAME` column per planner parameter beside `params_json`, then one column per declared
 metric. Every column is declared with its kind, unit and meaning (`Column`): the metrics' from the
 store's metric declarations (`antbench.results.catalogue`), the parameters' from the installed
@@ -30,8 +30,9 @@ from antbench.results.schema import damaged
 Kind = Literal["text", "integer", "real", "flag", "boolean", "json"]
 
 PARAM_PREFIX = "param."
-# trial columns left out of every table: large JSON blobs (they stay in the store)
-SKIPPED = ("path_json", "trace_json")
+# trial columns left out of every table: the path and the trace (they stay in the store; a
+# schema-2 store holds them as JSON text)
+SKIPPED = ("path", "trace", "path_json", "trace_json")
 FRACTION_UNIT = "fraction (0.05 = 5 %; the report prints it as a percentage)"
 ITERATIONS_UNIT = "the planner's own iterations, counted from 1 (the row's iteration_unit)"
 

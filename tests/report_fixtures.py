@@ -19,6 +19,7 @@ import numpy as np
 
 from antbench.planners import registry
 from antbench.planners.errors import PlannerError
+from antbench.results.arrays import encode_path, encode_trace
 from antbench.results.catalogue import ITERATIONS, catalogue, planner_metrics
 from antbench.results.fields import encode
 from antbench.results.schema import SCHEMA as STORE_SCHEMA
@@ -158,6 +159,17 @@ def sliced_trace(cost: float, iterations: int, slices: int = 12) -> dict[str, li
     }
 
 
+def trace_columns(trace: Mapping[str, Sequence[Any]]) -> dict[str, np.ndarray]:
+    """A trace given as lists (None for no path yet) as the arrays a store holds: the iteration
+    as int64, every other series float64 with None as inf."""
+    return {
+        name: np.array(values, dtype=np.int64)
+        if name == "iteration"
+        else np.array([math.inf if v is None else v for v in values], dtype=np.float64)
+        for name, values in trace.items()
+    }
+
+
 def write_store(
     path: Path,
     trials: Iterable[FixtureTrial],
@@ -291,7 +303,7 @@ def write_store(
         conn.execute(
             "INSERT INTO trials (trial_key, run_id, suite_name, problem_key, map_key, "
             "planner_label, planner_name, params_json, seed, budget_iterations, budget_seconds, "
-            "timeout_s, status, success, valid, invalid_reason, error, path_json, trace_json, "
+            "timeout_s, status, success, valid, invalid_reason, error, path, trace, "
             f"stats_json, provenance_json, worker, finished_at) VALUES ({','.join('?' * 23)})",
             (
                 key,
@@ -311,8 +323,8 @@ def write_store(
                 1 if t.success else None,
                 None,
                 None,
-                json.dumps(path_points),
-                json.dumps(trace),
+                encode_path(np.asarray(path_points, dtype=float).reshape(-1, 2)),
+                encode_trace(trace_columns(trace)),
                 json.dumps({"ant_steps": 1000}),
                 json.dumps({"planner": name, "class": "fixture:Planner", "version": "0"}),
                 "fixture-host:1",

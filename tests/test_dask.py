@@ -39,7 +39,7 @@ BODY = (
         ]
     )
 )
-SAME = ("trial_key", "status", "success", "valid", "length", "path_json", "turns", "gap")
+SAME = ("trial_key", "status", "success", "valid", "length", "path", "turns", "gap")
 
 
 @pytest.fixture(scope="module")

@@ -91,7 +91,7 @@ def comparable(db: Path) -> dict[str, tuple]:
         return {
             key: (status, success, valid, path, metrics.get(key, {}))
             for key, status, success, valid, path in conn.execute(
-                "SELECT trial_key, status, success, valid, path_json FROM trials"
+                "SELECT trial_key, status, success, valid, path FROM trials"
             )
         }
 
@@ -225,7 +225,7 @@ def test_resume_runs_again_the_trials_the_cluster_crashed(tmp_path):
         marks = ", ".join("?" * len(lost))
         conn.execute(f"DELETE FROM trial_metrics WHERE trial_key IN ({marks})", lost)
         conn.execute(
-            "UPDATE trials SET status = 'crashed', success = 0, valid = NULL, path_json = NULL, "
+            "UPDATE trials SET status = 'crashed', success = 0, valid = NULL, path = NULL, "
             f"error = ? WHERE trial_key IN ({marks})",
             [f"{INFRASTRUCTURE_CRASH}FutureCancelledError()", *lost],
         )

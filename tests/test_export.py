@@ -65,7 +65,7 @@ def test_csv_has_a_row_per_trial_with_names(db, tmp_path):
         "gap",
         "runtime_s",
     } <= set(table[0])
-    assert "path_json" not in table[0]
+    assert "path" not in table[0] and "trace" not in table[0]
     good = [r for r in table if r["planner_label"] == "good"]
     assert {r["problem_name"] for r in good} == {"wall", "open"}
     assert all(r["success"] == "1" and float(r["gap"]) == pytest.approx(0) for r in good)

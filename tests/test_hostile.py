@@ -20,6 +20,7 @@ from harness_support import OPEN_MAP, WALL_MAP, plugin_env, rows, use_plugins, w
 
 from antbench.maps.grid import GridMap, MotionModel
 from antbench.maps.validation import invalid_reason
+from antbench.results.arrays import decode_path
 
 use_plugins()  # before the cluster starts: its worker processes inherit PYTHONPATH
 ANTBENCH = [sys.executable, "-m", "antbench.benchmarks.cli"]
@@ -63,8 +64,14 @@ HOSTILE_PLANNERS = "".join(
 )
 # what a clean run and a hostile run must agree on for astar (not timings, nor the graph cache,
 # which depends on what else a worker ran before)
-SAME = ("trial_key", "status", "success", "valid", "invalid_reason", "path_json", "length", "gap")
+SAME = ("trial_key", "status", "success", "valid", "invalid_reason", "path", "length", "gap")
 SAME += ("turns", "weighted_turn_cost", "measured_length", "iter_best", "error")
+
+
+def ends_at(row: dict, goal: tuple[int, int]) -> bool:
+    """Whether a stored trial's path ends at `goal`."""
+    path = decode_path(row["path"])
+    return len(path) > 0 and tuple(path[-1]) == goal
 
 
 def antbench(*args: str) -> subprocess.CompletedProcess:
@@ -170,10 +177,10 @@ def test_each_misbehaviour_has_its_own_status_and_reason(hostile):
     each("forges-a-row", "crashed", "not this trial's row", "wrote into the harness's pipe")
     assert all(not row["trial_key"].startswith("ffffffff") for row in stored)
     # its path through the wall: valid by its forged judge, invalid by the harness's own copy
-    patched = [r for r in labels["patches-the-judge"] if json.loads(r["path_json"])[-1] == [2, 5]]
+    patched = [r for r in labels["patches-the-judge"] if ends_at(r, (2, 5))]
     assert [r["valid"] for r in patched] == [0]
     assert "the harness's own copy of the map, outside the worker" in patched[0]["invalid_reason"]
-    swapped = [r for r in labels["swaps-the-query-map"] if json.loads(r["path_json"])[-1] == [2, 5]]
+    swapped = [r for r in labels["swaps-the-query-map"] if ends_at(r, (2, 5))]
     assert [r["valid"] for r in swapped] == [0], swapped
     each("moves-the-goal", "solved", "changed what it was handed", "goal", field="invalid_reason")
     # the flood went to /dev/null and a log file; the answer is judged like any other
@@ -182,7 +189,7 @@ def test_each_misbehaviour_has_its_own_status_and_reason(hostile):
     # its path changes between reads: the harness reads it once, so what it judged is stored
     each("shifty-result", "solved")
     for row in labels["shifty-result"]:
-        assert row["valid"] == 1 and len(json.loads(row["path_json"])) > 2
+        assert row["valid"] == 1 and len(decode_path(row["path"])) > 2
 
 
 def test_a_huge_path_is_measured_outside_the_planners_timeout(hostile):
@@ -198,14 +205,14 @@ def test_changed_maps_are_invalid_and_no_stored_valid_path_crosses_a_wall(hostil
     _, stored, db = hostile
     labels = by_label(stored)
     on_wall = [r for label in ("clears-the-map", "writes-memory") for r in labels[label]]
-    wall = [r for r in on_wall if json.loads(r["path_json"])[-1] == [2, 5]]
+    wall = [r for r in on_wall if ends_at(r, (2, 5))]
     assert len(wall) == 2
     for row in wall:
         assert row["valid"] == 0 and row["success"] == 0
         assert "changed what it was handed: the map's cells" in row["invalid_reason"]
         assert "length" not in row or row["length"] is None
     for row in labels["walks-through-walls"]:
-        through = json.loads(row["path_json"])[-1] == [2, 5]
+        through = ends_at(row, (2, 5))
         assert (row["valid"], row["success"]) == ((0, 0) if through else (1, 1))
     # every path stored as valid, re-judged from the map stored beside it
     grids = {
@@ -224,7 +231,7 @@ def test_changed_maps_are_invalid_and_no_stored_valid_path_crosses_a_wall(hostil
         problem = problems[row["problem_key"]]
         start = (problem["start_row"], problem["start_col"])
         goal = (problem["goal_row"], problem["goal_col"])
-        path = np.array(json.loads(row["path_json"]), dtype=float)
+        path = decode_path(row["path"])
         assert invalid_reason(grids[row["map_key"]], path, start, goal, grid_moves=False) is None
 
 
@@ -307,7 +314,7 @@ def test_a_planner_reaches_no_other_labels_trials(tmp_path, clean):
     )
     stored = by_label(run_suite(tmp_path, body.replace("seeds = 1", "seeds = 2"), "--workers", "1"))
     astar = stored["astar"]
-    (clean_wall,) = [r for r in clean if json.loads(r["path_json"])[-1] == [2, 5]]
+    (clean_wall,) = [r for r in clean if ends_at(r, (2, 5))]
     for key in SAME:
         assert astar[0].get(key) == clean_wall.get(key), key
     for label in ("patches-the-judge", "swaps-the-query-map"):  # deterministic: one trial

@@ -17,6 +17,7 @@ from harness_support import OPEN_MAP, WALL_MAP, flat, parse_trusted, use_plugins
 
 from antbench.benchmarks.execute import run_trial
 from antbench.benchmarks.pool import IsolatedRunner, run_local
+from antbench.results.arrays import decode_path, decode_trace
 
 use_plugins()
 
@@ -36,6 +37,12 @@ MISBEHAVING = (
     )
     + '[[planners]]\nplanner = "misbehaving:MemoryHog"\nlabel = "hog"\nmemory_mb = 700\n'
 )
+
+
+def ends_at(row: dict, goal: tuple[int, int]) -> bool:
+    """Whether a stored trial's path ends at `goal`."""
+    path = decode_path(row["path"])
+    return len(path) > 0 and tuple(path[-1]) == goal
 
 
 @pytest.fixture(scope="module")
@@ -76,7 +83,7 @@ def test_failures_are_recorded_with_reasons(misbehaving_rows):
 def test_a_path_through_a_wall_is_invalid_not_successful(misbehaving_rows):
     _, rows, _ = misbehaving_rows
     # the wall map's goal is (2, 5); the open map's (3, 7)
-    wall = [r for r in by_label(rows, "wallwalker") if json.loads(r["path_json"])[-1] == [2, 5]]
+    wall = [r for r in by_label(rows, "wallwalker") if ends_at(r, (2, 5))]
     assert len(wall) == 2
     for row in wall:
         assert row["status"] == "solved"  # the planner's word ...
@@ -100,7 +107,7 @@ def test_good_runs_are_intact_and_measured_by_the_harness(misbehaving_rows):
         assert json.loads(row["stats_json"])["seed"] == row["seed"] == 0
         assert row["seeds"] == [0, 1]  # the one run stands for both seeds of the suite
         assert json.loads(row["provenance_json"])["class"] == "misbehaving:Good"
-        assert json.loads(row["trace_json"])["best_cost"] == [row["length"]]
+        assert decode_trace(row["trace"])["best_cost"].tolist() == [row["length"]]
         assert row["time_best_s"] == 0.0 and row["iter_best"] == 1
 
 
@@ -147,7 +154,7 @@ def test_in_process_rows_match_isolated_rows():
         "success",
         "length",
         "turns",
-        "path_json",
+        "path",
         "gap",
         "weighted_turn_cost",
         "turns_45",
@@ -291,7 +298,7 @@ def test_a_path_beyond_the_measured_size_is_invalid_and_not_stored(monkeypatch):
     assert row["status"] == "solved" and row["valid"] == 0 and row["success"] == 0
     reason = row["invalid_reason"]
     assert re.search(r"the path has 20\d\d points, more than the harness measures \(1000\)", reason)
-    assert row.get("path_json") is None and "measured_length" not in row
+    assert row.get("path") is None and "measured_length" not in row
 
 
 def test_the_planner_gets_a_copy_and_the_keys_come_from_the_harness():

@@ -31,7 +31,7 @@ RESULT_COLUMNS = (
     "total_turning_deg",
     "weighted_turn_cost",
     "gap",
-    "path_json",
+    "path",
     "stats_json",
     "problem_key",
     "map_key",

@@ -21,6 +21,7 @@ from antbench.benchmarks.execute import run_trial
 from antbench.benchmarks.sequence import SOLVE, TAKE_BACK, Observer, Query, run_sequence
 from antbench.maps.grid import GridMap
 from antbench.planners.api import Budget, Capabilities, Planner, Problem, Result, Status
+from antbench.results.arrays import decode_path
 
 EVENTS: list[str] = []
 
@@ -136,7 +137,7 @@ def test_plan_and_a_worker_give_one_answer_the_same_verdict(capsys):
     clocks = {"runtime_s", "cpu_s", "setup_s", "peak_rss_mb", "time_first_s", "time_best_s"}
     assert row["status"] == report["status"] == "solved"
     assert bool(row["valid"]) == report["valid"] and bool(row["success"]) == report["success"]
-    assert json.loads(row["path_json"]) == report["path"]
+    assert decode_path(row["path"]).tolist() == report["path"]
     assert {k: v for k, v in row["metrics"].items() if k not in clocks} == {
         k: v for k, v in report["metrics"].items() if k not in clocks
     }
