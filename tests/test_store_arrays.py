@@ -16,7 +16,6 @@ from antbench.results.arrays import (
     decode_trace,
     encode_arrays,
     encode_path,
-    encode_trace,
 )
 from antbench.results.errors import StoreError
 from antbench.results.reader import load_results
