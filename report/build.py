@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from antbench.report import tables, views
+from antbench.report.bounded import choose_problems
 from antbench.report.compare import COLUMNS as COMPARISON_COLUMNS
 from antbench.report.compare import (
     Comparison,
@@ -58,17 +59,32 @@ def _figure_builders(
 ) -> list[Builder]:
     """(section, stem, title, caption, build) of every figure the store supports, in page order."""
     results = content.results
+    choice = choose_problems(results)
+    drawn_maps = {results.problems[k].map_key for k in choice.problems if k in results.problems}
+    if not choice.bounded:
+        drawn_maps |= set(results.maps)
+    maps_caption = (
+        "Every map of the report with the start (circle) and goal (star) of its main "
+        "problem (the one with the most trials); blocked cells dark."
+    )
+    if choice.bounded:
+        maps_caption = (
+            f"The {len(drawn_maps)} maps of the problems drawn one by one below (of the "
+            f"report's {len(results.maps)}) with the start (circle) and goal (star) of their "
+            "main problem (the one with the most trials); blocked cells dark." + choice.note()
+        )
     builders: list[Builder] = [
         (
             "Maps",
             "maps",
             "The suite's maps",
-            "Every map of the report with the start (circle) and goal (star) of its main "
-            "problem (the one with the most trials); blocked cells dark.",
-            lambda: gallery_figure(results),
+            maps_caption,
+            lambda: gallery_figure(results, drawn_maps),
         )
     ]
     for key, record in sorted(results.maps.items(), key=lambda kv: (kv[1].family, kv[1].name)):
+        if key not in drawn_maps:
+            continue
         builders.append(
             (
                 "Paths per map",
@@ -77,7 +93,7 @@ def _figure_builders(
                 "Each planner's median-length successful trial on the map's main problem "
                 "(bold) and its other successful seeds (thin, faint); start (circle) and goal "
                 "(star) marked. The optimum is the shortest path on the "
-                "grid's moves; a continuous planner's path can be shorter.",
+                "grid's moves; a continuous planner's path can be shorter." + choice.note(),
                 lambda key=key: path_overlay_figure(results, key, styles),
             )
         )
@@ -96,7 +112,7 @@ def _figure_builders(
                 lambda family=family: convergence_figure(results, family, styles),
             )
         )
-    builders += anytime_builders(results, styles)
+    builders += anytime_builders(results, styles, choice)
     shown = distributed_metrics(results.metrics)
     for family in results.families:
         builders.append(

@@ -601,8 +601,30 @@ def as_dicts(comparison: Comparison) -> list[dict]:
     return out
 
 
-def format_comparison(comparison: Comparison) -> str:
-    """Plain-text table for the terminal, one block per metric."""
+def _family_lines(rows: Sequence[Row]) -> list[str]:
+    """One line per map family: on how many of its maps the candidate is better and worse."""
+    by_family: dict[str, list[Row]] = {}
+    for row in rows:
+        if row.map != ALL_MAPS:
+            by_family.setdefault(row.family or "unknown", []).append(row)
+    lines = []
+    for family, members in sorted(by_family.items()):
+        counts = [
+            f"{word} on {n}"
+            for word, n in (("better", sum(r.better for r in members)),
+                            ("worse", sum(r.worse for r in members)))
+            if n
+        ]  # fmt: skip
+        verdicts = ", ".join(counts) if counts else "no map differs significantly"
+        lines.append(f"  {family}: {len(members)} map{'s' * (len(members) != 1)}: {verdicts}")
+    return lines
+
+
+def format_comparison(comparison: Comparison, per_map: bool = True) -> str:
+    """Plain-text table for the terminal, one block per metric. Without `per_map`, a metric's
+    block shows the pooled row, the maps with a verdict (better or worse) and one line per map
+    family counting them; the maps without one are counted, not listed. A comparison on one map
+    (no pooled row) shows that map's row either way."""
 
     def num(x: float, digits: int = 4, snap: bool = True) -> str:
         if isinstance(x, float) and math.isnan(x):
@@ -642,7 +664,12 @@ def format_comparison(comparison: Comparison) -> str:
                 *header, w=width
             )
         )
-        for row in (r for r in comparison.rows if r.metric == metric):
+        rows = [r for r in comparison.rows if r.metric == metric]
+        pooled = any(r.map == ALL_MAPS for r in rows)
+        shown_rows = [
+            r for r in rows if per_map or not pooled or r.map == ALL_MAPS or r.worse or r.better
+        ]
+        for row in shown_rows:
             ci = "" if math.isnan(row.ci_low) else f"[{num(row.ci_low)}, {num(row.ci_high)}]"
             lines.append(
                 f"  {shown(row):<{width}}  {row.n_pairs:>4}  {num(row.baseline):>8}  "
@@ -651,6 +678,14 @@ def format_comparison(comparison: Comparison) -> str:
                 f"{num(row.effect, 2):>6}  "
                 f"{verdict(row)}"
             )
+        if not per_map and pooled:
+            hidden = len(rows) - len(shown_rows)
+            lines += _family_lines(rows)
+            if hidden:
+                lines.append(
+                    f"  ({hidden} map{'s' * (hidden != 1)} without a significant difference not "
+                    "listed: --per-map lists every map)"
+                )
     worse = comparison.worse_metrics
     lines.append("")
     lines.append(

@@ -8,6 +8,7 @@ from collections.abc import Callable, Sequence
 
 from matplotlib.figure import Figure
 
+from antbench.report.bounded import ProblemChoice
 from antbench.report.figures.anytime import anytime_figure, budget_axis, budget_figure
 from antbench.report.figures.frames import frame_labels, frame_strip_figure
 from antbench.report.figures.pheromone import field_labels, pheromone_figure, trail_note
@@ -97,15 +98,18 @@ def _problem_title(results: Results, problem_key: str) -> str:
     return map_name if name == map_name else f"{map_name} ({name})"
 
 
-def anytime_builders(results: Results, styles: Styles) -> list[Builder]:
-    """Anytime figures per family and per problem; budget figures when the store has a sweep."""
+def anytime_builders(results: Results, styles: Styles, choice: ProblemChoice) -> list[Builder]:
+    """Anytime figures per family and per chosen problem (`antbench.report.bounded`); budget
+    figures when the store has a sweep."""
     by_family: dict[str, list[TrialRecord]] = {}
     by_problem: dict[str, list[TrialRecord]] = {}
     for t in results.trials:
         by_family.setdefault(results.family_of(t), []).append(t)
         by_problem.setdefault(t.problem_key, []).append(t)
-    problems = sorted(by_problem, key=lambda k: (results.family_of(by_problem[k][0]),
-                                                 _problem_title(results, k)))  # fmt: skip
+    chosen_problems = set(choice.problems)
+    problems = sorted((k for k in by_problem if k in chosen_problems),
+                      key=lambda k: (results.family_of(by_problem[k][0]),
+                                     _problem_title(results, k)))  # fmt: skip
     builders: list[Builder] = []
     for kind, figure, caption in (
         ("Anytime", anytime_figure, ANYTIME_CAPTION),
@@ -131,7 +135,7 @@ def anytime_builders(results: Results, styles: Styles) -> list[Builder]:
                     f"{kind} per problem",
                     f"{kind.lower()}-problem-{figure_stem(where)}-{key[:8]}",
                     f"{kind} on {where}",
-                    caption.format(relative=_relative(results, chosen)),
+                    caption.format(relative=_relative(results, chosen)) + choice.note(),
                     lambda f=figure, c=chosen, w=where: f(results, c, styles, w, small=True),
                 )
             )

@@ -1,8 +1,10 @@
-"""`index.html`: one self-contained page (figures as base64 PNG, inline CSS and script, no network).
+"""`index.html`: one page (inline CSS and script, no network), self-contained while its figures
+are few enough to embed as base64 PNG, else linking the PNG files beside it (INLINE_BYTES).
 
 The page opens with the findings and the overview figure, then the tables, the figures, the suite
-and the environment. A few lines of inline script make every data table sortable (click a header)
-and filterable (a box above it); without script the page reads the same, less those two.
+and the environment. A few lines of inline script make every data table sortable (click a header),
+filterable (a box above it) and, past PAGE_ROWS rows, paged; without script the page reads the
+same, less those three.
 """
 
 from __future__ import annotations
@@ -44,6 +46,8 @@ figcaption { font-size: 0.88rem; color: #333; }
 pre { background: #f6f6f6; padding: 0.75rem; overflow-x: auto; font-size: 0.85rem; }
 .scroll { overflow-x: auto; max-width: 100%; }
 nav a { margin-right: 1rem; }
+.pager { font-size: 0.82rem; margin: -0.9rem 0 1.2rem; }
+.pager button { font: inherit; }
 input.filter { font: inherit; font-size: 0.82rem; margin: 0.2rem 0; padding: 0.1rem 0.3rem;
                width: 16rem; }
 details > summary { cursor: pointer; color: #0645ad; margin: 0.2rem 0 0.4rem; }
@@ -55,19 +59,44 @@ details > summary { cursor: pointer; color: #0645ad; margin: 0.2rem 0 0.4rem; }
 .verdict .caption { font-size: 0.8rem; color: #444; margin: 0 0 0.6rem; max-width: 64rem; }
 """
 
-# Sorting and filtering: a filter box above each data table; a header click sorts by its column
-# (the cells' data-v values: numbers as numbers, text as text), a second click reverses.
+# Sorting, filtering and paging: a filter box above each data table; a header click sorts by its
+# column (the cells' data-v values: numbers as numbers, text as text), a second click reverses; a
+# table of more than PAGE_ROWS rows shows PAGE_ROWS of the rows that pass the filter at a time,
+# with buttons for the next and the previous page. Without script every row shows.
+PAGE_ROWS = 50
 SCRIPT = """
 document.querySelectorAll("table.data").forEach(function (table) {
   var body = table.tBodies[0], rows = Array.prototype.slice.call(body.rows);
+  var size = rows.length > PAGE ? PAGE : 0, page = 0, words = "";
   var box = document.createElement("input");
   box.type = "search"; box.className = "filter"; box.placeholder = "filter rows";
   box.setAttribute("aria-label", "filter the rows of this table");
   table.parentNode.parentNode.insertBefore(box, table.parentNode);
+  var pager = document.createElement("div"), info = document.createElement("span");
+  var back = document.createElement("button"), on = document.createElement("button");
+  back.type = on.type = "button"; back.textContent = "previous"; on.textContent = "next";
+  pager.className = "pager"; pager.appendChild(back); pager.appendChild(info);
+  pager.appendChild(on);
+  if (size) { table.parentNode.parentNode.insertBefore(pager, table.parentNode.nextSibling); }
+  function show() {
+    var kept = rows.filter(function (r) { return words === "" ||
+      r.textContent.toLowerCase().indexOf(words) >= 0; });
+    var pages = size ? Math.max(1, Math.ceil(kept.length / size)) : 1;
+    page = Math.max(0, Math.min(page, pages - 1));
+    rows.forEach(function (r) { r.hidden = true; });
+    kept.forEach(function (r, i) { r.hidden = size > 0 &&
+      (i < page * size || i >= (page + 1) * size); });
+    if (size) {
+      var first = kept.length ? page * size + 1 : 0;
+      info.textContent = " rows " + first + "-" + Math.min(kept.length, (page + 1) * size) +
+        " of " + kept.length + " ";
+      back.disabled = page === 0; on.disabled = page >= pages - 1;
+    }
+  }
+  back.addEventListener("click", function () { page -= 1; show(); });
+  on.addEventListener("click", function () { page += 1; show(); });
   box.addEventListener("input", function () {
-    var words = box.value.toLowerCase();
-    rows.forEach(function (r) { r.hidden = words !== "" &&
-      r.textContent.toLowerCase().indexOf(words) < 0; });
+    words = box.value.toLowerCase(); page = 0; show();
   });
   Array.prototype.forEach.call(table.tHead.rows[0].cells, function (th, i) {
     th.title = "sort by this column";
@@ -81,10 +110,16 @@ document.querySelectorAll("table.data").forEach(function (table) {
         return down ? -c : c;
       });
       rows.forEach(function (r) { body.appendChild(r); });
+      show();
     });
   });
+  show();
 });
-"""
+""".replace("PAGE", str(PAGE_ROWS))
+
+# The page embeds its figures (one self-contained file) while their PNGs total at most this many
+# bytes; past it (a large store's many figures) it links the files beside it in figures/.
+INLINE_BYTES = 8_000_000
 
 
 def _sort_value(cell: Cell) -> str:
@@ -157,12 +192,20 @@ def _image(path: Path) -> str:
     return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode("ascii")
 
 
-def _figure(content: ReportContent, fig: FigureItem, kind: str = "") -> str:
+def inline_figures(content: ReportContent) -> bool:
+    """Whether the page embeds its figures: while their PNGs total at most INLINE_BYTES."""
+    figures = ([content.overview] if content.overview else []) + content.figures
+    return sum(f.png.stat().st_size for f in figures) <= INLINE_BYTES
+
+
+def _figure(content: ReportContent, fig: FigureItem, kind: str = "", inline: bool = True) -> str:
     others = ", ".join(f"<code>{html.escape(content.relative(p))}</code>" for p in fig.others)
     vector = f" (also {others})" if others else ""
     opening = f'<figure class="{kind}">' if kind else "<figure>"
+    source = _image(fig.png) if inline else html.escape(content.relative(fig.png), quote=True)
+    lazy = "" if inline else ' loading="lazy"'
     return (
-        f'{opening}<img src="{_image(fig.png)}" alt="{html.escape(fig.title)}">'
+        f'{opening}<img src="{source}"{lazy} alt="{html.escape(fig.title)}">'
         f"<figcaption><strong>{html.escape(fig.title)}.</strong> {html.escape(fig.caption)}"
         f"{vector}</figcaption></figure>"
     )
@@ -233,6 +276,15 @@ def write_html(content: ReportContent, path: Path) -> Path:
     results = content.results
     suites = ", ".join(sorted({r.suite_name for r in results.runs}))
     title = f"antbench report: {suites}" if suites else "antbench report"
+    inline = inline_figures(content)
+    linked = (
+        ""
+        if inline
+        else (
+            " The figures are the PNG files in <code>figures/</code> beside this page (too many to "
+            "embed): keep the folder with the page."
+        )
+    )
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
@@ -240,7 +292,7 @@ def write_html(content: ReportContent, path: Path) -> Path:
         f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>",
         f"<h1>{html.escape(title)}</h1>",
         f'<p class="lead">{html.escape(scope(results))}, from '
-        f"<code>{html.escape(str(results.path))}</code>.</p>",
+        f"<code>{html.escape(str(results.path))}</code>.{linked}</p>",
         '<h2 id="summary">Summary</h2>',
     ]
     if content.verdict is not None:
@@ -255,7 +307,7 @@ def write_html(content: ReportContent, path: Path) -> Path:
         parts.append("</ul>")
     parts += [f"<p><strong>Note:</strong> {html.escape(note)}</p>" for note in content.notes]
     if content.overview is not None:
-        parts.append(_figure(content, content.overview, "overview"))
+        parts.append(_figure(content, content.overview, "overview", inline))
     parts.append(
         '<nav><a href="#tables">Tables</a><a href="#figures">Figures</a>'
         '<a href="#suite">Suite</a><a href="#environment">Environment</a></nav>'
@@ -276,7 +328,7 @@ def write_html(content: ReportContent, path: Path) -> Path:
             section = fig.section
             layout = "gallery" if fig.small else "figures"
             parts.append(f'<h3>{html.escape(section)}</h3><div class="{layout}">')
-        parts.append(_figure(content, fig))
+        parts.append(_figure(content, fig, inline=inline))
     if section is not None:
         parts.append("</div>")
     parts.append('<h2 id="suite">Suite</h2>')

@@ -224,6 +224,23 @@ class Results:
     # for a store written before the table existed)
     label_records: list[LabelRecord] = field(default_factory=list)
 
+    @cached_property
+    def trials_by_problem(self) -> dict[str, list[TrialRecord]]:
+        """Problem key -> its trials in store order, built once (figures look problems up by
+        the hundred in a large store; `trials` is not changed after loading)."""
+        out: dict[str, list[TrialRecord]] = {}
+        for trial in self.trials:
+            out.setdefault(trial.problem_key, []).append(trial)
+        return out
+
+    @cached_property
+    def trials_by_map(self) -> dict[str, list[TrialRecord]]:
+        """Map key -> its trials in store order, built once (as `trials_by_problem`)."""
+        out: dict[str, list[TrialRecord]] = {}
+        for trial in self.trials:
+            out.setdefault(trial.map_key, []).append(trial)
+        return out
+
     @property
     def labels(self) -> list[str]:
         """Planner labels, sorted (the store's row order is the order trials finished in)."""

@@ -85,6 +85,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="with trials at several time budgets (a budget sweep): compare those at T seconds "
         "(default: the largest budget both sides have)",
     )
+    parser.add_argument(
+        "--per-map",
+        action="store_true",
+        help="print a row for every map (default: the pooled row, the maps with a significant "
+        "difference and a count per map family; --csv always holds every row)",
+    )
     parser.add_argument("--seed", type=SEED, default=0, help="bootstrap seed (default 0)")
     parser.add_argument("--csv", type=Path, help="also write the comparison rows to this CSV file")
     describe_exit_status(parser, EXIT_STATUS)
@@ -149,7 +155,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
     finally:
         progress.close()
-    print("\n\n".join(format_comparison(c) for c in comparisons))
+    print("\n\n".join(format_comparison(c, per_map=args.per_map) for c in comparisons))
     if args.csv is not None:
         rows = [row for c in comparisons for row in as_dicts(c)]
         write_csv(rows, args.csv, ("baseline_label", "candidate_label", *COLUMNS))

@@ -4,6 +4,7 @@ problem (the problem with the most trials), in family order, several to a row.""
 from __future__ import annotations
 
 import math
+from collections.abc import Collection
 
 from matplotlib.figure import Figure
 
@@ -16,8 +17,12 @@ COLUMNS = 5
 THUMBNAIL_TITLE_WIDTH = 30  # characters of a map's name per title line at 8 points
 
 
-def gallery_figure(results: Results) -> Figure | None:
-    maps = sorted(results.maps.items(), key=lambda kv: (kv[1].family, kv[1].name))
+def gallery_figure(results: Results, keys: Collection[str] | None = None) -> Figure | None:
+    """Thumbnails of the maps `keys` (default: every map of the store)."""
+    maps = sorted(
+        ((k, m) for k, m in results.maps.items() if keys is None or k in keys),
+        key=lambda kv: (kv[1].family, kv[1].name),
+    )
     if not maps:
         return None
     columns = min(COLUMNS, len(maps))

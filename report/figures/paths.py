@@ -21,8 +21,8 @@ from antbench.results.reader import MapRecord, ProblemRecord, Results, TrialReco
 def representative_trials(results: Results, problem_key: str) -> dict[str, TrialRecord]:
     """Label -> the median-length successful trial of that label on the problem."""
     by_label: dict[str, list[TrialRecord]] = {}
-    for trial in results.trials:
-        if trial.problem_key == problem_key and trial.success:
+    for trial in results.trials_by_problem.get(problem_key, ()):
+        if trial.success:
             by_label.setdefault(trial.planner_label, []).append(trial)
     out = {}
     for label in results.labels:
@@ -35,8 +35,8 @@ def representative_trials(results: Results, problem_key: str) -> dict[str, Trial
 def main_problem(results: Results, map_key: str) -> ProblemRecord | None:
     """The map's problem with the most trials (the first in the store when tied)."""
     counts: dict[str, int] = {}
-    for trial in results.trials:
-        if trial.map_key == map_key and trial.problem_key in results.problems:
+    for trial in results.trials_by_map.get(map_key, ()):
+        if trial.problem_key in results.problems:
             counts[trial.problem_key] = counts.get(trial.problem_key, 0) + 1
     if not counts:
         return None
