@@ -279,16 +279,17 @@ def test_measuring_has_its_own_bound_and_reason(monkeypatch):
     planner's status and runtime and says why it was not judged."""
     import antbench.benchmarks.pool as pool
 
-    monkeypatch.setattr(pool, "MEASURE_S", 0.01)  # far less than 9,000,000 points take
-    # measured and stored as binary arrays, a path of 1,000,000 points takes about 0.2 s, less
-    # than the parent's look at the measuring mark (`POLL_S`, once a second): 9,000,000 take
-    # several times longer, so the parent sees the measuring under way
+    monkeypatch.setattr(pool, "MEASURE_S", 0.01)  # far less than 1,000,000 points take
+    # and a trace of 2,000,000 rows of noise: compressing it into the row takes seconds, longer
+    # than the parent's look at the measuring mark (`POLL_S`, once a second), while reading the
+    # answer back stays short (without it, with paths stored as binary arrays, measuring the
+    # path alone could end before the parent looked)
     trial = _one_trial("hostile:HugePath")
-    huge = dataclasses.replace(trial, planner=type(trial.planner)(points=9_000_000))
+    huge = dataclasses.replace(trial, planner=type(trial.planner)(trace_rows=2_000_000))
     row = flat(run_isolated(huge))
     assert row["status"] == "solved" and row["valid"] == 0 and row["success"] == 0
     reason = row["invalid_reason"]
-    pattern = r"could not measure the returned path \(900\d{4} points\) within 0.01 s"
+    pattern = r"could not measure the returned path \(100\d{4} points\) within 0.01 s"
     assert re.search(pattern, reason)
     assert "not the planner's timeout" in reason
     assert row["runtime_s"] < 5 and "length" not in row

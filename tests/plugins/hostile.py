@@ -196,9 +196,14 @@ class HugePath(Planner):
 
     name: ClassVar[str] = "hostile-huge-path"
     points: int = 1_000_000
+    # rows of noise in its trace: storing a long trace is measuring work too (the harness
+    # compresses it into the row), and takes seconds for millions of rows
+    trace_rows: int = 0
 
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
         from misbehaving import bfs_path
+
+        from antbench.planners.api import Trace
 
         path = bfs_path(problem)
         if is_warm_up(problem) or path is None or len(path) < 2:
@@ -206,7 +211,11 @@ class HugePath(Planner):
         long = np.empty((self.points + len(path), 2))
         long[0 : self.points : 2], long[1 : self.points : 2] = path[0], path[1]
         long[self.points :] = path
-        return Result(Status.SOLVED, long)
+        if not self.trace_rows:
+            return Result(Status.SOLVED, long)
+        noise = np.random.default_rng(seed).random(self.trace_rows)
+        trace = Trace(np.arange(1, self.trace_rows + 1), np.cumsum(noise), noise)
+        return Result(Status.SOLVED, long, trace=trace)
 
 
 @dataclass(frozen=True)
