@@ -157,3 +157,42 @@ def test_the_check_sees_a_broken_page(chromium, report_dir, tmp_path_factory):
     assert "boom" in page["errors"]
     assert any("ERR_FILE_NOT_FOUND" in e for e in page["errors"])
     assert page["images"][-1]["width"] == 0
+
+
+# The per-map table of a store of 32 maps (64 rows): paged by 50, the pager's buttons and the
+# filter working together.
+PAGING = (
+    "(() => { document.querySelectorAll('details').forEach(d => { d.open = true; });"
+    " const table = Array.from(document.querySelectorAll('table.data'))"
+    ".find(t => t.tBodies[0].rows.length === 64);"
+    " const shown = () => Array.from(table.tBodies[0].rows).filter(r => !r.hidden).length;"
+    " const pager = table.parentNode.parentNode.querySelector('.pager');"
+    " const [back, next] = pager.querySelectorAll('button');"
+    " const first = shown(), info = pager.textContent; next.click();"
+    " const second = shown(), last = next.disabled; back.click();"
+    " const box = table.parentNode.previousElementSibling;"
+    " box.value = 'wall-0'; box.dispatchEvent(new Event('input'));"
+    " const filtered = shown(), alone = next.disabled;"
+    " return {first: first, info: info, second: second, last: last, filtered: filtered,"
+    " alone: alone, back: back.disabled}; })()"
+)
+
+
+def test_a_long_table_is_paged_in_the_browser(chromium, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("paged")
+    maps = [open_map(f"open-{i:02d}") for i in range(20)]
+    maps += [wall_map(f"wall-{i:02d}") for i in range(12)]
+    db = write_store(folder / "results.db", paired_trials(maps, range(2)))
+    build_report(db, folder / "report")
+    shot = folder / "paged.png"
+    page = open_page(
+        chromium, tmp_path_factory.mktemp("chromium-profile"),
+        (folder / "report" / "index.html").as_uri(), shot, width=WIDTH, height=HEIGHT,
+        probes={"paging": PAGING},
+    )  # fmt: skip
+    assert page["errors"] == []
+    paging = page["probes"]["paging"]
+    assert paging["first"] == 50 and "rows 1-50 of 64" in paging["info"], paging
+    assert paging["second"] == 14 and paging["last"], paging
+    # 'wall-0' matches the rows of wall-00 ... wall-09, two labels each: one page
+    assert paging["filtered"] == 20 and paging["alone"] and paging["back"], paging
