@@ -42,7 +42,11 @@ def connect(db: str | Path, *, check: bool = True) -> sqlite3.Connection:
 def check_schema(conn: sqlite3.Connection, db: str | Path) -> None:
     """StoreError unless the file is an antbench store of this schema whose rows have their
     required values."""
-    tables = {row[0] for row in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+    # a view counts: version 3's `trial_metrics` is one
+    tables = {
+        row[0]
+        for row in conn.execute("SELECT name FROM sqlite_master WHERE type IN ('table', 'view')")
+    }
     missing = sorted(REQUIRED_TABLES - tables)
     if "meta" not in tables:
         raise StoreError(f"{db}: not an antbench results file (missing tables {missing})")

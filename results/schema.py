@@ -11,7 +11,10 @@ from typing import Any
 
 # The schema version this antbench writes; `meta` stores it as text (`STORED_VERSION`), as every
 # meta value. Version 3 stores a trial's path and trace as compressed binary arrays (`path`,
-# `trace`; `antbench.results.arrays`) where version 2 held JSON text (`path_json`, `trace_json`).
+# `trace`; `antbench.results.arrays`) where version 2 held JSON text (`path_json`, `trace_json`),
+# and its metric values by integer ids (`trial_values`; `trial_metrics` is a view of them, which
+# reads and writes as the version-2 table did) where version 2 repeated the 64-character trial
+# key and the metric's name in every row.
 SCHEMA_VERSION = 3
 STORED_VERSION = str(SCHEMA_VERSION)
 # The versions every reader reads (a version-2 store reads as before); only the current one is
@@ -38,7 +41,7 @@ CREATE TABLE IF NOT EXISTS problems (
     optimal_cost REAL, optimal_source TEXT, anyangle_cost REAL, anyangle_note TEXT
 );
 CREATE TABLE IF NOT EXISTS trials (
-    trial_key TEXT PRIMARY KEY,
+    trial_key TEXT NOT NULL UNIQUE,
     run_id INTEGER REFERENCES suite_runs(run_id),
     suite_name TEXT, problem_key TEXT REFERENCES problems(problem_key),
     map_key TEXT REFERENCES maps(map_key),
@@ -46,7 +49,8 @@ CREATE TABLE IF NOT EXISTS trials (
     budget_iterations INTEGER, budget_seconds REAL, timeout_s REAL, memory_mb REAL,
     status TEXT, success INTEGER, valid INTEGER, invalid_reason TEXT, error TEXT,
     path BLOB, trace BLOB, stats_json TEXT, provenance_json TEXT,
-    worker TEXT, finished_at TEXT, peak_rss_since TEXT, postprocess TEXT
+    worker TEXT, finished_at TEXT, peak_rss_since TEXT, postprocess TEXT,
+    trial_id INTEGER PRIMARY KEY
 );
 CREATE INDEX IF NOT EXISTS trials_by_run ON trials(run_id);
 CREATE INDEX IF NOT EXISTS trials_by_problem ON trials(problem_key, planner_label);
@@ -87,15 +91,53 @@ CREATE TABLE IF NOT EXISTS superseded_trials (
     row_json TEXT NOT NULL,
     metrics_json TEXT NOT NULL
 );
-CREATE TABLE IF NOT EXISTS trial_metrics (
-    trial_key TEXT NOT NULL REFERENCES trials(trial_key),
-    metric TEXT NOT NULL REFERENCES metrics(name),
+CREATE TABLE IF NOT EXISTS metric_ids (
+    metric_id INTEGER PRIMARY KEY,
+    name TEXT NOT NULL UNIQUE REFERENCES metrics(name)
+);
+CREATE TABLE IF NOT EXISTS trial_values (
+    trial_id INTEGER NOT NULL REFERENCES trials(trial_id),
+    metric_id INTEGER NOT NULL REFERENCES metric_ids(metric_id),
     value REAL NOT NULL,
-    PRIMARY KEY (trial_key, metric)
+    PRIMARY KEY (trial_id, metric_id)
 ) WITHOUT ROWID;
+CREATE VIEW IF NOT EXISTS trial_metrics AS
+    SELECT t.trial_key AS trial_key, i.name AS metric, v.value AS value
+    FROM trial_values v JOIN trials t ON t.trial_id = v.trial_id
+    JOIN metric_ids i ON i.metric_id = v.metric_id;
+CREATE TRIGGER IF NOT EXISTS trial_metrics_insert INSTEAD OF INSERT ON trial_metrics BEGIN
+    INSERT INTO metric_ids (name) SELECT NEW.metric
+    WHERE NOT EXISTS (SELECT 1 FROM metric_ids WHERE name = NEW.metric);
+    INSERT INTO trial_values VALUES (
+        (SELECT trial_id FROM trials WHERE trial_key = NEW.trial_key),
+        (SELECT metric_id FROM metric_ids WHERE name = NEW.metric), NEW.value);
+END;
+CREATE TRIGGER IF NOT EXISTS trial_metrics_delete INSTEAD OF DELETE ON trial_metrics BEGIN
+    DELETE FROM trial_values
+    WHERE trial_id = (SELECT trial_id FROM trials WHERE trial_key = OLD.trial_key)
+    AND metric_id = (SELECT metric_id FROM metric_ids WHERE name = OLD.metric);
+END;
+CREATE TRIGGER IF NOT EXISTS trial_metrics_update INSTEAD OF UPDATE OF value ON trial_metrics
+BEGIN
+    UPDATE trial_values SET value = NEW.value
+    WHERE trial_id = (SELECT trial_id FROM trials WHERE trial_key = OLD.trial_key)
+    AND metric_id = (SELECT metric_id FROM metric_ids WHERE name = OLD.metric);
+END;
 """
 
 WIDE_VIEW = "trials_wide"
+
+
+def statements(script: str = SCHEMA) -> list[str]:
+    """The script's statements one by one (a trigger's body holds semicolons of its own)."""
+    out, part = [], ""
+    for piece in script.split(";"):
+        part += piece + ";"
+        if sqlite3.complete_statement(part):
+            if part.strip(" \n;"):
+                out.append(part.strip())
+            part = ""
+    return out
 
 # Tables added after schema 2 was first written: `CREATE TABLE IF NOT EXISTS` adds them to an
 # older file a writer opens; a reader of a file without them finds no rows there.

@@ -34,6 +34,7 @@ from antbench.results.schema import (
     WIDE_VIEW,
     damaged,
     integrity_problem,
+    statements,
     version_mismatch,
 )
 from antbench.results.values import canonical_json, now_iso
@@ -79,10 +80,6 @@ def _label_row(run_id: int, position: int, entry: Any) -> tuple[Any, ...]:
     )
 
 
-def _sql_text(text: str) -> str:
-    return "'" + text.replace("'", "''") + "'"
-
-
 def _sql_name(text: str) -> str:
     return '"' + text.replace('"', '""') + '"'
 
@@ -108,6 +105,7 @@ class ResultStore:
         # set by `begin_run`
         self.field_policy = DEFAULT_POLICY
         self._gone: str | None = None  # set once the file is found removed (check_in_place)
+        self.metric_ids: dict[str, int] = {}  # metric name -> its id in `trial_values`
         self.lock = StoreLock(self.path).acquire()
         try:
             self._open()
@@ -174,9 +172,8 @@ class ResultStore:
                 raise StoreError(mismatch)
         with self.conn:
             self.conn.execute("BEGIN")
-            for statement in SCHEMA.split(";"):
-                if statement.strip():
-                    self.conn.execute(statement)
+            for statement in statements(SCHEMA):
+                self.conn.execute(statement)
             for table, added in ADDED_COLUMNS.items():
                 present = set(_columns(self.conn, table))
                 for name, kind in added:
@@ -201,14 +198,24 @@ class ResultStore:
                 "SET declaration_json = excluded.declaration_json",
                 (metric.name, canonical_json(metric.declaration())),
             )
+            self._metric_id(metric.name)
         self._wide_view()
+
+    def _metric_id(self, name: str) -> int:
+        """The metric's integer id in `trial_values` (given on its first use, then kept)."""
+        known = self.metric_ids.get(name)
+        if known is None:
+            self.conn.execute("INSERT OR IGNORE INTO metric_ids (name) VALUES (?)", (name,))
+            found = self.conn.execute("SELECT metric_id FROM metric_ids WHERE name = ?", (name,))
+            known = self.metric_ids[name] = int(found.fetchone()[0])
+        return known
 
     def _wide_view(self) -> None:
         """The wide view: `trials` with one column per declared metric, for SQL users."""
         names = [r[0] for r in self.conn.execute("SELECT name FROM metrics ORDER BY rowid")]
         columns = "".join(
-            f", (SELECT value FROM trial_metrics m WHERE m.trial_key = t.trial_key "
-            f"AND m.metric = {_sql_text(name)}) AS {_sql_name(name)}"
+            f", (SELECT value FROM trial_values v WHERE v.trial_id = t.trial_id "
+            f"AND v.metric_id = {self._metric_id(name)}) AS {_sql_name(name)}"
             for name in names
         )
         self.conn.execute(f"DROP VIEW IF EXISTS {WIDE_VIEW}")
@@ -423,9 +430,9 @@ class ResultStore:
         with self.conn:
             self.conn.execute("BEGIN")
             if supersede:
-                self._supersede(run_id, values)
+                trial_id = self._supersede(run_id, values)
             else:
-                self._insert_trial(values, row)
+                trial_id = self._insert_trial(values, row)
             for name in metrics.keys() - self.declared:  # a worker with other metric plugins
                 self.conn.execute(
                     "INSERT OR IGNORE INTO metrics VALUES (?, ?)",
@@ -433,8 +440,8 @@ class ResultStore:
                 )
                 self.declared.add(name)
             self.conn.executemany(
-                "INSERT INTO trial_metrics VALUES (?, ?, ?)",
-                [(values["trial_key"], name, float(value)) for name, value in metrics.items()],
+                "INSERT INTO trial_values VALUES (?, ?, ?)",
+                [(trial_id, self._metric_id(name), float(v)) for name, v in metrics.items()],
             )
             if self.field_policy != "none":
                 self.conn.executemany(
@@ -452,10 +459,11 @@ class ResultStore:
         self.check_in_place()
         return True
 
-    def _insert_trial(self, values: dict[str, Any], row: Mapping[str, Any]) -> None:
+    def _insert_trial(self, values: dict[str, Any], row: Mapping[str, Any]) -> int:
+        """Insert the trial's row; returns its `trial_id`."""
         names = list(values)
         try:
-            self.conn.execute(
+            cursor = self.conn.execute(
                 f"INSERT INTO trials ({', '.join(names)}) VALUES ({', '.join('?' * len(names))})",
                 [values[n] for n in names],
             )
@@ -468,6 +476,7 @@ class ResultStore:
                 f"{self.path}: trial {self._shown(row)} is stored already; it was not written "
                 f"a second time ({error})"
             ) from None
+        return int(cursor.lastrowid)
 
     @staticmethod
     def _shown(row: Mapping[str, Any]) -> str:
@@ -476,7 +485,7 @@ class ResultStore:
             f"{str(row.get('problem_key', ''))[:12]}, seed {row.get('seed')})"
         )
 
-    def _supersede(self, run_id: int, values: dict[str, Any]) -> None:
+    def _supersede(self, run_id: int, values: dict[str, Any]) -> int:
         """Move the stored infrastructure crash of `values`' trial, with its metrics, into
         `superseded_trials` and write `values` over it (in the caller's transaction)."""
         key = values["trial_key"]
@@ -506,13 +515,15 @@ class ResultStore:
             "row_json, metrics_json) VALUES (?, ?, ?, ?, ?)",
             (key, now_iso(), run_id, canonical_json(stored), canonical_json(metrics)),
         )
-        for table in ("trial_metrics", "trial_fields"):
-            self.conn.execute(f"DELETE FROM {table} WHERE trial_key = ?", (key,))
-        columns = [c for c in self.trial_columns if c != "trial_key"]
+        trial_id = int(stored["trial_id"])
+        self.conn.execute("DELETE FROM trial_values WHERE trial_id = ?", (trial_id,))
+        self.conn.execute("DELETE FROM trial_fields WHERE trial_key = ?", (key,))
+        columns = [c for c in self.trial_columns if c not in ("trial_key", "trial_id")]
         self.conn.execute(
             f"UPDATE trials SET {', '.join(f'{c} = ?' for c in columns)} WHERE trial_key = ?",
             [*(values.get(c) for c in columns), key],
         )
+        return trial_id
 
     def add_seeds(self, trials: Any) -> None:
         """Record the seeds stored trials stand for (a deterministic planner's one run per
@@ -529,9 +540,9 @@ class ResultStore:
         seed: index (n - 1) // 2, the report's representative path), else the lowest seed.
         Returns the number of trials whose fields were deleted."""
         rows = self.conn.execute(
-            "SELECT t.trial_key, t.planner_label, t.problem_key, t.seed, t.success, m.value "
-            "FROM trials t LEFT JOIN trial_metrics m ON m.trial_key = t.trial_key "
-            "AND m.metric = 'length' "
+            "SELECT t.trial_key, t.planner_label, t.problem_key, t.seed, t.success, v.value "
+            "FROM trials t LEFT JOIN trial_values v ON v.trial_id = t.trial_id "
+            f"AND v.metric_id = {self._metric_id('length')} "
             "WHERE t.trial_key IN (SELECT DISTINCT trial_key FROM trial_fields)"
         ).fetchall()
         groups: dict[tuple[str, str], list[tuple[Any, ...]]] = {}

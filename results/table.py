@@ -31,8 +31,8 @@ Kind = Literal["text", "integer", "real", "flag", "boolean", "json"]
 
 PARAM_PREFIX = "param."
 # trial columns left out of every table: the path and the trace (they stay in the store; a
-# schema-2 store holds them as JSON text)
-SKIPPED = ("path", "trace", "path_json", "trace_json")
+# schema-2 store holds them as JSON text), and the row's integer id (the metrics' link to it)
+SKIPPED = ("path", "trace", "path_json", "trace_json", "trial_id")
 FRACTION_UNIT = "fraction (0.05 = 5 %; the report prints it as a percentage)"
 ITERATIONS_UNIT = "the planner's own iterations, counted from 1 (the row's iteration_unit)"
 

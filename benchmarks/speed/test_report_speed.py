@@ -52,7 +52,7 @@ def scaled_store(source: Path, target: Path, factor: int) -> Path:
     shutil.copyfile(source, target)
     with sqlite3.connect(target) as conn:
         columns = [row[1] for row in conn.execute("PRAGMA table_info(trials)")]
-        others = [c for c in columns if c not in ("trial_key", "seed")]
+        others = [c for c in columns if c not in ("trial_key", "seed", "trial_id")]
         listed = ", ".join(others)
         for copy in range(1, factor):
             conn.execute(
