@@ -15,7 +15,7 @@ from __future__ import annotations
 import json
 import struct
 import zlib
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from typing import Any
 
 import numpy as np
@@ -96,8 +96,9 @@ def encode_arrays(columns: Mapping[str, Any]) -> bytes:
     return zlib.compress(MAGIC + struct.pack("<I", len(head)) + head + b"".join(parts), LEVEL)
 
 
-def decode_arrays(blob: bytes) -> dict[str, np.ndarray]:
-    """The arrays `encode_arrays` was given; ValueError for bytes it did not write."""
+def decode_arrays(blob: bytes, names: Collection[str] | None = None) -> dict[str, np.ndarray]:
+    """The arrays `encode_arrays` was given (only those in `names`, when given: the others are
+    skipped, not decoded); ValueError for bytes it did not write."""
     try:
         data = zlib.decompress(blob)
     except (zlib.error, TypeError) as error:
@@ -119,8 +120,9 @@ def decode_arrays(blob: bytes) -> dict[str, np.ndarray]:
         nbytes = stored.itemsize * int(np.prod(shape, dtype=np.int64))
         if code not in CODES or offset + nbytes > len(data):
             raise ValueError(f"stored array blob cut short or unknown in column {name!r}")
-        values = _unshuffled(data[offset : offset + nbytes], stored, shape)
-        out[str(name)] = _decoded(values, code, dtype)
+        if names is None or name in names:
+            values = _unshuffled(data[offset : offset + nbytes], stored, shape)
+            out[str(name)] = _decoded(values, code, dtype)
         offset += nbytes
     return out
 
@@ -142,9 +144,9 @@ def encode_trace(columns: Mapping[str, Any]) -> bytes:
     return encode_arrays(columns)
 
 
-def decode_trace(blob: bytes | None) -> dict[str, np.ndarray]:
-    """The trace's columns by name; {} for none."""
-    return decode_arrays(blob) if blob else {}
+def decode_trace(blob: bytes | None, names: Collection[str] | None = None) -> dict[str, np.ndarray]:
+    """The trace's columns by name (only `names`, when given); {} for none."""
+    return decode_arrays(blob, names) if blob else {}
 
 
 def trace_from_json(text: str | None) -> dict[str, np.ndarray]:

@@ -165,6 +165,10 @@ class TrialRecord:
         return self.metrics.get(metric, math.nan)
 
 
+# the trace columns a LengthCurve is made of
+CURVE_COLUMNS = frozenset({"iteration", "seconds", "best_cost", "best_length"})
+
+
 @dataclass(frozen=True)
 class LengthCurve:
     """A trial's best path length so far (inf before a first solution) by iteration and time.
@@ -206,8 +210,8 @@ class LengthCurve:
 
     @classmethod
     def from_blob(cls, blob: bytes | None) -> LengthCurve:
-        """The curve of a stored trace (`trials.trace`)."""
-        return cls.from_columns(decode_trace(blob))
+        """The curve of a stored trace (`trials.trace`), decoding only the columns it reads."""
+        return cls.from_columns(decode_trace(blob, CURVE_COLUMNS))
 
 
 @dataclass

@@ -139,6 +139,7 @@ def statements(script: str = SCHEMA) -> list[str]:
             part = ""
     return out
 
+
 # Tables added after schema 2 was first written: `CREATE TABLE IF NOT EXISTS` adds them to an
 # older file a writer opens; a reader of a file without them finds no rows there.
 ADDED_TABLES = ("trial_fields", "run_labels", "superseded_trials")

@@ -50,6 +50,9 @@ def test_every_array_comes_back_bit_for_bit(seed):
     assert list(back) == list(columns)
     for name, values in columns.items():
         assert _same_bits(back[name], values), name
+    some = decode_arrays(encode_arrays(columns), {"seconds", "grid", "absent"})
+    assert list(some) == ["seconds", "grid"]
+    assert all(_same_bits(some[name], columns[name]) for name in some)
 
 
 def test_paths_and_traces_round_trip():
