@@ -109,9 +109,10 @@ def test_report_of_10000_trials(benchmark, scale_store, tmp_path, request):
         f"drawing workers {memory.total_mb:.0f} MB (target {MAX_RSS_MB:g})"
     )
     # the page's size and the memory do not depend on the machine's load; the time does, and is
-    # recorded, not asserted
+    # recorded, not asserted. The memory asserted is the report's own process (the largest): the
+    # sum over it and its forked workers counts their shared pages once per process
     assert page_mb < MAX_PAGE_MB
-    assert memory.total_mb < MAX_RSS_MB
+    assert memory.own_mb < MAX_RSS_MB
 
 
 def test_bytes_per_trial(scale_store):
