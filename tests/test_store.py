@@ -42,6 +42,8 @@ def documented_columns() -> dict[str, set[str]]:
         heading = re.match(r"## `(\w+)`", line)
         if heading:
             current = tables.setdefault(heading.group(1), set())
+        elif line.startswith("## "):  # a section that is no table's ("## Size")
+            current = None
         elif current is not None and line.startswith("| ") and not line.startswith("| ---"):
             cell = line.split("|")[1].strip()
             if cell != "column":
