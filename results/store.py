@@ -12,6 +12,7 @@ stored so far are saved to a new file beside it (`StoreGone`), never left in a d
 
 from __future__ import annotations
 
+import base64
 import contextlib
 import json
 import os
@@ -33,6 +34,7 @@ from antbench.results.schema import (
     WIDE_VIEW,
     damaged,
     integrity_problem,
+    statements,
     version_mismatch,
 )
 from antbench.results.values import canonical_json, now_iso
@@ -78,10 +80,6 @@ def _label_row(run_id: int, position: int, entry: Any) -> tuple[Any, ...]:
     )
 
 
-def _sql_text(text: str) -> str:
-    return "'" + text.replace("'", "''") + "'"
-
-
 def _sql_name(text: str) -> str:
     return '"' + text.replace('"', '""') + '"'
 
@@ -107,6 +105,7 @@ class ResultStore:
         # set by `begin_run`
         self.field_policy = DEFAULT_POLICY
         self._gone: str | None = None  # set once the file is found removed (check_in_place)
+        self.metric_ids: dict[str, int] = {}  # metric name -> its id in `trial_values`
         self.lock = StoreLock(self.path).acquire()
         try:
             self._open()
@@ -131,7 +130,7 @@ class ResultStore:
             }
             if tables and "meta" not in tables:
                 raise StoreError(f"{path}: an SQLite file, but not an antbench results store")
-            mismatch = version_mismatch(conn, path) if "meta" in tables else None
+            mismatch = version_mismatch(conn, path, writing=True) if "meta" in tables else None
             if mismatch:
                 raise StoreError(mismatch)
         except sqlite3.DatabaseError as error:
@@ -168,14 +167,13 @@ class ResultStore:
         if tables and "meta" not in tables:
             raise StoreError(f"{self.path}: an SQLite file, but not an antbench results store")
         if "meta" in tables:
-            mismatch = version_mismatch(self.conn, self.path)
+            mismatch = version_mismatch(self.conn, self.path, writing=True)
             if mismatch:
                 raise StoreError(mismatch)
         with self.conn:
             self.conn.execute("BEGIN")
-            for statement in SCHEMA.split(";"):
-                if statement.strip():
-                    self.conn.execute(statement)
+            for statement in statements(SCHEMA):
+                self.conn.execute(statement)
             for table, added in ADDED_COLUMNS.items():
                 present = set(_columns(self.conn, table))
                 for name, kind in added:
@@ -200,14 +198,24 @@ class ResultStore:
                 "SET declaration_json = excluded.declaration_json",
                 (metric.name, canonical_json(metric.declaration())),
             )
+            self._metric_id(metric.name)
         self._wide_view()
+
+    def _metric_id(self, name: str) -> int:
+        """The metric's integer id in `trial_values` (given on its first use, then kept)."""
+        known = self.metric_ids.get(name)
+        if known is None:
+            self.conn.execute("INSERT OR IGNORE INTO metric_ids (name) VALUES (?)", (name,))
+            found = self.conn.execute("SELECT metric_id FROM metric_ids WHERE name = ?", (name,))
+            known = self.metric_ids[name] = int(found.fetchone()[0])
+        return known
 
     def _wide_view(self) -> None:
         """The wide view: `trials` with one column per declared metric, for SQL users."""
         names = [r[0] for r in self.conn.execute("SELECT name FROM metrics ORDER BY rowid")]
         columns = "".join(
-            f", (SELECT value FROM trial_metrics m WHERE m.trial_key = t.trial_key "
-            f"AND m.metric = {_sql_text(name)}) AS {_sql_name(name)}"
+            f", (SELECT value FROM trial_values v WHERE v.trial_id = t.trial_id "
+            f"AND v.metric_id = {self._metric_id(name)}) AS {_sql_name(name)}"
             for name in names
         )
         self.conn.execute(f"DROP VIEW IF EXISTS {WIDE_VIEW}")
@@ -422,9 +430,9 @@ class ResultStore:
         with self.conn:
             self.conn.execute("BEGIN")
             if supersede:
-                self._supersede(run_id, values)
+                trial_id = self._supersede(run_id, values)
             else:
-                self._insert_trial(values, row)
+                trial_id = self._insert_trial(values, row)
             for name in metrics.keys() - self.declared:  # a worker with other metric plugins
                 self.conn.execute(
                     "INSERT OR IGNORE INTO metrics VALUES (?, ?)",
@@ -432,8 +440,8 @@ class ResultStore:
                 )
                 self.declared.add(name)
             self.conn.executemany(
-                "INSERT INTO trial_metrics VALUES (?, ?, ?)",
-                [(values["trial_key"], name, float(value)) for name, value in metrics.items()],
+                "INSERT INTO trial_values VALUES (?, ?, ?)",
+                [(trial_id, self._metric_id(name), float(v)) for name, v in metrics.items()],
             )
             if self.field_policy != "none":
                 self.conn.executemany(
@@ -451,10 +459,11 @@ class ResultStore:
         self.check_in_place()
         return True
 
-    def _insert_trial(self, values: dict[str, Any], row: Mapping[str, Any]) -> None:
+    def _insert_trial(self, values: dict[str, Any], row: Mapping[str, Any]) -> int:
+        """Insert the trial's row; returns its `trial_id`."""
         names = list(values)
         try:
-            self.conn.execute(
+            cursor = self.conn.execute(
                 f"INSERT INTO trials ({', '.join(names)}) VALUES ({', '.join('?' * len(names))})",
                 [values[n] for n in names],
             )
@@ -467,6 +476,7 @@ class ResultStore:
                 f"{self.path}: trial {self._shown(row)} is stored already; it was not written "
                 f"a second time ({error})"
             ) from None
+        return int(cursor.lastrowid)
 
     @staticmethod
     def _shown(row: Mapping[str, Any]) -> str:
@@ -475,7 +485,7 @@ class ResultStore:
             f"{str(row.get('problem_key', ''))[:12]}, seed {row.get('seed')})"
         )
 
-    def _supersede(self, run_id: int, values: dict[str, Any]) -> None:
+    def _supersede(self, run_id: int, values: dict[str, Any]) -> int:
         """Move the stored infrastructure crash of `values`' trial, with its metrics, into
         `superseded_trials` and write `values` over it (in the caller's transaction)."""
         key = values["trial_key"]
@@ -490,6 +500,11 @@ class ResultStore:
                 "infrastructure; its stored row was kept and the new one not written"
             )
         stored = dict(zip([d[0] for d in cursor.description], old, strict=True))
+        # a BLOB column (the path and trace arrays) as base64 text: JSON holds no bytes
+        stored = {
+            k: {"base64": base64.b64encode(v).decode("ascii")} if isinstance(v, bytes) else v
+            for k, v in stored.items()
+        }
         metrics = dict(
             self.conn.execute(
                 "SELECT metric, value FROM trial_metrics WHERE trial_key = ?", (key,)
@@ -500,13 +515,15 @@ class ResultStore:
             "row_json, metrics_json) VALUES (?, ?, ?, ?, ?)",
             (key, now_iso(), run_id, canonical_json(stored), canonical_json(metrics)),
         )
-        for table in ("trial_metrics", "trial_fields"):
-            self.conn.execute(f"DELETE FROM {table} WHERE trial_key = ?", (key,))
-        columns = [c for c in self.trial_columns if c != "trial_key"]
+        trial_id = int(stored["trial_id"])
+        self.conn.execute("DELETE FROM trial_values WHERE trial_id = ?", (trial_id,))
+        self.conn.execute("DELETE FROM trial_fields WHERE trial_key = ?", (key,))
+        columns = [c for c in self.trial_columns if c not in ("trial_key", "trial_id")]
         self.conn.execute(
             f"UPDATE trials SET {', '.join(f'{c} = ?' for c in columns)} WHERE trial_key = ?",
             [*(values.get(c) for c in columns), key],
         )
+        return trial_id
 
     def add_seeds(self, trials: Any) -> None:
         """Record the seeds stored trials stand for (a deterministic planner's one run per
@@ -523,9 +540,9 @@ class ResultStore:
         seed: index (n - 1) // 2, the report's representative path), else the lowest seed.
         Returns the number of trials whose fields were deleted."""
         rows = self.conn.execute(
-            "SELECT t.trial_key, t.planner_label, t.problem_key, t.seed, t.success, m.value "
-            "FROM trials t LEFT JOIN trial_metrics m ON m.trial_key = t.trial_key "
-            "AND m.metric = 'length' "
+            "SELECT t.trial_key, t.planner_label, t.problem_key, t.seed, t.success, v.value "
+            "FROM trials t LEFT JOIN trial_values v ON v.trial_id = t.trial_id "
+            f"AND v.metric_id = {self._metric_id('length')} "
             "WHERE t.trial_key IN (SELECT DISTINCT trial_key FROM trial_fields)"
         ).fetchall()
         groups: dict[tuple[str, str], list[tuple[Any, ...]]] = {}
