@@ -16,11 +16,13 @@ parameters) once, when it is made; `solve` hands them to the engine.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from typing import ClassVar
 
 from antbench.maps.checks import Checker
 from antbench.maps.turning import PAPER_TURNING_OPERATOR
 from antbench.planners.aco.counters import METRICS
+from antbench.planners.aco.hooks import ColonyTables, cached_tables
 from antbench.planners.aco.settings import UNLIMITED, ColonySettings
 from antbench.planners.api import Budget, Capabilities, MetricSpec, Planner, Problem, Result
 from antbench.planners.errors import InvalidParameterError
@@ -77,6 +79,12 @@ class ColonyPlanner(Planner):
         "from the candidate cell to the goal ('goal': this project's choice, measured better for "
         "every colony)",
         choices=("goal", "step"),
+    )
+    goal_distance: float = param(
+        0.5,
+        "heuristic 'goal': how far the goal cell counts from itself (0.5, half the shortest "
+        "move; the classic MATLAB colony's eta_goal = 100 is 0.01)",
+        above=0,
     )
     turning_operator: tuple[float, ...] | None = param(
         None,
@@ -176,8 +184,10 @@ class ColonyPlanner(Planner):
     )
     pheromone: str = param(
         "directed",
-        "deposits on the walked direction of each move ('directed') or on both ('symmetric')",
-        choices={"directed": False, "symmetric": True},
+        "deposits on the walked direction of each move ('directed'), on both ('symmetric'), or "
+        "on the cells ('cell': every legal edge into each cell of the path, the start included, "
+        "so that tau is one value per cell; MAACO)",
+        choices={"directed": False, "symmetric": True, "cell": False},
         target="symmetric",
     )
     turn_cost_in: str = param(
@@ -221,9 +231,37 @@ class ColonyPlanner(Planner):
     pheromone_bounds: str = param(
         "none",
         "'mmas': tau held in [tau_min, tau_max] (MAX-MIN; needs evaporation_on 'all'), "
-        "every edge at tau_max from the first path on",
-        choices={"none": False, "mmas": True},
+        "every edge at tau_max from the first path on; 'ratio': the same with tau_max = "
+        "1 / (keep L_best) and tau_min = tau_max / tau_min_ratio, never reset (Winsleo, MAACO)",
+        choices={"none": False, "mmas": True, "ratio": True},
         target="bounded",
+    )
+    tau_min_ratio: float = param(
+        100.0, "pheromone_bounds 'ratio': tau_min = tau_max / tau_min_ratio", above=1
+    )
+    deposit_turn_q: float = param(
+        0.0,
+        "a second deposit term: an ant adds deposit_turn_q / T with T its path's turn cost "
+        "(Winsleo's Q3 / bend sum; T = 0 deposits tau_max); needs pheromone bounds; 0 = off",
+        minimum=0,
+    )
+    best_ties: str = param(
+        "earliest",
+        "among paths of equal cost (within 1e-9) the best is the 'earliest' found, or the one "
+        "with 'fewer_turns' (heading changes; MAACO)",
+        choices=("earliest", "fewer_turns"),
+    )
+    greedy_tolerance: float = param(
+        0.0,
+        "the greedy choice counts a candidate within this of the running maximum (true weights, "
+        "candidates in the variant's order) as tied with it; 0 = exact ties (MAACO's code: 1e-9)",
+        minimum=0,
+    )
+    uniform_below: float = param(
+        0.0,
+        "the roulette draws uniformly when the candidates' summed true weight is below this "
+        "(MAACO's code: 1e-9); 0 = off",
+        minimum=0,
     )
     p_best: float = param(
         0.05, "MAX-MIN's p_best, which sets tau_min", above=0, below=1, target="p_best"
@@ -295,7 +333,10 @@ class ColonyPlanner(Planner):
         if self.reinit_branching is not None and self.reinit_after is None:
             rule = "needs reinit_after (the iterations without a better path before a reset)"
             raise check.fail("reinit_branching", self.reinit_branching, rule)
-        if self.pheromone_bounds == "mmas" and self.evaporation_on != "all":
+        if self.deposit_turn_q > 0 and self.pheromone_bounds == "none":
+            rule = "needs pheromone bounds (a path without turns deposits +inf, held at tau_max)"
+            raise check.fail("deposit_turn_q", self.deposit_turn_q, rule)
+        if self.pheromone_bounds != "none" and self.evaporation_on != "all":
             rule = 'needs evaporation_on="all" (the bounds follow every edge)'
             raise check.fail("pheromone_bounds", self.pheromone_bounds, rule)
         if self.global_best_every is not None and self.deposit != "iteration_best":
@@ -325,6 +366,16 @@ class ColonyPlanner(Planner):
             beta=self.beta,
             turning_operator=self.turning_operator,
             stage_bounds=self.stage_bounds,
+            goal_distance=self.goal_distance,
+            hooks={
+                "greedy_tolerance": self.greedy_tolerance,
+                "uniform_below": self.uniform_below,
+                "ratio_bounds": self.pheromone_bounds == "ratio",
+                "tau_min_ratio": self.tau_min_ratio,
+                "deposit_turn_q": self.deposit_turn_q,
+                "cell_deposit": self.pheromone == "cell",
+                "fewer_turns": self.best_ties == "fewer_turns",
+            },
         )
 
     @property
@@ -332,10 +383,22 @@ class ColonyPlanner(Planner):
         """What the engine runs, built when the planner was made."""
         return self._settings  # type: ignore[attr-defined]
 
+    def colony_tables(self, problem: Problem, iterations: int) -> ColonyTables | None:
+        """The variant hook: per-problem tables (`antbench.planners.aco.hooks.ColonyTables`: an
+        additive heuristic, a turn-cost table, initial pheromone, orientation tiers, a q0
+        schedule, a candidate order) for a published variant that the fields cannot express.
+        None (here): the fields alone. Override it in a subclass; it is called once per map,
+        query and iteration count in a process (cached), and its tables are checked before the
+        kernel runs. docs/plugins.md, "Adding an ACO variant"."""
+        return None
+
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
         from antbench.planners.aco.engine import solve_colony
 
-        return solve_colony(self.settings, problem, budget, seed)
+        variant = None
+        if type(self).colony_tables is not ColonyPlanner.colony_tables:
+            variant = partial(cached_tables, self)
+        return solve_colony(self.settings, problem, budget, seed, variant, self.name)
 
 
 def _declared(cls: type, name: str) -> Param:

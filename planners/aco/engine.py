@@ -15,7 +15,7 @@ import numpy as np
 
 from antbench.maps.grid import GridMap
 from antbench.maps.turning import PAPER_TURNING_OPERATOR
-from antbench.planners.aco import fields, kernel, setup_cache
+from antbench.planners.aco import fields, hooks, kernel, setup_cache
 from antbench.planners.aco.counters import COUNTERS
 from antbench.planners.aco.settings import ColonySettings
 from antbench.planners.api import Budget, Problem, Result, Status, Trace
@@ -55,16 +55,29 @@ def _seed_state(seed: int) -> np.ndarray:
     return np.random.SeedSequence(int(seed) & ((1 << 128) - 1)).generate_state(1, np.uint64)
 
 
-def solve_colony(settings: ColonySettings, problem: Problem, budget: Budget, seed: int) -> Result:
-    """Run one colony on one query within the budget; the common body of every colony planner."""
-    return _run(settings, problem, budget, seed)[0]
+def solve_colony(
+    settings: ColonySettings,
+    problem: Problem,
+    budget: Budget,
+    seed: int,
+    variant: hooks.TablesFn | None = None,
+    name: str = "aco",
+) -> Result:
+    """Run one colony on one query within the budget; the common body of every colony planner.
+    `variant(problem, iterations)`: the planner's per-problem tables (`hooks.ColonyTables`), or
+    None; `name` names the planner in a table's error."""
+    return _run(settings, problem, budget, seed, variant, name)[0]
 
 
 def pheromone_after(
-    settings: ColonySettings, problem: Problem, budget: Budget, seed: int
+    settings: ColonySettings,
+    problem: Problem,
+    budget: Budget,
+    seed: int,
+    variant: hooks.TablesFn | None = None,
 ) -> np.ndarray:
     """The true pheromone tau[r, c, k] on move k of `motion.offsets` after a run (for tests)."""
-    tau = _run(settings, problem, budget, seed)[1]
+    tau = _run(settings, problem, budget, seed, variant)[1]
     return tau.reshape(*problem.map.shape, len(problem.map.motion.offsets))
 
 
@@ -105,7 +118,12 @@ def _branching_stats(branching: np.ndarray) -> dict[str, float]:
 
 
 def _run(
-    settings: ColonySettings, problem: Problem, budget: Budget, seed: int
+    settings: ColonySettings,
+    problem: Problem,
+    budget: Budget,
+    seed: int,
+    variant: hooks.TablesFn | None = None,
+    name: str = "aco",
 ) -> tuple[Result, np.ndarray]:
     _load_kernel(settings)
     own = settings.kernel
@@ -129,11 +147,23 @@ def _run(
     # whole-map tables: built once per map (and goal) in this process, read-only (setup_cache)
     moves = setup_cache.move_tables(grid)
     legal, move_delta, step_len = moves.legal, moves.move_delta, moves.step_len
-    eta_beta = setup_cache.heuristic_weight(grid, problem.goal, settings.heuristic, settings.beta)
+    tables = None if variant is None else variant(problem, iterations)
+    tables = hooks.checked(name, tables, legal, n_moves, iterations)
+    if tables is not None and tables.distance is not None:
+        eta_beta = legal.astype(np.float64)  # the walk computes eta per candidate (hooks)
+    else:
+        eta_beta = setup_cache.heuristic_weight(
+            grid, problem.goal, settings.heuristic, settings.beta, settings.goal_distance
+        )
     turn_beta, turn_cost = setup_cache.turn_tables(
         offsets, settings.turning_operator, settings.beta, PAPER_TURNING_OPERATOR
     )
-    tau = np.full(h * w * n_moves, own["tau0"], dtype=np.float64)
+    if tables is not None and tables.turn_cost is not None:
+        turn_cost = tables.turn_cost
+    if tables is not None and tables.tau_init is not None:
+        tau = tables.tau_init.copy()
+    else:
+        tau = np.full(h * w * n_moves, own["tau0"], dtype=np.float64)
     early_end, late_start = _stage_bounds(settings, iterations)
 
     # every row is written for each iteration run, and only those are read: np.empty touches no
@@ -185,6 +215,7 @@ def _run(
             frame_len=frame_len,
             marked=marked,
         ),
+        hooks=hooks.build(settings.hooks, tables, h * w, n_moves, settings.beta),
     )
     best_len = kernel.run_colony(run)
 

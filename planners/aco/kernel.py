@@ -34,6 +34,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, objmode
 
+from antbench.planners.aco.hooks import Hooks
+
 # Indices of the int64 `stats` output.
 ANT_STEPS = 0
 ITERATIONS_RUN = 1
@@ -216,6 +218,7 @@ def _stagnation(
     use_turn: bool,
     floor_w: float,
     eta_beta: np.ndarray,
+    hooks: Hooks,
 ) -> float:
     """Mean normalised entropy of the choice at each cell of the best path (1 uniform, 0 settled).
 
@@ -234,6 +237,8 @@ def _stagnation(
             edge = cell * n_moves + k
             if legal[edge] and closed[cell + move_delta[k]] < open_below:
                 w = max(weight[edge], floor_w * eta_beta[edge])
+                if hooks.additive:
+                    w *= (hooks.distance[edge] + hooks.turn_add[heading, k]) ** hooks.neg_beta
                 s += w * (turn_beta[heading, k] if use_turn else 1.0)
                 count += 1
         if count < 2 or s <= 0.0:
@@ -243,6 +248,8 @@ def _stagnation(
             edge = cell * n_moves + k
             if legal[edge] and closed[cell + move_delta[k]] < open_below:
                 w = max(weight[edge], floor_w * eta_beta[edge])
+                if hooks.additive:
+                    w *= (hooks.distance[edge] + hooks.turn_add[heading, k]) ** hooks.neg_beta
                 p = w * (turn_beta[heading, k] if use_turn else 1.0) / s
                 if p > 0.0:
                     h -= p * math.log(p)
@@ -338,6 +345,45 @@ def _deposit_path(
                 n_touched += 1
             delta[back] += amount
     return n_touched
+
+
+@njit(cache=True)
+def _deposit_cells(
+    path: np.ndarray,
+    plen: int,
+    amount: float,
+    legal: np.ndarray,
+    move_delta: np.ndarray,
+    reverse_move: np.ndarray,
+    delta: np.ndarray,
+    touched: np.ndarray,
+    n_touched: int,
+) -> int:
+    """Pheromone on cells (`pheromone="cell"`): `amount` on every legal edge into every cell of
+    a path, the start included, so that all edges into a cell hold one value; returns the new
+    count of touched edges. Legal moves are symmetric, so the edge into `cell` by move k exists
+    when the move back, reverse_move[k], is legal from `cell`."""
+    n_moves = move_delta.size
+    for i in range(plen):
+        cell = path[i]
+        for k in range(n_moves):
+            back = reverse_move[k]
+            if legal[cell * n_moves + back]:
+                edge = (cell + move_delta[back]) * n_moves + k
+                if delta[edge] == 0.0:
+                    touched[n_touched] = edge
+                    n_touched += 1
+                delta[edge] += amount
+    return n_touched
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _turn_count(path_dir: np.ndarray, length: int) -> int:
+    """Heading changes along a walked path (`best_ties="fewer_turns"`)."""
+    n = 0
+    for i in range(2, length):
+        n += path_dir[i] != path_dir[i - 1]
+    return n
 
 
 @njit(cache=True)
@@ -542,6 +588,7 @@ class ColonyRun(NamedTuple):
     settings: KernelSettings
     query: RunQuery
     outputs: RunOutputs
+    hooks: Hooks  # the variants' hooks (antbench.planners.aco.hooks), all off for the built-ins
 
 
 class Work(NamedTuple):
@@ -677,18 +724,18 @@ def _choose_move(
     mode: int,
     total: float,
     count: int,
-    cur: int,
-    base: int,
-    walk: int,
-    closed: np.ndarray,
-    legal: np.ndarray,
-    move_delta: np.ndarray,
     cum: np.ndarray,
     cand_w: np.ndarray,
+    cand_ok: np.ndarray,
+    order: np.ndarray,
+    tolerance: float,
+    true_factor: float,
 ) -> tuple[np.uint64, int]:
-    """The choice of one move among the candidates (count open, total weight), by `mode`:
-    the paper's roulette, a uniform draw among the open moves, or the most attractive move."""
-    n_moves = move_delta.size
+    """The choice of one move among the candidates (count open, cand_ok[k] for each, total
+    weight), by `mode`: the paper's roulette, a uniform draw among the open moves, or the most
+    attractive move (candidates met in `order`; with `tolerance` > 0 a candidate within it of the
+    running maximum, in true weights cand_w * true_factor, ties with it: MAACO's code)."""
+    n_moves = cand_w.size
     state, u = next_uniform(state)
     if mode == MODE_ROULETTE:
         # The paper's roulette: subtract each probability from R until R <= 0, i.e. the first
@@ -701,7 +748,7 @@ def _choose_move(
         nth = min(int(u * count), count - 1)
         k = 0
         while True:
-            if closed[cur + move_delta[k] * legal[base + k]] < walk:
+            if cand_ok[k]:
                 if nth == 0:
                     break
                 nth -= 1
@@ -710,13 +757,17 @@ def _choose_move(
         # The most probable move; ties broken uniformly by a second draw.
         k = -1
         ties = 0
-        for j in range(n_moves):
-            if closed[cur + move_delta[j] * legal[base + j]] >= walk:
+        top = 0.0
+        for i in range(n_moves):
+            j = order[i]
+            if not cand_ok[j]:
                 continue
-            if k < 0 or cand_w[j] > cand_w[k]:
+            value = cand_w[j] * true_factor if tolerance > 0.0 else cand_w[j]
+            if k < 0 or value > top:
                 k = j
+                top = value
                 ties = 1
-            elif cand_w[j] == cand_w[k]:
+            elif value == top or abs(value - top) < tolerance:
                 ties += 1
                 state, u = next_uniform(state)
                 if u * ties < 1.0:
@@ -906,6 +957,20 @@ def _walk(
     symmetric = settings.symmetric
     max_steps = settings.max_steps
     stats = run.outputs.stats
+    hooks = run.hooks
+    additive, tiers, tier = hooks.additive, hooks.tiers, hooks.tier
+    distance, turn_add, neg_beta, cand_ok = (
+        hooks.distance,
+        hooks.turn_add,
+        hooks.neg_beta,
+        hooks.cand_ok,
+    )
+    if hooks.q0_at.size > 0:
+        q0 = hooks.scratch[0]  # this iteration's, set by `_iteration`
+        use_q0 = q0 > 0.0
+    uniform_below, tolerance = hooks.uniform_below, hooks.greedy_tolerance
+    # true weight = stored weight * scale^alpha (the thresholds of MAACO's code read true ones)
+    true_factor = scale**settings.alpha if uniform_below > 0.0 or tolerance > 0.0 else 1.0
 
     cur = start
     path[0] = start
@@ -942,15 +1007,27 @@ def _walk(
         count = 0
         total = 0.0
         base = cur * n_moves
+        lowest = 0
+        if tiers:  # only the open moves of the lowest tier present count
+            lowest = 255
+            for k in range(n_moves):
+                edge = base + k
+                if closed[cur + move_delta[k] * legal[edge]] < walk and tier[edge] < lowest:
+                    lowest = tier[edge]
         for k in range(n_moves):
             edge = base + k
             ok = closed[cur + move_delta[k] * legal[edge]] < walk
+            if tiers:
+                ok = ok and tier[edge] == lowest
             count += ok
             w = weight[edge]
             if bounded:
                 w = max(w, floor_w * eta_beta[edge])
+            if additive and ok:
+                w = w * (distance[edge] + turn_add[heading, k]) ** neg_beta
             w = w * turn_beta[heading, k] if use_turn else w
             w = w if ok else 0.0
+            cand_ok[k] = ok
             cand_w[k] = w
             total += w
             cum[k] = total
@@ -996,8 +1073,10 @@ def _walk(
             n_roulette += 1
             if not (total > 0.0 and total < math.inf):
                 mode = MODE_RANDOM  # weights unusable: fall back to a uniform choice
+            elif total * true_factor < uniform_below:
+                mode = MODE_RANDOM  # MAACO's code: uniform below an absolute threshold
         state, k = _choose_move(
-            state, mode, total, count, cur, base, walk, closed, legal, move_delta, cum, cand_w
+            state, mode, total, count, cum, cand_w, cand_ok, hooks.order, tolerance, true_factor
         )
         if local_update:
             _local_update(run, work, base + k, tau0, scale)
@@ -1041,6 +1120,34 @@ def _copy(source: np.ndarray, target: np.ndarray, n: int) -> None:
 
 
 @njit(cache=True, inline="always", _nrt=False)
+def _amount(q: float, cost: float, turn_q: float, turns: float) -> float:
+    """Eq. 3's deposit Q / cost, plus turn_q / turns with `deposit_turn_q` (Winsleo's bend term;
+    a path without turns deposits +inf, which the bounds the option needs make tau_max)."""
+    amount = q / cost if cost > 0.0 else q
+    if turn_q > 0.0:
+        amount += turn_q / turns if turns > 0.0 else math.inf
+    return amount
+
+
+@njit(cache=True, inline="always", _nrt=False)
+def _deposit(
+    run: ColonyRun, work: Work, path: np.ndarray, path_dir: np.ndarray, plen: int, amount: float
+) -> int:
+    """`amount` on a path's edges (eq. 3), or on its cells with `pheromone="cell"`; returns the
+    new count of touched edges."""
+    tables, counts = run.tables, work.counts
+    if run.hooks.cell_deposit:
+        return _deposit_cells(
+            path, plen, amount, tables.legal, tables.move_delta, tables.reverse_move,
+            work.delta, work.touched, counts[C_TOUCHED],
+        )  # fmt: skip
+    return _deposit_path(
+        path, path_dir, plen, amount, tables.move_delta.size, tables.reverse_move,
+        run.settings.symmetric, work.delta, work.touched, counts[C_TOUCHED],
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always", _nrt=False)
 def _take_path(run: ColonyRun, work: Work, plen: int, it: int) -> None:
     """An ant reached the goal with work.path[:plen]: its costs (length plus the weighted turn
     cost, as the best-path choice and as the deposit read it), the iteration's and the run's
@@ -1062,7 +1169,15 @@ def _take_path(run: ColonyRun, work: Work, plen: int, it: int) -> None:
             _copy(path, work.first_path, plen)
         elif not _same_as_first(work, plen):
             counts[C_ONE_PATH] = 0
-    if cost < floats[F_BEST_COST]:
+    hooks = run.hooks
+    better = cost < floats[F_BEST_COST]
+    n_turns = 0
+    if hooks.fewer_turns:  # equal cost within 1e-9: fewer heading changes wins (MAACO)
+        n_turns = _turn_count(path_dir, plen)
+        if not better and abs(cost - floats[F_BEST_COST]) < 1e-9:
+            better = n_turns < hooks.scratch[1]
+    if better:
+        hooks.scratch[1] = n_turns
         floats[F_BEST_COST] = cost
         floats[F_BEST_LENGTH] = length
         floats[F_BEST_DEPOSIT_COST] = deposit_cost
@@ -1072,11 +1187,8 @@ def _take_path(run: ColonyRun, work: Work, plen: int, it: int) -> None:
         outputs.stats[ITERATION_OF_BEST] = it + 1  # counted from 1, as the trace is
         counts[C_LAST_CHANGE] = it
     if settings.deposit == DEPOSIT_ALL:
-        amount = settings.q / deposit_cost if deposit_cost > 0.0 else settings.q
-        counts[C_TOUCHED] = _deposit_path(
-            path, path_dir, plen, amount, tables.move_delta.size, tables.reverse_move,
-            settings.symmetric, work.delta, work.touched, counts[C_TOUCHED],
-        )  # fmt: skip
+        amount = _amount(settings.q, deposit_cost, hooks.deposit_turn_q, turns)
+        counts[C_TOUCHED] = _deposit(run, work, path, path_dir, plen, amount)
     elif settings.deposit == DEPOSIT_ITERATION_BEST and deposit_cost < floats[F_IT_BEST_DEPOSIT]:
         floats[F_IT_BEST_DEPOSIT] = deposit_cost
         counts[C_IB_LEN] = plen
@@ -1115,11 +1227,11 @@ def _deposit_one_path(run: ColonyRun, work: Work, it: int) -> None:
     else:
         cost, src, src_dir = floats[F_IT_BEST_DEPOSIT], work.ib_path, work.ib_dir
         src_len = counts[C_IB_LEN]
-    amount = settings.q / cost if cost > 0.0 else settings.q
-    counts[C_TOUCHED] = _deposit_path(
-        src, src_dir, src_len, amount, run.tables.move_delta.size, run.tables.reverse_move,
-        settings.symmetric, work.delta, work.touched, counts[C_TOUCHED],
-    )  # fmt: skip
+    turns = 0.0
+    if run.hooks.deposit_turn_q > 0.0:
+        _length, turns = _path_cost(src_dir, src_len, run.tables.step_len, run.tables.turn_cost)
+    amount = _amount(settings.q, cost, run.hooks.deposit_turn_q, turns)
+    counts[C_TOUCHED] = _deposit(run, work, src, src_dir, src_len, amount)
 
 
 @njit(cache=True, _nrt=False)
@@ -1138,10 +1250,15 @@ def _update_trails(run: ColonyRun, work: Work, it: int, had_best: bool) -> None:
         deposited_only_update(tau_stored, scale, delta, touched, n_touched, keep)
     elif settings.bounded and best_len > 0:
         tau_min_old = floats[F_TAU_MIN]
-        tau_max, tau_min = _mmas_bounds(
-            settings.q, keep, floats[F_BEST_DEPOSIT_COST], best_len - 1, tables.move_delta.size,
-            settings.p_best,
-        )  # fmt: skip
+        if run.hooks.ratio_bounds:
+            # pheromone_bounds="ratio" (Winsleo, MAACO): tau_max = 1 / (keep L_best), a fixed ratio
+            tau_max = 1.0 / (keep * floats[F_BEST_LENGTH])
+            tau_min = tau_max / run.hooks.tau_min_ratio
+        else:
+            tau_max, tau_min = _mmas_bounds(
+                settings.q, keep, floats[F_BEST_DEPOSIT_COST], best_len - 1,
+                tables.move_delta.size, settings.p_best,
+            )  # fmt: skip
         if not had_best:
             # MAX-MIN starts every edge at tau_max; here from the first path on
             for i in range(n_touched):
@@ -1248,7 +1365,7 @@ def _record_iteration(run: ColonyRun, work: Work, it: int, walk: int) -> None:
         _stagnation(
             outputs.best_path, outputs.best_dir, best_len, tables.legal, tables.move_delta,
             work.closed, walk + 1, work.weight, tables.turn_beta, settings.use_turn,
-            floats[F_FLOOR_W], tables.eta_beta,
+            floats[F_FLOOR_W], tables.eta_beta, run.hooks,
         )
         if best_len > 0
         else math.nan
@@ -1292,6 +1409,9 @@ def _iteration(
     floats[F_IT_BEST] = math.inf
     floats[F_IT_BEST_DEPOSIT] = math.inf
     floats[F_COST_SUM] = 0.0
+    q0_at = run.hooks.q0_at
+    if q0_at.size > 0:  # a q0 per iteration (MAACO's schedule)
+        run.hooks.scratch[0] = q0_at[min(it, q0_at.size - 1)]
     had_best = counts[C_BEST_LEN] > 0
 
     for _ant in range(settings.ants):

@@ -8,7 +8,7 @@ types (`configs` imports `engine` only to call it, inside `solve`).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 # What "no limit" is to the kernel for a count (a walk's steps back, its length).
@@ -31,3 +31,6 @@ class ColonySettings:
     beta: float
     turning_operator: tuple[float, ...] | None
     stage_bounds: tuple[float, float]  # fractions of the run's iterations
+    goal_distance: float = 0.5  # how far the goal counts from itself in the "goal" heuristic
+    # the variants' hooks set by parameters (`hooks.PARAMETER_HOOKS`: name -> value), off if absent
+    hooks: Mapping[str, Any] = field(default_factory=dict)

@@ -77,13 +77,18 @@ def move_tables(grid: GridMap) -> MoveTables:
     return found  # type: ignore[return-value]
 
 
-def heuristic_weight(grid: GridMap, goal: tuple[int, int], kind: str, beta: float) -> np.ndarray:
-    """`tables.heuristic_weight(grid, goal, kind, beta)`, read-only and cached. The "step" kind
-    does not depend on the goal, so all goals share one entry."""
+def heuristic_weight(
+    grid: GridMap, goal: tuple[int, int], kind: str, beta: float, goal_distance: float = 0.5
+) -> np.ndarray:
+    """`tables.heuristic_weight(grid, goal, kind, beta, goal_distance)`, read-only and cached.
+    The "step" kind does not depend on the goal, so all goals share one entry."""
     key = ("eta", grid.key, None if kind == "step" else tuple(goal), kind, float(beta))
-    eta, _cached = _cache.get_or_build(
-        key, lambda: _read_only(tables.heuristic_weight(grid, goal, kind, float(beta))), _nbytes
-    )
+    key += (float(goal_distance),) if kind == "goal" else ()
+
+    def build() -> np.ndarray:
+        return _read_only(tables.heuristic_weight(grid, goal, kind, float(beta), goal_distance))
+
+    eta, _cached = _cache.get_or_build(key, build, _nbytes)
     return eta  # type: ignore[return-value]
 
 

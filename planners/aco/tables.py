@@ -32,13 +32,16 @@ def operator_table(offsets: tuple[tuple[int, int], ...], operator: tuple[float, 
     return table
 
 
-def heuristic_weight(grid: GridMap, goal: tuple[int, int], kind: str, beta: float) -> np.ndarray:
+def heuristic_weight(
+    grid: GridMap, goal: tuple[int, int], kind: str, beta: float, goal_distance: float = 0.5
+) -> np.ndarray:
     """eta^beta = (1 / d)^beta for every (cell, move), flat like the pheromone array; 0 if illegal.
 
     "step": d = d_ij, the length of the move (the paper's text). "goal": d = the straight-line
     distance from the move's target cell to the goal (this project's choice, not eq. 1; docs/aco.md
-    measures both); the goal cell itself
-    counts as 0.5 away, half the shortest move, so an ant next to the goal strongly prefers it.
+    measures both); the goal cell itself counts as `goal_distance` away (0.5 by default, half
+    the shortest move, so an ant next to the goal strongly prefers it; the classic MATLAB colony's
+    eta_goal = 100 is 0.01).
     The power is taken once per cell, not per move: this runs once per solve, over the whole map.
     """
     h, w = grid.shape
@@ -49,7 +52,7 @@ def heuristic_weight(grid: GridMap, goal: tuple[int, int], kind: str, beta: floa
         return np.where(legal, per_move, 0.0).reshape(-1)
     rows, cols = np.indices((h, w))
     dist = np.hypot(rows - goal[0], cols - goal[1])
-    dist[goal] = 0.5
+    dist[goal] = goal_distance
     cell_weight = dist**-beta
     padded = np.pad(cell_weight, 1, constant_values=0.0)
     per_move = [padded[1 + dr : 1 + dr + h, 1 + dc : 1 + dc + w] for dr, dc in offsets]
