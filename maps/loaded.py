@@ -15,7 +15,7 @@ from antbench.maps.grid import Cell, GridMap, MotionModel
 from antbench.maps.scenario import Scenario
 
 # Families group maps in reports.
-FAMILIES = ("paper", "random", "trap", "maze", "rooms", "movingai", "file")
+FAMILIES = ("paper", "literature", "random", "trap", "maze", "rooms", "movingai", "file")
 # The motion model under which MovingAI `.scen` optima (and the presets' stored ones) hold.
 SCEN_MOTION = MotionModel(connectivity=8, corner_cutting=False)
 

@@ -58,6 +58,9 @@ PRESETS: dict[str, Preset] = {
         Preset("paper-style-20a", "paper"),
         Preset("paper-style-20b", "paper"),
         Preset("trap-20", "trap"),
+        # published maps (issue 24): their source, licence and optima in their description lines
+        Preset("literature-winsleo-20", "literature"),
+        Preset("literature-winsleo-20b", "literature"),
         _made(
             "random",
             50,
