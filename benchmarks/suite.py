@@ -20,7 +20,12 @@ from typing import Any
 
 from antbench.benchmarks.errors import SuiteError
 from antbench.benchmarks.map_sources import MapSources, SuiteMap, short_text
-from antbench.benchmarks.suite_report import ReportPlan, check_claim_families, read_report
+from antbench.benchmarks.suite_report import (
+    ReportPlan,
+    check_claim_families,
+    check_published_maps,
+    read_report,
+)
 from antbench.benchmarks.suite_values import SuiteChecker
 from antbench.benchmarks.trials import Trial
 from antbench.maps.checks import BadValue
@@ -321,7 +326,12 @@ class _Parser:
         maps: list[SuiteMap] = []
         for i, entry in enumerate(maps_value):
             where = f"maps[{i}]"
-            maps.extend(self.sources.read(self.check.table(where, entry), where, motion))
+            table = dict(self.check.table(where, entry))
+            # a map's own motion model (a published map under its source's rule) or the suite's
+            own = (
+                self.motion(table.pop("motion"), f"{where}.motion") if "motion" in table else motion
+            )
+            maps.extend(self.sources.read(table, where, own))
         seen: dict[str, str] = {}
         for suite_map in maps:
             if suite_map.name in seen and seen[suite_map.name] != suite_map.grid.key:
@@ -330,6 +340,7 @@ class _Parser:
                 )
             seen[suite_map.name] = suite_map.grid.key
         check_claim_families(self.check, report, [suite_map.family for suite_map in maps])
+        check_published_maps(self.check, report, [suite_map.name for suite_map in maps])
         problems: dict[str, str] = {}
         for suite_map in maps:
             for problem in suite_map.problems:
@@ -359,13 +370,13 @@ class _Parser:
             return None
         return self.check.number(key, value, above=0)
 
-    def motion(self, value: Any) -> MotionModel:
-        table = self.check.table("motion", value)
-        self.check.known_keys(table, MOTION_KEYS, "motion.")
+    def motion(self, value: Any, key: str = "motion") -> MotionModel:
+        table = self.check.table(key, value)
+        self.check.known_keys(table, MOTION_KEYS, f"{key}.")
         connectivity = self.check.choice(
-            "motion.connectivity", table.get("connectivity", 8), (4, 8)
+            f"{key}.connectivity", table.get("connectivity", 8), (4, 8)
         )
-        cutting = self.check.flag("motion.corner_cutting", table.get("corner_cutting", False))
+        cutting = self.check.flag(f"{key}.corner_cutting", table.get("corner_cutting", False))
         return MotionModel(connectivity=connectivity, corner_cutting=cutting)
 
     def postprocess(self, key: str, value: Any) -> str | None:

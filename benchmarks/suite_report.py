@@ -22,7 +22,9 @@ from antbench.results.catalogue import (
 from antbench.results.claims import CLAIM_KEYS, EVERY_FAMILY
 from antbench.results.fields import DEFAULT_POLICY, POLICIES
 
-REPORT_KEYS = ("pheromone", "baseline", "compare", "metrics", "claims")
+REPORT_KEYS = ("pheromone", "baseline", "compare", "metrics", "claims", "published")
+# `[[report.published]]`: a source's own figures, shown beside the suite's (`report.literature`)
+PUBLISHED_KEYS = ("label", "map", "length", "source", "iteration_of_best", "runs")
 SUCCESS = "success"  # the trial's outcome, paired by McNemar's test beside the metrics
 
 
@@ -37,6 +39,8 @@ class ReportPlan:
     # claim key -> the map families that test it (`antbench.results.claims`); the others keep
     # their defaults
     claims: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    # the figures a label's source publishes per map, as declared (PUBLISHED_KEYS)
+    published: tuple[dict[str, Any], ...] = ()
 
     def stored(self) -> dict[str, Any]:
         """What the store keeps: the keys the suite set (pheromone always)."""
@@ -49,6 +53,8 @@ class ReportPlan:
             out["metrics"] = list(self.metrics)
         if self.claims:
             out["claims"] = {key: list(families) for key, families in self.claims}
+        if self.published:
+            out["published"] = [dict(entry) for entry in self.published]
         return out
 
 
@@ -86,7 +92,48 @@ def read_report(
         compare=tuple(pairs),
         metrics=_metrics(check, table.get("metrics", []), known),
         claims=_claims(check, table.get("claims", {})),
+        published=_published(check, table.get("published", []), labels),
     )
+
+
+def _published(check: SuiteChecker, raw: Any, labels: Sequence[str]) -> tuple[dict[str, Any], ...]:
+    """`[[report.published]]` entries: a suite label, a map name (checked against the suite's maps
+    by `check_published_maps`), a length > 0 and where it is published; optionally the iteration
+    of the best path (as the source gives it, e.g. "~13 of 50") and how many runs it is."""
+    if not isinstance(raw, list):
+        raise check.fail(
+            "report.published", raw, "must be an array of tables ([[report.published]])"
+        )
+    out = []
+    for i, entry in enumerate(raw):
+        where = f"report.published[{i}]"
+        table = check.table(where, entry)
+        check.known_keys(table, PUBLISHED_KEYS, f"{where}.")
+        for key in ("label", "map", "length", "source"):
+            if key not in table:
+                raise check.fail(f"{where}.{key}", None, "is required")
+        row: dict[str, Any] = {
+            "label": _label(check, f"{where}.label", table["label"], labels),
+            "map": check.text(f"{where}.map", table["map"]),
+            "length": check.number(f"{where}.length", table["length"], above=0),
+            "source": check.text(f"{where}.source", table["source"]),
+        }
+        if "iteration_of_best" in table:
+            row["iteration_of_best"] = check.text(
+                f"{where}.iteration_of_best", table["iteration_of_best"]
+            )
+        if "runs" in table:
+            row["runs"] = check.integer(f"{where}.runs", table["runs"], minimum=1)
+        out.append(row)
+    return tuple(out)
+
+
+def check_published_maps(check: SuiteChecker, plan: ReportPlan, maps: Sequence[str]) -> None:
+    """Every `[[report.published]]` map is one of the suite's maps."""
+    for i, entry in enumerate(plan.published):
+        if entry["map"] not in maps:
+            problem = unknown_name("map", entry["map"], sorted(set(maps)), "maps")
+            raise check.fail(f"report.published[{i}].map", entry["map"], problem)
 
 
 def _claims(check: SuiteChecker, raw: Any) -> tuple[tuple[str, tuple[str, ...]], ...]:
