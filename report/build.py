@@ -37,6 +37,7 @@ from antbench.report.figures.style import FORMATS, Styles, figure_stem, slug
 from antbench.report.figures.turns import turn_histogram_figure
 from antbench.report.findings import Evidence, findings
 from antbench.report.html import write_html
+from antbench.report.literature import literature_tables
 from antbench.report.markdown import write_markdown
 from antbench.report.owned import clear_owned, record_owned
 from antbench.report.paper_claims import CSV_COLUMNS as CLAIM_COLUMNS
@@ -233,6 +234,7 @@ def _tables(
                 caption=SUMMARY_CAPTION, csv=csv, collapsed=collapsed,
             )
         )  # fmt: skip
+    content.tables += literature_tables(results, folder)  # a literature suite's table
     found = tables.mechanism_tables(results, roles.family, roles.declared)
     for family, shown, mechanism_rows in found:
         alone = len(found) == 1  # one planner family: the one table of today's reports
