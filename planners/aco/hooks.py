@@ -131,7 +131,8 @@ def checked(
         return None
 
     def fail(field: str, rule: str) -> InvalidParameterError:
-        return InvalidParameterError(f"planner {name!r}: colony_tables().{field} {rule}")
+        where = f"colony_tables().{field}" if field else "colony_tables()"
+        return InvalidParameterError(f"planner {name!r}: {where} {rule}")
 
     if not isinstance(tables, ColonyTables):
         raise fail("", f"must return a ColonyTables or None, not {type(tables).__name__}")
@@ -186,7 +187,9 @@ TablesFn = Callable[[Any, int], ColonyTables | None]
 
 
 def _nbytes(tables: object) -> int:
-    arrays = [getattr(tables, f.name) for f in fields(ColonyTables)] if tables else []
+    if not isinstance(tables, ColonyTables):
+        return 0
+    arrays = [getattr(tables, f.name) for f in fields(ColonyTables)]
     return sum(a.nbytes for a in arrays if isinstance(a, np.ndarray))
 
 

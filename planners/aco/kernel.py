@@ -1174,7 +1174,7 @@ def _take_path(run: ColonyRun, work: Work, plen: int, it: int) -> None:
     n_turns = 0
     if hooks.fewer_turns:  # equal cost within 1e-9: fewer heading changes wins (MAACO)
         n_turns = _turn_count(path_dir, plen)
-        if not better and abs(cost - floats[F_BEST_COST]) < 1e-9:
+        if abs(cost - floats[F_BEST_COST]) < 1e-9:
             better = n_turns < hooks.scratch[1]
     if better:
         hooks.scratch[1] = n_turns
