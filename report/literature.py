@@ -49,6 +49,10 @@ def _runs(trials: Sequence[TrialRecord]) -> tuple[int, int]:
     return runs, sum(len(t.seeds) for t in trials if t.success)
 
 
+def _snapped(value: float) -> float:
+    return 0.0 if abs(value) < 1e-9 else value
+
+
 def _median(values: Sequence[float]) -> float:
     finite = [v for v in values if math.isfinite(v)]
     return float(np.median(finite)) if finite else math.nan
@@ -67,7 +71,8 @@ def literature_rows(results: Results) -> list[dict[str, Any]]:
         record = results.maps[problem.map_key]
         runs, solved = _runs(trials)
         won = [t for t in trials if t.success]
-        gaps = [100 * t.value("gap_grid") for t in won for _ in t.seeds]
+        # a path at the optimum can come out 1e-15 below it: no negative zero on the page
+        gaps = [_snapped(100 * t.value("gap_grid")) for t in won for _ in t.seeds]
         q1, q3 = np.percentile(gaps, [25, 75]) if gaps else (math.nan, math.nan)
         figure = published.get((label, problem.name), {})
         optimum = problem.optimal_cost
@@ -87,7 +92,7 @@ def literature_rows(results: Results) -> list[dict[str, Any]]:
                 "turns_median": _median([t.value("turns") for t in won for _ in t.seeds]),
                 "runtime_s_median": _median([t.value("runtime_s") for t in trials]),
                 "published_length": length,
-                "published_gap": 100 * (length / optimum - 1) if optimum else math.nan,
+                "published_gap": _snapped(100 * (length / optimum - 1)) if optimum else math.nan,
                 "published_iteration_of_best": figure.get("iteration_of_best", ""),
                 "published_runs": figure.get("runs", ""),
                 "published_source": figure.get("source", ""),
@@ -100,14 +105,15 @@ def literature_rows(results: Results) -> list[dict[str, Any]]:
 def _number(value: float, places: int, suffix: str = "") -> Cell:
     if not math.isfinite(value):
         return Cell("–", sort=None)
-    return Cell(f"{value:.{places}f}{suffix}", sort=value)
+    shown = round(value, places) + 0.0  # -0.0 + 0.0 is 0.0: no "-0.0" for a value rounded to 0
+    return Cell(f"{shown:.{places}f}{suffix}", sort=value)
 
 
 def _published_cell(row: dict[str, Any]) -> Cell:
     length = row["published_length"]
     if not math.isfinite(length):
         return Cell("–", numeric=False)
-    parts = [f"{length:.4f} ({row['published_gap']:+.1f}%)"]
+    parts = [f"{length:.4f} ({round(row['published_gap'], 1) + 0.0:+.1f}%)"]
     if row["published_iteration_of_best"]:
         parts.append(f"best at iteration {row['published_iteration_of_best']}")
     if row["published_runs"]:
