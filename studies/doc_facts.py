@@ -56,11 +56,18 @@ def suite_facts() -> dict[str, str]:
 
     `pairs` is what a paired comparison of two labels gets: problems x seeds.
     """
+    from antbench.benchmarks.errors import SuiteError
     from antbench.benchmarks.suite import load_suite, packaged_suites
 
     facts = {}
     for name, path in packaged_suites().items():
-        suite = load_suite(path)
+        try:
+            suite = load_suite(path)
+        except SuiteError:
+            # the literature suite needs the shared map folder and the plugins (docs/suites.md
+            # gives its counts as `antbench run` prints them); every other one always loads
+            # (tests/test_suite.py)
+            continue
         problems = sum(len(suite_map.problems) for suite_map in suite.maps)
         counts = {
             "trials": len(suite.trials()),

@@ -381,7 +381,8 @@ def test_not_toml_and_missing_suite(tmp_path):
         load_trusted(tmp_path / "absent.toml")
 
 
-@pytest.mark.parametrize("name", sorted(packaged_suites()))
+# the literature suite needs the shared map folder and the plugins: tests/test_literature.py
+@pytest.mark.parametrize("name", sorted(set(packaged_suites()) - {"literature"}))
 def test_shipped_suites_parse(name):
     suite = load_trusted(packaged_suites()[name])
     trials = suite.trials()
