@@ -17,16 +17,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import partial
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 from antbench.maps.checks import Checker
 from antbench.maps.turning import PAPER_TURNING_OPERATOR
 from antbench.planners.aco.counters import METRICS
-from antbench.planners.aco.hooks import ColonyTables, cached_tables
 from antbench.planners.aco.settings import UNLIMITED, ColonySettings
 from antbench.planners.api import Budget, Capabilities, MetricSpec, Planner, Problem, Result
 from antbench.planners.errors import InvalidParameterError
 from antbench.planners.parameters import Param, origin, param, parameters, targets
+
+if TYPE_CHECKING:  # the hooks module imports numpy: not at `import antbench.planners`
+    from antbench.planners.aco.hooks import ColonyTables
 
 
 @dataclass(frozen=True)
@@ -394,6 +396,7 @@ class ColonyPlanner(Planner):
 
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
         from antbench.planners.aco.engine import solve_colony
+        from antbench.planners.aco.hooks import cached_tables
 
         variant = None
         if type(self).colony_tables is not ColonyPlanner.colony_tables:

@@ -912,6 +912,59 @@ def _local_update(run: ColonyRun, work: Work, edge: int, tau0: float, scale: flo
     work.weight[edge] = (tau if alpha == 1.0 else tau**alpha) * run.tables.eta_beta[edge]
 
 
+@njit(cache=True, inline="always", _nrt=False)
+def _variant_candidates(
+    run: ColonyRun, work: Work, cur: int, heading: int, walk: int, floor_w: float
+) -> tuple[int, float]:
+    """The candidates at `cur` with the variants' hooks (a loop of its own, so that the built-in
+    colonies' loop in `_walk` stays as it was): only the open moves of the lowest tier present
+    (`tier`), each weighed tau^alpha (distance + turn_add[heading, k]) ** -beta when `additive`.
+    Fills work.cand_w, work.cum and hooks.cand_ok; returns (open candidates, total weight)."""
+    tables, hooks, settings = run.tables, run.hooks, run.settings
+    legal, move_delta, eta_beta, turn_beta = (
+        tables.legal, tables.move_delta, tables.eta_beta, tables.turn_beta,
+    )  # fmt: skip
+    closed, weight, cum, cand_w, cand_ok = (
+        work.closed,
+        work.weight,
+        work.cum,
+        work.cand_w,
+        hooks.cand_ok,
+    )
+    tier, distance, turn_add, neg_beta = hooks.tier, hooks.distance, hooks.turn_add, hooks.neg_beta
+    n_moves = move_delta.size
+    base = cur * n_moves
+    lowest = 0
+    if hooks.tiers:
+        lowest = 255
+        for k in range(n_moves):
+            edge = base + k
+            if closed[cur + move_delta[k] * legal[edge]] < walk and tier[edge] < lowest:
+                lowest = tier[edge]
+    count = 0
+    total = 0.0
+    for k in range(n_moves):
+        edge = base + k
+        ok = closed[cur + move_delta[k] * legal[edge]] < walk
+        if hooks.tiers:
+            ok = ok and tier[edge] == lowest
+        w = 0.0
+        if ok:
+            count += 1
+            w = weight[edge]
+            if settings.bounded:
+                w = max(w, floor_w * eta_beta[edge])
+            if hooks.additive:
+                w = w * (distance[edge] + turn_add[heading, k]) ** neg_beta
+            if settings.use_turn:
+                w = w * turn_beta[heading, k]
+        cand_ok[k] = ok
+        cand_w[k] = w
+        total += w
+        cum[k] = total
+    return count, total
+
+
 # How a walk ended (`_walk`).
 WALK_REACHED = 0
 WALK_DIED = 1  # no feasible move and no step back left
@@ -958,13 +1011,8 @@ def _walk(
     max_steps = settings.max_steps
     stats = run.outputs.stats
     hooks = run.hooks
-    additive, tiers, tier = hooks.additive, hooks.tiers, hooks.tier
-    distance, turn_add, neg_beta, cand_ok = (
-        hooks.distance,
-        hooks.turn_add,
-        hooks.neg_beta,
-        hooks.cand_ok,
-    )
+    variant = hooks.additive or hooks.tiers  # the candidates of `_variant_candidates`
+    cand_ok = hooks.cand_ok
     if hooks.q0_at.size > 0:
         q0 = hooks.scratch[0]  # this iteration's, set by `_iteration`
         use_q0 = q0 > 0.0
@@ -1007,30 +1055,22 @@ def _walk(
         count = 0
         total = 0.0
         base = cur * n_moves
-        lowest = 0
-        if tiers:  # only the open moves of the lowest tier present count
-            lowest = 255
+        if variant:
+            count, total = _variant_candidates(run, work, cur, heading, walk, floor_w)
+        else:
             for k in range(n_moves):
                 edge = base + k
-                if closed[cur + move_delta[k] * legal[edge]] < walk and tier[edge] < lowest:
-                    lowest = tier[edge]
-        for k in range(n_moves):
-            edge = base + k
-            ok = closed[cur + move_delta[k] * legal[edge]] < walk
-            if tiers:
-                ok = ok and tier[edge] == lowest
-            count += ok
-            w = weight[edge]
-            if bounded:
-                w = max(w, floor_w * eta_beta[edge])
-            if additive and ok:
-                w = w * (distance[edge] + turn_add[heading, k]) ** neg_beta
-            w = w * turn_beta[heading, k] if use_turn else w
-            w = w if ok else 0.0
-            cand_ok[k] = ok
-            cand_w[k] = w
-            total += w
-            cum[k] = total
+                ok = closed[cur + move_delta[k] * legal[edge]] < walk
+                count += ok
+                w = weight[edge]
+                if bounded:
+                    w = max(w, floor_w * eta_beta[edge])
+                w = w * turn_beta[heading, k] if use_turn else w
+                w = w if ok else 0.0
+                cand_ok[k] = ok
+                cand_w[k] = w
+                total += w
+                cum[k] = total
         if count == 0:
             dead += 1
             if (
