@@ -209,9 +209,9 @@ def test_step_heuristic_runs_and_is_the_papers_literal_eta(monkeypatch):
     asked = []
     real = setup_cache.heuristic_weight
 
-    def recording(grid, goal, kind, beta):
+    def recording(grid, goal, kind, beta, *goal_distance):
         asked.append((kind, beta))
-        return real(grid, goal, kind, beta)
+        return real(grid, goal, kind, beta, *goal_distance)
 
     monkeypatch.setattr(setup_cache, "heuristic_weight", recording)
     problem = Problem(grid, (0, 0), (11, 11))
