@@ -177,7 +177,8 @@ def test_the_colony_settings_fill_every_parameter_field_of_the_kernel():
     ColonyRun (the map's tables, the query, the outputs) from the map and the query."""
     settings = ModifiedACO().settings
     assert set(settings.kernel) == set(kernel.KernelSettings._fields)
-    assert kernel.ColonyRun._fields == ("tables", "settings", "query", "outputs")
+    # hooks: the variants' hooks (antbench.planners.aco.hooks.build), all off for the built-ins
+    assert kernel.ColonyRun._fields == ("tables", "settings", "query", "outputs", "hooks")
     # the types the compiled loop was compiled for (another type would compile it again)
     kinds = {
         bool: "backtrack mark staged stage_per_ant symmetric evaporate_all bounded "

@@ -144,7 +144,8 @@ def test_an_unknown_name_is_one_line_with_the_nearest(capsys):
     assert code == 2 and out == ""
     lines = err.strip().splitlines()
     assert len(lines) == 1
-    assert "unknown planner 'aco-modifed'; did you mean 'aco-modified'?" in lines[0]
+    # the nearest first ("or 'aco-maaco'" follows with the literature plugins installed)
+    assert "unknown planner 'aco-modifed'; did you mean 'aco-modified'" in lines[0]
 
 
 def test_the_listing_without_a_name_is_as_before(capsys):
