@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from antbench.benchmarks.suite_attribution import read_attribution
 from antbench.benchmarks.suite_values import SuiteChecker
 from antbench.maps.checks import unknown_name
 from antbench.results.catalogue import (
@@ -22,7 +23,7 @@ from antbench.results.catalogue import (
 from antbench.results.claims import CLAIM_KEYS, EVERY_FAMILY
 from antbench.results.fields import DEFAULT_POLICY, POLICIES
 
-REPORT_KEYS = ("pheromone", "baseline", "compare", "metrics", "claims", "published")
+REPORT_KEYS = ("pheromone", "baseline", "compare", "metrics", "claims", "attribution", "published")
 # `[[report.published]]`: a source's own figures, shown beside the suite's (`report.literature`)
 PUBLISHED_KEYS = ("label", "map", "length", "source", "iteration_of_best", "runs")
 SUCCESS = "success"  # the trial's outcome, paired by McNemar's test beside the metrics
@@ -39,6 +40,8 @@ class ReportPlan:
     # claim key -> the map families that test it (`antbench.results.claims`); the others keep
     # their defaults
     claims: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    # which label adds or removes which mechanism (`antbench.benchmarks.suite_attribution`)
+    attribution: dict[str, Any] | None = None
     # the figures a label's source publishes per map, as declared (PUBLISHED_KEYS)
     published: tuple[dict[str, Any], ...] = ()
 
@@ -53,6 +56,8 @@ class ReportPlan:
             out["metrics"] = list(self.metrics)
         if self.claims:
             out["claims"] = {key: list(families) for key, families in self.claims}
+        if self.attribution:
+            out["attribution"] = self.attribution
         if self.published:
             out["published"] = [dict(entry) for entry in self.published]
         return out
@@ -92,6 +97,9 @@ def read_report(
         compare=tuple(pairs),
         metrics=_metrics(check, table.get("metrics", []), known),
         claims=_claims(check, table.get("claims", {})),
+        attribution=read_attribution(check, table["attribution"], labels)
+        if "attribution" in table
+        else None,
         published=_published(check, table.get("published", []), labels),
     )
 

@@ -318,6 +318,13 @@ class ColonyPlanner(Planner):
         choices={"fixed": False, "nearest_neighbour": True},
         target="tau0_nearest_neighbour",
     )
+    budget_rule: str = param(
+        "fixed",
+        "'fixed': ants, iterations and max_steps as given; 'scaled': iterations x max(1, n / 20) "
+        "and a walk capped at 64 n steps (unless max_steps is set), n the start-goal distance in "
+        "moves (the rule for maps of every size, docs/aco.md 'Scale')",
+        choices=("fixed", "scaled"),
+    )
 
     def __post_init__(self) -> None:
         given_bounds = self.stage_bounds  # as given, for the error: the check stores a tuple
@@ -378,6 +385,8 @@ class ColonyPlanner(Planner):
                 "cell_deposit": self.pheromone == "cell",
                 "fewer_turns": self.best_ties == "fewer_turns",
             },
+            scaled=self.budget_rule == "scaled",
+            max_steps_set=self.max_steps is not None,
         )
 
     @property

@@ -76,8 +76,10 @@ class Hooks(NamedTuple):
     deposit_turn_q: float  # the deposit adds deposit_turn_q / (the path's turn cost)
     cell_deposit: bool  # a deposit on a path cell goes on every legal edge into it
     fewer_turns: bool  # equal costs (within 1e-9): the path with fewer heading changes is best
-    scratch: np.ndarray  # float64 (2): [0] this iteration's q0, [1] the best path's turn count
+    scratch: np.ndarray  # float64 (3): [0] this iteration's q0, [1] the best path's turn count,
+    # [2] 1 while tau_init still holds for untouched edges
     cand_ok: np.ndarray  # uint8 (moves): the walk's open candidates at its current cell
+    tau_init: np.ndarray  # float64 (cells * moves) or (1,): a variant's initial pheromone
 
 
 # The hook fields that come from declared parameters (`ColonySettings.hooks`), with their "off".
@@ -117,8 +119,9 @@ def build(
         deposit_turn_q=float(own["deposit_turn_q"]),
         cell_deposit=bool(own["cell_deposit"]),
         fewer_turns=bool(own["fewer_turns"]),
-        scratch=np.array([0.0, np.inf]),
+        scratch=np.array([0.0, np.inf, 1.0]),
         cand_ok=np.zeros(n_moves, dtype=np.uint8),
+        tau_init=tables.tau_init if tables.tau_init is not None else np.ones(1),
     )
 
 

@@ -34,3 +34,5 @@ class ColonySettings:
     goal_distance: float = 0.5  # how far the goal counts from itself in the "goal" heuristic
     # the variants' hooks set by parameters (`hooks.PARAMETER_HOOKS`: name -> value), off if absent
     hooks: Mapping[str, Any] = field(default_factory=dict)
+    scaled: bool = False  # budget_rule "scaled": iterations and the walk cap from the query
+    max_steps_set: bool = False  # max_steps given: the scaled rule keeps it
