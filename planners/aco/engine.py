@@ -15,7 +15,7 @@ import numpy as np
 
 from antbench.maps.grid import GridMap
 from antbench.maps.turning import PAPER_TURNING_OPERATOR
-from antbench.planners.aco import arena, fields, kernel, scaling, setup_cache
+from antbench.planners.aco import arena, fields, hooks, kernel, scaling, setup_cache
 from antbench.planners.aco.counters import COUNTERS
 from antbench.planners.aco.settings import ColonySettings
 from antbench.planners.api import Budget, Problem, Result, Status, Trace
@@ -55,16 +55,29 @@ def _seed_state(seed: int) -> np.ndarray:
     return np.random.SeedSequence(int(seed) & ((1 << 128) - 1)).generate_state(1, np.uint64)
 
 
-def solve_colony(settings: ColonySettings, problem: Problem, budget: Budget, seed: int) -> Result:
-    """Run one colony on one query within the budget; the common body of every colony planner."""
-    return _run(settings, problem, budget, seed, want_tau=False)[0]
+def solve_colony(
+    settings: ColonySettings,
+    problem: Problem,
+    budget: Budget,
+    seed: int,
+    variant: hooks.TablesFn | None = None,
+    name: str = "aco",
+) -> Result:
+    """Run one colony on one query within the budget; the common body of every colony planner.
+    `variant(problem, iterations)`: the planner's per-problem tables (`hooks.ColonyTables`), or
+    None; `name` names the planner in a table's error."""
+    return _run(settings, problem, budget, seed, variant, name, want_tau=False)[0]
 
 
 def pheromone_after(
-    settings: ColonySettings, problem: Problem, budget: Budget, seed: int
+    settings: ColonySettings,
+    problem: Problem,
+    budget: Budget,
+    seed: int,
+    variant: hooks.TablesFn | None = None,
 ) -> np.ndarray:
     """The true pheromone tau[r, c, k] on move k of `motion.offsets` after a run (for tests)."""
-    tau = _run(settings, problem, budget, seed, want_tau=True)[1]
+    tau = _run(settings, problem, budget, seed, variant, want_tau=True)[1]
     assert tau is not None
     return tau.reshape(*problem.map.shape, len(problem.map.motion.offsets))
 
@@ -106,10 +119,17 @@ def _branching_stats(branching: np.ndarray) -> dict[str, float]:
 
 
 def _run(
-    settings: ColonySettings, problem: Problem, budget: Budget, seed: int, *, want_tau: bool
+    settings: ColonySettings,
+    problem: Problem,
+    budget: Budget,
+    seed: int,
+    variant: hooks.TablesFn | None = None,
+    name: str = "aco",
+    *,
+    want_tau: bool,
 ) -> tuple[Result, np.ndarray | None]:
     """The result, and with `want_tau` the true pheromone on every edge (a pass over them all,
-    for tests only)."""
+    for tests only). `variant(problem, iterations)`: a variant's tables (hooks), or None."""
     _load_kernel(settings)
     own = settings.kernel
     t0 = time.perf_counter()
@@ -139,10 +159,19 @@ def _run(
     # whole-map tables: built once per map (and goal) in this process, read-only (setup_cache)
     moves = setup_cache.move_tables(grid)
     legal, move_delta, step_len = moves.legal, moves.move_delta, moves.step_len
-    eta_beta = setup_cache.heuristic_weight(grid, problem.goal, settings.heuristic, settings.beta)
+    tables = None if variant is None else variant(problem, iterations)
+    tables = hooks.checked(name, tables, legal, n_moves, iterations)
+    if tables is not None and tables.distance is not None:
+        eta_beta = legal.astype(np.float64)  # the walk computes eta per candidate (hooks)
+    else:
+        eta_beta = setup_cache.heuristic_weight(
+            grid, problem.goal, settings.heuristic, settings.beta, settings.goal_distance
+        )
     turn_beta, turn_cost = setup_cache.turn_tables(
         offsets, settings.turning_operator, settings.beta, PAPER_TURNING_OPERATOR
     )
+    if tables is not None and tables.turn_cost is not None:
+        turn_cost = tables.turn_cost
     early_end, late_start = _stage_bounds(settings, iterations)
 
     # every row is written for each iteration run, and only those are read: np.empty touches no
@@ -198,6 +227,7 @@ def _run(
             frame_len=frame_len,
             marked=marked,
         ),
+        hooks=hooks.build(settings.hooks, tables, h * w, n_moves, settings.beta),
     )
     best_len = kernel.run_colony(run)
     scratch = work.scratch
