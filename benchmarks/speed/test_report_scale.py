@@ -9,15 +9,18 @@ The store is `report-10k.toml` beside this file run through the harness (real tr
 generated maps, A* and two short colonies, 10,120 trials), so every row, path, trace and metric
 is what a run writes; the report's work grows with problems and trials, not with how long each
 trial planned, so short colonies make the store in minutes without changing what the report
-does. The report is timed after imports, as `test_report_speed.py` times it; the peak memory is
-sampled (every 20 ms) over this process and its drawing workers. Figures: docs/report.md,
+does. The report runs in a fresh process of its own, timed there after its imports, as
+`test_report_speed.py` times it; the peak memory is sampled (every 20 ms) over that process and
+its drawing workers (not over this test process, which holds what the speed suite's other
+benchmarks loaded). Figures: docs/report.md,
 "Cost", and docs/results-schema.md, "Size".
 """
 
 from __future__ import annotations
 
 import sqlite3
-import threading
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -26,7 +29,6 @@ import pytest
 
 from antbench.benchmarks import run_suite
 from antbench.benchmarks.suite import load_suite
-from antbench.report.build import build_report
 from studies.store_bytes import bytes_per_trial
 
 SUITE = Path(__file__).with_name("report-10k.toml")
@@ -47,72 +49,70 @@ def scale_store(tmp_path_factory, request) -> Path:
     return path
 
 
-class PeakMemory:
-    """The largest resident memory of this process alone and of it with the children it started
-    in the block (the report's drawing workers; not the harness's fork server of the run that
-    made the store), sampled in a thread while the block runs. Summing the workers' RSS counts
-    the pages they share with this process (forked) once per process: an upper bound."""
+# The report in a process of its own, so that its memory is the report's, not what this test
+# process (the speed suite's other benchmarks, their arenas and caches) holds; it prints the
+# report's own time, after its imports.
+REPORT_IN_A_PROCESS = """
+import sys, time
+from antbench.report.build import build_report
+started = time.perf_counter()
+written = build_report(sys.argv[1], sys.argv[2])
+print(time.perf_counter() - started, len(written))
+"""
 
-    def __init__(self, every_s: float = 0.02) -> None:
-        self.every_s = every_s
-        self.own_mb = self.total_mb = 0.0
-        self._stop = threading.Event()
 
-    def _sample(self) -> None:
-        me = psutil.Process()
-        while not self._stop.is_set():
-            try:
-                own = me.memory_info().rss
-                children = sum(
-                    c.memory_info().rss
-                    for c in me.children(recursive=True)
-                    if c.pid not in self._before
-                )
-            except psutil.Error:  # a worker that ended between the listing and the read
-                continue
-            self.own_mb = max(self.own_mb, own / 1e6)
-            self.total_mb = max(self.total_mb, (own + children) / 1e6)
-            self._stop.wait(self.every_s)
-
-    def __enter__(self) -> PeakMemory:
-        self._before = {c.pid for c in psutil.Process().children(recursive=True)}
-        self._thread = threading.Thread(target=self._sample, daemon=True)
-        self._thread.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self._stop.set()
-        self._thread.join()
+def report_in_a_process(store: Path, out: Path, every_s: float = 0.02) -> dict[str, float]:
+    """Build the report in a fresh Python process; sample (every `every_s`) the largest resident
+    memory of that process alone and of it with its drawing workers. Summing the workers' RSS
+    counts the pages they share with it (forked) once per process: an upper bound."""
+    proc = psutil.Popen(
+        [sys.executable, "-c", REPORT_IN_A_PROCESS, str(store), str(out)],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    own_mb = total_mb = 0.0
+    while proc.poll() is None:
+        try:
+            own = proc.memory_info().rss
+            children = sum(c.memory_info().rss for c in proc.children(recursive=True))
+        except psutil.Error:  # a worker that ended between the listing and the read
+            time.sleep(every_s)
+            continue
+        own_mb = max(own_mb, own / 1e6)
+        total_mb = max(total_mb, (own + children) / 1e6)
+        time.sleep(every_s)
+    stdout, _ = proc.communicate()
+    assert proc.returncode == 0, stdout
+    seconds, files = stdout.split()[-2:]
+    return {"seconds": float(seconds), "files": int(files), "own_mb": own_mb, "total_mb": total_mb}
 
 
 def test_report_of_10000_trials(benchmark, scale_store, tmp_path, request):
     with sqlite3.connect(scale_store) as conn:
         trials = conn.execute("SELECT COUNT(*) FROM trials").fetchone()[0]
     out = tmp_path / "out"
-    with PeakMemory() as memory:
-        started = time.perf_counter()
-        written = benchmark.pedantic(build_report, (scale_store, out), rounds=1, iterations=1)
-        seconds = time.perf_counter() - started
+    measured = benchmark.pedantic(report_in_a_process, (scale_store, out), rounds=1, iterations=1)
+    seconds = measured["seconds"]
     page_mb = (out / "index.html").stat().st_size / 1e6
     benchmark.extra_info.update(
         trials=trials,
         seconds=seconds,
         figures=len(list((out / "figures").glob("*.png"))),
-        files=len(written),
+        files=measured["files"],
         index_html_mb=page_mb,
-        peak_rss_mb=memory.own_mb,
-        peak_rss_with_workers_mb=memory.total_mb,
+        peak_rss_mb=measured["own_mb"],
+        peak_rss_with_workers_mb=measured["total_mb"],
     )
     print(
         f"report of {trials} trials: {seconds:.1f} s (target {MAX_SECONDS:g}), index.html "
-        f"{page_mb:.1f} MB (target {MAX_PAGE_MB:g}), peak RSS {memory.own_mb:.0f} MB, with the "
-        f"drawing workers {memory.total_mb:.0f} MB (target {MAX_RSS_MB:g})"
+        f"{page_mb:.1f} MB (target {MAX_PAGE_MB:g}), peak RSS {measured['own_mb']:.0f} MB, with "
+        f"the drawing workers {measured['total_mb']:.0f} MB (target {MAX_RSS_MB:g})"
     )
     # the page's size and the memory do not depend on the machine's load; the time does, and is
     # recorded, not asserted. The memory asserted is the report's own process (the largest): the
     # sum over it and its forked workers counts their shared pages once per process
     assert page_mb < MAX_PAGE_MB
-    assert memory.own_mb < MAX_RSS_MB
+    assert measured["own_mb"] < MAX_RSS_MB
 
 
 def test_bytes_per_trial(scale_store):
