@@ -15,17 +15,14 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
-from antbench.report.figures.pheromone import pheromone_runs
+from antbench.report.figures.pheromone import field_labels, pheromone_runs
 from antbench.report.figures.style import Styles, new_figure
 from antbench.report.mapplot import draw_map
 from antbench.results.fields import FRAME_ITERATIONS, FRAMES
 from antbench.results.reader import MapRecord, Results, TrialRecord
 
-
-def frame_labels(results: Results, with_frames: set[str]) -> list[str]:
-    """Labels (report order) with at least one trial whose frames are stored."""
-    labels = {t.planner_label for t in results.trials if t.trial_key in with_frames}
-    return [label for label in results.labels if label in labels]
+# the labels with stored frames: the rule of any stored field
+frame_labels = field_labels
 
 
 def strip_runs(

@@ -167,7 +167,8 @@ def shown_trial(
 
 
 def field_labels(results: Results, with_field: set[str]) -> list[str]:
-    """The labels (in report order) with at least one stored field."""
+    """The labels (in report order) with at least one trial in `with_field` (the trials that
+    store a field: the pheromone or the frames)."""
     labels = {t.planner_label for t in results.trials if t.trial_key in with_field}
     return [label for label in results.labels if label in labels]
 
