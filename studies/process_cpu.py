@@ -7,7 +7,8 @@ A process's CPU time reaches its parent only when the parent reaps it; a trial p
 a killed dask worker would be reaped by init and its time lost. This process makes itself the
 child subreaper (Linux `PR_SET_CHILD_SUBREAPER`), so orphans below it are re-parented to it, and
 it reaps every one until none is left; `os.times()` then holds them all. SIGINT and SIGTERM are
-passed on to the command. Writes wall, user and system seconds (and the exit status) as JSON.
+passed on to the command, which gets SIGINT's default action even when this process was
+started with it ignored. Writes wall, user and system seconds (and the exit status) as JSON.
 """
 
 from __future__ import annotations
@@ -35,10 +36,15 @@ def become_subreaper() -> None:
 def run(command: list[str]) -> dict[str, float | int]:
     """Run `command`, reap it and every orphan below it, and return the CPU they used."""
     become_subreaper()
+    started: list[subprocess.Popen] = []
+    # Installed before the command starts: a caught signal is reset to its default in the
+    # child at exec, so the command gets Ctrl-C even when this runs as a background job (whose
+    # shell started it with SIGINT ignored, which the child would otherwise inherit).
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda signum, _frame: [c.send_signal(signum) for c in started])
     start = time.perf_counter()
     child = subprocess.Popen(command)
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda signum, _frame: child.send_signal(signum))
+    started.append(child)
     status = None
     while True:
         try:

@@ -381,8 +381,9 @@ def test_not_toml_and_missing_suite(tmp_path):
         load_trusted(tmp_path / "absent.toml")
 
 
-# the literature suite needs the shared map folder and the plugins: tests/test_literature.py
-@pytest.mark.parametrize("name", sorted(set(packaged_suites()) - {"literature"}))
+# the literature suite needs the shared map folder and the plugins: tests/test_literature.py;
+# movingai-scale needs MovingAI's maps from outside the repository: tests/test_movingai_scale.py
+@pytest.mark.parametrize("name", sorted(set(packaged_suites()) - {"literature", "movingai-scale"}))
 def test_shipped_suites_parse(name):
     suite = load_trusted(packaged_suites()[name])
     trials = suite.trials()
