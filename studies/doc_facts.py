@@ -64,9 +64,9 @@ def suite_facts() -> dict[str, str]:
         try:
             suite = load_suite(path)
         except SuiteError:
-            # the literature suite needs the shared map folder and the plugins (docs/suites.md
-            # gives its counts as `antbench run` prints them); every other one always loads
-            # (tests/test_suite.py)
+            # the literature and movingai-scale suites need map folders outside the repository
+            # (docs/suites.md gives their counts as `antbench run` prints them); every other one
+            # always loads (tests/test_suite.py)
             continue
         problems = sum(len(suite_map.problems) for suite_map in suite.maps)
         counts = {

@@ -22,6 +22,7 @@ KEPT_ASIDE = re.compile(r"random512-10-0|8room_000|berlin", re.IGNORECASE)
 
 
 def _folders(shared: Path) -> tuple[Path, Path]:
+    """(shared's MovingAI folder, the bg512 folder); skips with the reason when one is absent."""
     bg512 = Path(os.environ.get("ANTBENCH_MOVINGAI", BG512))
     if not (bg512 / "AR0011SR.map.scen").is_file():
         pytest.skip(
@@ -31,25 +32,45 @@ def _folders(shared: Path) -> tuple[Path, Path]:
     return shared / "maps" / "movingai", bg512
 
 
-def test_the_suite_expands_to_whole_buckets_and_its_stated_trial_count(shared, capsys):
+def _suite_text(shared: Path) -> tuple[str, tuple[Path, Path]]:
     movingai, bg512 = _folders(shared)
     text = SUITE.read_text(encoding="utf-8")
-    text = text.replace(SHARED_MAPS, str(movingai)).replace(BG512, str(bg512))
-    suite = parse_suite(text, path=SUITE, options=ReadOptions(map_roots=(movingai, bg512)))
-    assert suite.trial_count == TRIALS == PROBLEMS * LABELS * len(suite.seeds)
-    assert len(suite.seeds) == 1 and len(suite.planners) == LABELS and len(suite.maps) == 8
-    assert sum(len(m.problems) for m in suite.maps) == PROBLEMS
-    # every problem of each chosen bucket, none besides
-    entries = re.findall(r'scenario = "([^"]+)"\n[^\n]*\nbuckets = \[(\d+), (\d+)\]', text)
-    assert len(entries) == len(suite.maps)
-    for (scen, low, high), suite_map in zip(entries, suite.maps, strict=True):
-        chosen = [s for s in read_scen(Path(scen)) if int(low) <= s.bucket <= int(high)]
-        assert len(suite_map.problems) == len(chosen) == 10 * (int(high) - int(low) + 1)
-        assert suite_map.grid.blocked.shape[0] >= 209 and not KEPT_ASIDE.search(scen)
+    return text.replace(SHARED_MAPS, str(movingai)).replace(BG512, str(bg512)), (movingai, bg512)
+
+
+def test_whole_buckets_give_the_stated_trial_count(shared):
+    text, _ = _suite_text(shared)
+    data = tomllib.loads(text)
+    assert len(data["maps"]) == 8 and data["seeds"] == 1 and len(data["planners"]) == LABELS
+    problems = 0
+    for entry in data["maps"]:
+        assert set(entry) == {"scenario", "family", "buckets"}  # no sample: whole buckets
+        low, high = entry["buckets"]
+        chosen = [s for s in read_scen(entry["scenario"]) if low <= s.bucket <= high]
+        assert len(chosen) == 10 * (high - low + 1)  # every problem of each bucket (10 a bucket)
+        problems += len(chosen)
+    assert problems == PROBLEMS and problems * LABELS == TRIALS
+
+
+def test_the_suite_expands_each_bucket_whole_with_exact_optima(shared, capsys):
+    """The suite as antbench reads it, each bucket range cut to its first bucket (the whole suite
+    takes minutes to read: 1,680 exact and any-angle optima on 512x512 maps)."""
+    text, roots = _suite_text(shared)
+    firsts = re.sub(r"buckets = \[(\d+), \d+\]", r"buckets = [\1, \1]", text)
+    suite = parse_suite(firsts, path=SUITE, options=ReadOptions(map_roots=roots))
+    data = tomllib.loads(text)
+    assert len(suite.maps) == 8 and suite.trial_count == 8 * 10 * LABELS
+    for entry, suite_map in zip(data["maps"], suite.maps, strict=True):
+        first = entry["buckets"][0]
+        chosen = [s for s in read_scen(entry["scenario"]) if s.bucket == first]
+        assert [p.name for p in suite_map.problems] == [
+            f"{Path(entry['scenario']).name.removesuffix('.scen')}#{s.index}" for s in chosen
+        ]
+        assert suite_map.family == entry["family"] and not KEPT_ASIDE.search(entry["scenario"])
     assert sum(m.grid.blocked.shape == (512, 512) for m in suite.maps) == 7
-    # the loader warns when a .scen's stated optimum is not the exact one: these are the originals
+    # the loader warns when a .scen states an optimum that is not the exact one: none here
     assert "warning" not in capsys.readouterr().err
-    assert suite.trials()[0].budget.seconds == 1.0
+    assert {t.budget_seconds for t in suite.trials()} == {1.0}
 
 
 def _strings(value: object) -> list[str]:
