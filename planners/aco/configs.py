@@ -148,6 +148,12 @@ class ColonyPlanner(Planner):
         minimum=0,
         maximum=1,
     )
+    stage_clock: str = param(
+        "budget",
+        "what stage_bounds are fractions of: the run's 'iterations', or its 'budget' (the "
+        "iterations or, under a time budget, the seconds, whichever ends the run first)",
+        choices=("iterations", "budget"),
+    )
     early_random: float = param(
         0.7,
         "staged: the share of uniform-random moves before early_end (else roulette)",
@@ -375,6 +381,7 @@ class ColonyPlanner(Planner):
             beta=self.beta,
             turning_operator=self.turning_operator,
             stage_bounds=self.stage_bounds,
+            stage_by_time=self.stage_clock == "budget",
             goal_distance=self.goal_distance,
             hooks={
                 "greedy_tolerance": self.greedy_tolerance,

@@ -51,6 +51,19 @@ def _stage_bounds(settings: ColonySettings, iterations: int) -> tuple[int, int]:
     return round(early * iterations), round(late * iterations)
 
 
+def _stage_times(settings: ColonySettings, budget: Budget, stop_at: float) -> tuple[float, float]:
+    """The clock readings (perf_counter) at which the early stage ends and the late one begins
+    under `stage_clock="budget"`: the same fractions of the time budget as `stage_bounds` are of
+    the iterations, so that a run a time budget ends still passes through every stage (at
+    512x512 the scaled rule plans thousands of iterations a 5 s budget never reaches); inf when
+    the stages follow the iterations alone."""
+    if not settings.stage_by_time or budget.seconds is None or not math.isfinite(stop_at):
+        return math.inf, math.inf
+    early, late = settings.stage_bounds
+    began = stop_at - budget.seconds  # the budget's origin, on the same clock
+    return began + early * budget.seconds, began + late * budget.seconds
+
+
 def _seed_state(seed: int) -> np.ndarray:
     return np.random.SeedSequence(int(seed) & ((1 << 128) - 1)).generate_state(1, np.uint64)
 
@@ -189,6 +202,8 @@ def _run(
     work = arena.take(h * w, n_moves)
     remaining = deadline.remaining_seconds()
     stop_at = time.perf_counter() + remaining if math.isfinite(remaining) else math.inf
+    early_at, late_at = _stage_times(settings, budget, stop_at)
+    stage_began = np.array([early_end, late_start], dtype=np.int64)
 
     run = kernel.ColonyRun(
         tables=kernel.MapTables(
@@ -209,6 +224,9 @@ def _run(
             iterations=int(iterations),
             early_end=early_end,
             late_start=late_start,
+            early_at=early_at,
+            late_at=late_at,
+            stage_began=stage_began,
             scale_floor=10.0 ** (-100.0 / max(1.0, own["alpha"])),
             rng=_seed_state(seed),
             t0=t0,
@@ -252,8 +270,8 @@ def _run(
         extra={name: series[row, :done] for name, row in EXTRA_SERIES.items()},
     )
     out_stats: dict[str, float] = {name: int(stats[i]) for name, i in STAT_NAMES.items()}
-    out_stats["early_stage_end"] = early_end if own["staged"] else 0
-    out_stats["late_stage_start"] = late_start if own["staged"] else 0
+    out_stats["early_stage_end"] = int(stage_began[0]) if own["staged"] else 0
+    out_stats["late_stage_start"] = int(stage_began[1]) if own["staged"] else 0
     out_stats.update(_death_rates(stats, series, own["ants"]))
     for name, i in ZERO_IS_ABSENT.items():  # absent when it never happened (no stagnation)
         if stats[i] > 0:

@@ -549,6 +549,10 @@ class RunQuery(NamedTuple):
     iterations: int
     early_end: int
     late_start: int
+    early_at: float  # perf_counter() value that also ends the early stage (stage_clock); inf
+    late_at: float  # and that also begins the late stage; inf
+    stage_began: np.ndarray  # int64 (2): the iterations the roulette and late stages began,
+    # early_end and late_start unless the clock began them first (written here)
     scale_floor: float
     rng: np.ndarray  # uint64 (1): splitmix64 state, updated in place
     t0: float
@@ -1579,6 +1583,14 @@ def _iteration(
     staged = settings.staged
     mode_early = staged and it < query.early_end
     mode_late = staged and it >= query.late_start
+    if staged and query.late_at < math.inf:  # stage_clock "budget" under a time budget
+        now = _clock()
+        if mode_early and now >= query.early_at:
+            mode_early = False
+            query.stage_began[0] = it
+        if not mode_late and now >= query.late_at:
+            mode_late = True
+            query.stage_began[1] = it
     lifetime = settings.mark_lifetime
     walk_base = counts[C_WALK_BASE]
     mark_until = walk_base + (it + lifetime) * settings.ants if lifetime > 0 else FOREVER

@@ -31,6 +31,7 @@ class ColonySettings:
     beta: float
     turning_operator: tuple[float, ...] | None
     stage_bounds: tuple[float, float]  # fractions of the run's iterations
+    stage_by_time: bool = False  # stage_clock "budget": also fractions of a time budget
     goal_distance: float = 0.5  # how far the goal counts from itself in the "goal" heuristic
     # the variants' hooks set by parameters (`hooks.PARAMETER_HOOKS`: name -> value), off if absent
     hooks: Mapping[str, Any] = field(default_factory=dict)
