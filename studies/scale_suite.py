@@ -58,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         suite = Path(tmp) / "scale.toml"
         suite.write_text(suite_text(args.seeds, movingai), encoding="utf-8")
-        command = ["antbench", "run", str(suite), *rest]
+        command = [sys.executable, "-m", "antbench.benchmarks.cli", "run", str(suite), *rest]
         if movingai is not None:
             command += ["--map-root", str(movingai)]
         return subprocess.call(command)

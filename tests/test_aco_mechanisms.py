@@ -143,6 +143,39 @@ def test_staged_shares_follow_the_schedule(open_diagonal, early_random, late_gre
     assert abs(late[2] / n_late - late_greedy) < 0.03
 
 
+def test_stages_follow_a_time_budget_that_ends_the_run(open_diagonal):
+    """stage_clock="budget": a run the clock ends long before its planned iterations still
+    reaches the roulette and greedy stages; "iterations" keeps it in the random stage. A million
+    planned iterations cannot pass a fifth of them in 0.3 s on any machine, so the outcome does
+    not depend on the machine's speed."""
+    budget = Budget(seconds=0.3)
+    stages = {}
+    for clock in ("budget", "iterations"):
+        planner = ModifiedACO(iterations=10**6, stage_clock=clock)
+        result = planner.solve(open_diagonal, budget, 0)
+        done = result.stats["iterations_run"]
+        assert result.stats["stopped_by_time"] == 1 and done < 200_000
+        stages[clock] = result
+    by_budget, by_iterations = stages["budget"], stages["iterations"]
+    assert 0 < by_budget.stats["early_stage_end"] <= by_budget.stats["late_stage_start"]
+    assert by_budget.stats["late_stage_start"] < by_budget.stats["iterations_run"]
+    assert by_budget.stats["greedy_moves"] > 0
+    assert by_iterations.stats["early_stage_end"] == 200_000
+    assert by_iterations.stats["greedy_moves"] == 0
+
+
+def test_stage_clock_changes_nothing_without_a_time_budget(open_diagonal):
+    runs = [
+        ModifiedACO(iterations=30, stage_clock=clock).solve(open_diagonal, Budget(), seed)
+        for clock in ("budget", "iterations")
+        for seed in (0, 1)
+    ]
+    assert [np.asarray(r.path).tolist() for r in runs[:2]] == [
+        np.asarray(r.path).tolist() for r in runs[2:]
+    ]
+    assert [r.stats for r in runs[:2]] == [r.stats for r in runs[2:]]
+
+
 def test_unstaged_planner_only_uses_the_roulette(open_diagonal):
     result = ClassicACO(iterations=20).solve(open_diagonal, Budget(), 0)
     assert result.stats["random_moves"] == 0 and result.stats["greedy_moves"] == 0
