@@ -146,9 +146,9 @@ def test_staged_shares_follow_the_schedule(open_diagonal, early_random, late_gre
 def test_stages_follow_a_time_budget_that_ends_the_run(open_diagonal):
     """stage_clock="budget": a run the clock ends long before its planned iterations still
     reaches the roulette and greedy stages; "iterations" keeps it in the random stage. A million
-    planned iterations cannot pass a fifth of them in 0.3 s on any machine, so the outcome does
+    planned iterations cannot pass a fifth of them in 0.5 s on any machine, so the outcome does
     not depend on the machine's speed."""
-    budget = Budget(seconds=0.3)
+    budget = Budget(seconds=0.5)
     stages = {}
     for clock in ("budget", "iterations"):
         planner = ModifiedACO(iterations=10**6, stage_clock=clock)
@@ -157,7 +157,9 @@ def test_stages_follow_a_time_budget_that_ends_the_run(open_diagonal):
         assert result.stats["stopped_by_time"] == 1 and done < 200_000
         stages[clock] = result
     by_budget, by_iterations = stages["budget"], stages["iterations"]
-    assert 0 < by_budget.stats["early_stage_end"] <= by_budget.stats["late_stage_start"]
+    # (the early stage may end at iteration 0 if the machine is slow enough to spend a fifth
+    # of the budget before the first iteration)
+    assert by_budget.stats["early_stage_end"] <= by_budget.stats["late_stage_start"]
     assert by_budget.stats["late_stage_start"] < by_budget.stats["iterations_run"]
     assert by_budget.stats["greedy_moves"] > 0
     assert by_iterations.stats["early_stage_end"] == 200_000

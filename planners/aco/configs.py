@@ -149,9 +149,10 @@ class ColonyPlanner(Planner):
         maximum=1,
     )
     stage_clock: str = param(
-        "budget",
+        "iterations",
         "what stage_bounds are fractions of: the run's 'iterations', or its 'budget' (the "
-        "iterations or, under a time budget, the seconds, whichever ends the run first)",
+        "iterations or, under a time budget, the seconds, whichever comes first; a run then "
+        "depends on the clock whenever it lasts past a stage's share of the seconds)",
         choices=("iterations", "budget"),
     )
     early_random: float = param(
