@@ -7,6 +7,8 @@ of random, roulette and greedy moves follow the schedule.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 from scipy.stats import binomtest, mannwhitneyu
@@ -143,27 +145,24 @@ def test_staged_shares_follow_the_schedule(open_diagonal, early_random, late_gre
     assert abs(late[2] / n_late - late_greedy) < 0.03
 
 
-def test_stages_follow_a_time_budget_that_ends_the_run(open_diagonal):
-    """stage_clock="budget": a run the clock ends long before its planned iterations still
-    reaches the roulette and greedy stages; "iterations" keeps it in the random stage. A million
-    planned iterations cannot pass a fifth of them in 0.5 s on any machine, so the outcome does
-    not depend on the machine's speed."""
-    budget = Budget(seconds=0.5)
-    stages = {}
+@pytest.mark.parametrize(("spent", "early_end", "late_start"), [(500, 0, 40), (900, 0, 0)])
+def test_stages_follow_the_seconds_of_a_time_budget(open_diagonal, spent, early_end, late_start):
+    """stage_clock="budget": a stage also ends when its share of the budget's seconds has
+    passed. The budget's clock is started `spent` of its 1,000 s ago (as the harness starts it
+    before solve), so the early stage's 200 s and (for 900) the late stage's 800 s are already
+    past while the 50 iterations take milliseconds: no outcome depends on the machine's speed.
+    "iterations" counts iterations alone."""
+    stats = {}
     for clock in ("budget", "iterations"):
-        planner = ModifiedACO(iterations=10**6, stage_clock=clock)
-        result = planner.solve(open_diagonal, budget, 0)
-        done = result.stats["iterations_run"]
-        assert result.stats["stopped_by_time"] == 1 and done < 200_000
-        stages[clock] = result
-    by_budget, by_iterations = stages["budget"], stages["iterations"]
-    # (the early stage may end at iteration 0 if the machine is slow enough to spend a fifth
-    # of the budget before the first iteration)
-    assert by_budget.stats["early_stage_end"] <= by_budget.stats["late_stage_start"]
-    assert by_budget.stats["late_stage_start"] < by_budget.stats["iterations_run"]
-    assert by_budget.stats["greedy_moves"] > 0
-    assert by_iterations.stats["early_stage_end"] == 200_000
-    assert by_iterations.stats["greedy_moves"] == 0
+        budget = Budget(seconds=1000.0, origin=time.perf_counter() - spent)
+        planner = ModifiedACO(iterations=50, stage_clock=clock, stage_draw="move")
+        stats[clock] = planner.solve(open_diagonal, budget, 0).stats
+    assert stats["budget"]["early_stage_end"] == early_end
+    assert stats["budget"]["late_stage_start"] == late_start
+    assert stats["budget"]["random_moves"] == 0  # no iteration ran in the early stage
+    assert stats["iterations"]["early_stage_end"] == 10
+    assert stats["iterations"]["late_stage_start"] == 40
+    assert stats["iterations"]["random_moves"] > 0
 
 
 def test_stage_clock_changes_nothing_without_a_time_budget(open_diagonal):

@@ -1587,10 +1587,10 @@ def _iteration(
         now = _clock()
         if mode_early and now >= query.early_at:
             mode_early = False
-            query.stage_began[0] = it
+            query.stage_began[0] = min(query.stage_began[0], it)
         if not mode_late and now >= query.late_at:
             mode_late = True
-            query.stage_began[1] = it
+            query.stage_began[1] = min(query.stage_began[1], it)
     lifetime = settings.mark_lifetime
     walk_base = counts[C_WALK_BASE]
     mark_until = walk_base + (it + lifetime) * settings.ants if lifetime > 0 else FOREVER
