@@ -148,6 +148,13 @@ class ColonyPlanner(Planner):
         minimum=0,
         maximum=1,
     )
+    stage_clock: str = param(
+        "iterations",
+        "what stage_bounds are fractions of: the run's 'iterations', or its 'budget' (the "
+        "iterations or, under a time budget, the seconds, whichever comes first; a run then "
+        "depends on the clock whenever it lasts past a stage's share of the seconds)",
+        choices=("iterations", "budget"),
+    )
     early_random: float = param(
         0.7,
         "staged: the share of uniform-random moves before early_end (else roulette)",
@@ -375,6 +382,7 @@ class ColonyPlanner(Planner):
             beta=self.beta,
             turning_operator=self.turning_operator,
             stage_bounds=self.stage_bounds,
+            stage_by_time=self.stage_clock == "budget",
             goal_distance=self.goal_distance,
             hooks={
                 "greedy_tolerance": self.greedy_tolerance,
