@@ -33,6 +33,7 @@ from antbench.benchmarks.sequence import (
     run_sequence,
 )
 from antbench.benchmarks.trials import Trial
+from antbench.planners.api import Result, Status
 from antbench.results.arrays import encode_path, encode_trace
 from antbench.results.fields import encoded_extras
 from antbench.results.values import capped, now_iso
@@ -157,6 +158,27 @@ def answered(result: Any, wall: float, cpu: float, peak: float | None) -> dict[s
     }
 
 
+def returned(answer: Any, wall: float, cpu: float, peak: float | None) -> dict[str, Any]:
+    """What the worker tells its parent the moment `solve` returns, before the answer is taken
+    back: its status and point count read from the instance's own fields (no property or
+    `__len__` of the planner's runs), so that a row the harness cannot measure in time keeps
+    the planner's status however long taking the answer back takes."""
+    fields = vars(answer) if isinstance(answer, Result) else {}
+    status = fields.get("status")
+    path = fields.get("path")
+    try:
+        points = len(path) if type(path) in (list, tuple, np.ndarray) else 0
+    except TypeError:  # a 0-d array
+        points = 0
+    return {
+        "status": status.value if isinstance(status, Status) else None,
+        "runtime_s": wall,
+        "cpu_s": cpu,
+        "peak_rss_mb": peak,
+        "points": points,
+    }
+
+
 def unmeasured_row(trial: Trial, answer: dict[str, Any], reason: str, setup_s: float) -> dict:
     """The row of a trial whose answer the harness could not measure (too slow, or the worker
     died measuring): the planner's status and times, judged invalid with the reason."""
@@ -194,13 +216,13 @@ class _WorkerObserver(Observer):
         self.notify(SOLVING, None)
         self.peak_reset = _reset_peak_rss()
 
-    def solved(self, timing: Timing) -> float | None:
+    def solved(self, timing: Timing, answer: Any = None) -> float | None:
         try:
             peak = peak_rss_mb()
         except MemoryError:  # still under the trial's limit: the row says MemoryError anyway
             peak = None
         # the planner's timeout stops now: reading its answer back is the harness's work
-        self.notify(RETURNED, answered(None, timing.wall_s, timing.cpu_s, peak))
+        self.notify(RETURNED, returned(answer, timing.wall_s, timing.cpu_s, peak))
         return peak
 
     def measuring(self, result: Any, timing: Timing, peak_rss_mb: float | None) -> None:

@@ -84,9 +84,10 @@ class Observer:
     def solving(self) -> None:
         """`solve` is about to be called (a worker starts the trial's timeout here)."""
 
-    def solved(self, timing: Timing) -> float | None:
-        """`solve` returned or raised (after `timing`); returns the peak memory to record (MB),
-        if any. The planner's clock and limits stop here (a worker lifts its memory limit)."""
+    def solved(self, timing: Timing, answer: Any = None) -> float | None:
+        """`solve` returned or raised (after `timing`; `answer`: what it returned, not yet taken
+        back); returns the peak memory to record (MB), if any. The planner's clock and limits
+        stop here (a worker lifts its memory limit)."""
         return None
 
     def measuring(self, result: Result | None, timing: Timing, peak_rss_mb: float | None) -> None:
@@ -223,7 +224,7 @@ def run_sequence(
 
     watch.solving()
     answer, raised, text, timing = timed_solve(planner, handover.problem, budget, seed)
-    peak = watch.solved(timing)  # the planner's clock and limits stop here
+    peak = watch.solved(timing, answer)  # the planner's clock and limits stop here
 
     def failed(step: str, error: BaseException, error_text: str) -> Outcome:
         costs = _costs_only(runtime_s=timing.wall_s, setup_s=setup_s)

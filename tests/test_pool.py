@@ -295,6 +295,20 @@ def test_measuring_has_its_own_bound_and_reason(monkeypatch):
     assert row["runtime_s"] < 5 and "length" not in row
 
 
+def test_an_answer_that_cannot_be_taken_back_keeps_the_planners_status(monkeypatch):
+    """The answer's status and point count are told to the parent as `solve` returns, before
+    the answer is taken back: a row the harness could not measure within its bound kept no
+    status (recorded `error`) when taking the answer back was what took too long. The trace
+    here never comes, so the harness's bound ends the trial whenever the parent looks."""
+    import antbench.benchmarks.pool as pool
+
+    monkeypatch.setattr(pool, "MEASURE_S", 0.01)
+    row = flat(run_isolated(_one_trial("hostile:EndlessTakeBack")))
+    assert row["status"] == "solved" and row["valid"] == 0 and row["success"] == 0
+    assert re.search(r"could not measure the returned path \(\d+ points\)", row["invalid_reason"])
+    assert "(0 points)" not in row["invalid_reason"]
+
+
 def test_a_path_beyond_the_measured_size_is_invalid_and_not_stored(monkeypatch):
     import antbench.benchmarks.sequence as sequence
 

@@ -63,7 +63,7 @@ class Noting(Observer):
     def solving(self) -> None:
         EVENTS.append("solving")
 
-    def solved(self, timing) -> float | None:
+    def solved(self, timing, answer=None) -> float | None:
         EVENTS.append("solved")
         return 12.5
 

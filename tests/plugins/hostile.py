@@ -13,6 +13,7 @@ import ctypes
 import os
 import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -266,6 +267,32 @@ class ShiftyResult(Planner):
         from misbehaving import bfs_path
 
         return _ShiftyResult(Status.SOLVED, bfs_path(problem))
+
+
+class _EndlessTrace(Result):
+    """A Result whose trace, once the harness reads it to take the answer back, never comes."""
+
+    def __getattribute__(self, name: str) -> Any:
+        if name == "trace":
+            threading.Event().wait()  # forever: only the harness's own bound ends it
+        return super().__getattribute__(name)
+
+
+@dataclass(frozen=True)
+class EndlessTakeBack(Planner):
+    """Returns a solved path whose answer can never be taken back: the harness's measuring
+    bound, not the planner's timeout, must end the trial, and the row keep the planner's
+    status and its path's point count."""
+
+    name: ClassVar[str] = "hostile-endless-take-back"
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        from misbehaving import bfs_path
+
+        path = bfs_path(problem)
+        if is_warm_up(problem) or path is None:
+            return Result(Status.SOLVED, path)
+        return _EndlessTrace(Status.SOLVED, np.asarray(path, dtype=float))
 
 
 @dataclass(frozen=True)
