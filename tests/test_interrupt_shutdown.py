@@ -141,11 +141,11 @@ def test_an_interrupt_while_a_worker_starts_ends_the_run(tmp_path, replaced, sig
     release = tmp_path / "release"
     suite = _held_suite(tmp_path, release, replaced=replaced)
     db = tmp_path / "held.db"
+    log = tmp_path / "stderr"  # a file: the stopped fork server holds the run's stderr open
     run = subprocess.Popen(
         [*ANTBENCH, "run", "--allow-module-targets", str(suite), "-o", str(db), "--workers", "1"],
         env=plugin_env(),
-        stderr=subprocess.PIPE,
-        text=True,
+        stderr=log.open("w"),
     )
     server = None
     try:
@@ -160,13 +160,14 @@ def test_an_interrupt_while_a_worker_starts_ends_the_run(tmp_path, replaced, sig
         _until(lambda: _threads_waiting_for_a_fork(run.pid) > 0, "worker start", run)
         for signum in signals:
             run.send_signal(signum)
-        _, stderr = run.communicate(timeout=EXIT_S)
+        run.wait(timeout=EXIT_S)
     finally:
         if run.poll() is None:
             run.kill()
-            run.communicate()
+            run.wait()
         if server is not None:
             os.kill(server, signal.SIGKILL)
+    stderr = log.read_text()
     expected = 130 if signals[0] == signal.SIGINT else 143
     assert run.returncode == expected, stderr
     assert "--resume" in stderr and "Traceback" not in stderr, stderr
