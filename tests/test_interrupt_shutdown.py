@@ -182,10 +182,56 @@ def test_an_interrupt_while_a_worker_starts_ends_the_run(tmp_path, replaced, sig
     assert kept[0][2] == ("crashed" if replaced else "solved"), kept
 
 
+@pytest.mark.parametrize("phase", ["warming", "solving"])
+def test_an_interrupt_while_a_worker_warms_up_or_solves_ends_the_run(tmp_path, phase):
+    """Both workers held (in the harness's warm-up solve, or in the trial's), one trial each:
+    Ctrl-C ends the run with no row and no worker left, recorded interrupted."""
+    release = tmp_path / "release"  # never created: the planner holds until the run ends it
+    held = f'params = {{ release = "{release}", in_warm_up = {str(phase == "warming").lower()} }}\n'
+    suite = write_suite(
+        tmp_path,
+        "seeds = 1\ntimeout = 400\n"
+        + OPEN_MAP
+        + "".join(
+            f'[[planners]]\nplanner = "misbehaving:Held"\nlabel = "{label}"\n' + held
+            for label in ("a", "b")
+        ),
+    )
+    db = tmp_path / "held.db"
+    log = tmp_path / "stderr"
+    run = subprocess.Popen(
+        [*ANTBENCH, "run", "--allow-module-targets", str(suite), "-o", str(db), "--workers", "2"],
+        env=plugin_env(),
+        stderr=log.open("w"),
+    )
+    try:
+        started = Path(f"{release}.started")
+        _until(started.exists, f"held {phase}", run)
+        server = _fork_server(run.pid)
+        workers = _children(server) if server is not None else []
+        run.send_signal(signal.SIGINT)
+        run.wait(timeout=EXIT_S)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+    stderr = log.read_text()
+    assert run.returncode == 130, stderr
+    assert "--resume" in stderr and "Traceback" not in stderr, stderr
+    assert workers and all(_gone(pid) for pid in workers), "a worker outlived the run"
+    conn = sqlite3.connect(db)
+    try:
+        assert conn.execute("SELECT status FROM suite_runs").fetchone()[0] == "interrupted"
+        assert conn.execute("SELECT COUNT(*) FROM trials").fetchone()[0] == 0
+    finally:
+        conn.close()
+
+
 def never_ready(conn, sys_path, log_path, parent_pid, mark) -> None:
     """A worker process that never says it is ready (it leads its group, as real ones do): it
     writes its pid beside its log, then waits for ever."""
     pool._lead_own_group()
+    threading.Thread(target=pool._watch_parent, args=(parent_pid,), daemon=True).start()
     Path(f"{log_path}.started").write_text(str(os.getpid()))
     while True:
         time.sleep(60)
