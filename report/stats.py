@@ -10,6 +10,7 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy import stats
@@ -114,6 +115,55 @@ def wilcoxon_signed_rank(differences: Sequence[float]) -> WilcoxonOutcome:
     return WilcoxonOutcome(float(result.statistic), float(result.pvalue), nonzero)
 
 
+# -- the percentile bootstrap: scipy.stats.bootstrap's draws and interval, without its per-call
+# checks (docs/statistics.md, "Bootstrap"). A report asks for thousands of intervals (one per map,
+# pair and metric), most of them over the same number of seeds; scipy.stats.bootstrap validated
+# its arguments, drew a fresh index matrix and called np.median's partition for each, which was
+# most of a large report's statistics (a third of the parent process at 10,000 trials). The
+# numbers are scipy's to the last bit (tests/test_stats.py compares them).
+
+
+@lru_cache(maxsize=256)
+def _resample_indices(n: int, n_resamples: int, seed: int) -> np.ndarray:
+    """The index matrix scipy.stats.bootstrap draws for one sample of n values with
+    `rng=numpy.random.default_rng(seed)`: every call with the same (n, n_resamples, seed) draws
+    the same matrix, so it is drawn once (read-only) and shared."""
+    indices = np.random.default_rng(seed).integers(0, n, (n_resamples, n))
+    indices.flags.writeable = False
+    return indices
+
+
+def row_medians(values: np.ndarray) -> np.ndarray:
+    """np.median along the last axis (no nan), to the last bit: the middle value of each sorted
+    row, or the mean of the middle two. Sorting a short row beats np.median's partition, whose
+    per-call overhead dominated for the few values of a map's seeds."""
+    ordered = np.sort(values, axis=-1)
+    n = ordered.shape[-1]
+    half = n // 2
+    if n % 2:
+        return ordered[..., half]
+    return (ordered[..., half - 1] + ordered[..., half]) / 2.0
+
+
+def percentile_interval(draws: np.ndarray, confidence: float) -> tuple[float, float]:
+    """The two-sided percentile interval of the bootstrap draws, as scipy.stats.bootstrap's
+    `method="percentile"` computes it (scipy.stats.quantile, its default "linear" method: type 7
+    of Hyndman and Fan), to the last bit."""
+    alpha = (1.0 - confidence) / 2.0
+    ordered = np.sort(draws)
+    n = float(ordered.size)
+    p = np.array([alpha, 1.0 - alpha])
+    jg = p * n + (1.0 - p)
+    jp1 = jg // 1
+    j = jp1 - 1
+    g = jg % 1
+    g[j < 0] = 0.0
+    lower = ordered[np.clip(j, 0.0, n - 1).astype(np.int64)]
+    upper = ordered[np.clip(jp1, 0.0, n - 1).astype(np.int64)]
+    low, high = (1 - g) * lower + g * upper
+    return float(low), float(high)
+
+
 def median_difference_ci(
     differences: Sequence[float],
     *,
@@ -121,7 +171,9 @@ def median_difference_ci(
     n_resamples: int = 2000,
     seed: int = 0,
 ) -> tuple[float, float, float]:
-    """Median of the differences and its percentile bootstrap interval (seeded, reproducible).
+    """Median of the differences and its percentile bootstrap interval (seeded, reproducible):
+    the numbers of `scipy.stats.bootstrap((d,), np.median, method="percentile",
+    rng=numpy.random.default_rng(seed))`, computed without its per-call overhead.
 
     With fewer than two values, or all values equal, the interval is the median itself.
     """
@@ -132,17 +184,9 @@ def median_difference_ci(
     median = float(np.median(d))
     if d.size < 2 or np.all(d == d[0]):
         return median, median, median
-    result = stats.bootstrap(
-        (d,),
-        np.median,
-        n_resamples=n_resamples,
-        confidence_level=confidence,
-        method="percentile",
-        vectorized=True,
-        rng=np.random.default_rng(seed),
-    )
-    ci = result.confidence_interval
-    return median, float(ci.low), float(ci.high)
+    draws = row_medians(d[_resample_indices(d.size, n_resamples, seed)])
+    low, high = percentile_interval(draws, confidence)
+    return median, low, high
 
 
 @dataclass(frozen=True)
@@ -260,12 +304,17 @@ def hierarchical_bootstrap_ci(
     rng = np.random.default_rng(seed)
     count = len(cleaned)
     drawn = rng.integers(0, count, size=(n_resamples, count))
-    values = np.empty((n_resamples, count))
+    values = np.empty(n_resamples * count)
+    # the slots that drew each group, in row-major order (a stable sort keeps it): one pass, not
+    # one comparison of the whole matrix per group (which grew with the square of the problems)
+    order = np.argsort(drawn, axis=None, kind="stable")
+    bounds = np.cumsum(np.bincount(drawn.ravel(), minlength=count))
+    inner_rows = row_medians if inner == "median" else lambda picked: np.mean(picked, axis=1)
     for index, group in enumerate(cleaned):
-        slots = drawn == index
-        picks = rng.integers(0, group.size, size=(int(slots.sum()), group.size))
-        values[slots] = inner_f(group[picks], axis=1)
-    pooled = outer_f(values, axis=1)
+        slots = order[(bounds[index - 1] if index else 0) : bounds[index]]
+        picks = rng.integers(0, group.size, size=(slots.size, group.size))
+        values[slots] = inner_rows(group[picks])
+    pooled = outer_f(values.reshape(n_resamples, count), axis=1)
     tail = (1.0 - confidence) / 2.0
     low, high = np.quantile(pooled, [tail, 1.0 - tail])
     return estimate, float(low), float(high)

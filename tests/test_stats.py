@@ -164,6 +164,30 @@ def test_bootstrap_interval_contains_the_median_and_repeats_with_the_seed():
     assert low99 <= low and high99 >= high
 
 
+@pytest.mark.parametrize("n", [2, 3, 10, 11, 40])
+def test_bootstrap_interval_is_scipys_to_the_last_bit(n):
+    """The interval is scipy.stats.bootstrap's (percentile method, the same seeded draws), computed
+    without its per-call overhead: equal as floats, with ties and at several levels and sizes."""
+    rng = np.random.default_rng(n)
+    samples = [
+        rng.normal(size=n),
+        rng.integers(-2, 3, size=n).astype(float),
+        rng.exponential(size=n),
+    ]
+    for values in samples:
+        if np.all(values == values[0]):
+            continue
+        for confidence, resamples, seed in ((0.95, 2000, 0), (0.99, 999, 3), (0.5, 100, 7)):
+            ours = median_difference_ci(
+                values, confidence=confidence, n_resamples=resamples, seed=seed
+            )
+            theirs = scipy_stats.bootstrap(
+                (values,), np.median, n_resamples=resamples, confidence_level=confidence,
+                method="percentile", vectorized=True, rng=np.random.default_rng(seed),
+            ).confidence_interval  # fmt: skip
+            assert ours == (float(np.median(values)), float(theirs.low), float(theirs.high))
+
+
 def test_bootstrap_of_constant_or_empty_differences():
     assert median_difference_ci([2.0, 2.0, 2.0]) == (2.0, 2.0, 2.0)
     assert all(math.isnan(v) for v in median_difference_ci([]))
