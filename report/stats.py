@@ -66,6 +66,11 @@ class WilcoxonOutcome:
 # scipy's `method="auto"` runs an exact permutation test (all 2^n sign patterns) for at most
 # this many differences when there are ties or zeros; above it, the normal approximation.
 EXACT_PERMUTATION_MAX_N = 13
+# ... and its exact null distribution for at most this many differences without ties or zeros:
+# the same subset-sum count as the permutation branch (integer ranks), equal to scipy's p to the
+# last bit (tests/test_stats.py), without scipy's per-call overhead (about 2 ms a call, a fifth
+# of a 10,000-trial report's statistics)
+EXACT_MAX_N = 50
 
 
 def _exact_permutation_pvalue(ranks: np.ndarray, positive: np.ndarray) -> float:
@@ -77,9 +82,12 @@ def _exact_permutation_pvalue(ranks: np.ndarray, positive: np.ndarray) -> float:
     every count and the total alike, which leaves each ratio, and so the p-value, unchanged.
     """
     doubled = np.rint(2.0 * ranks).astype(np.int64)
-    counts = np.ones(1, dtype=np.int64)
+    counts = np.zeros(int(doubled.sum()) + 1, dtype=np.int64)
+    counts[0] = 1
+    reach = 0  # the largest sum so far
     for rank in doubled:  # each difference either adds its rank to T+ or not
-        counts = np.convolve(counts, np.concatenate(([1], np.zeros(rank - 1, np.int64), [1])))
+        counts[rank : reach + rank + 1] += counts[: reach + 1].copy()
+        reach += rank
     observed = int(doubled[positive].sum())
     total = float(2**doubled.size)
     cumulative = np.cumsum(counts)
@@ -92,8 +100,9 @@ def wilcoxon_signed_rank(differences: Sequence[float]) -> WilcoxonOutcome:
     """Two-sided Wilcoxon signed-rank test of the paired differences (zeros dropped: "wilcox").
 
     The p-value is scipy's `method="auto"` (docs/statistics.md says which method applies when);
-    its exact permutation branch, which scipy runs one sign pattern at a time, is computed here
-    from the exact null distribution instead, with the same result to the last bit.
+    its exact branches (the permutation test, which scipy runs one sign pattern at a time, and
+    the exact distribution without ties) are computed here from the exact null distribution,
+    with the same result to the last bit; the normal approximation is scipy's own.
     No non-zero difference means no evidence of a difference: p = 1.
     """
     d = np.asarray(differences, dtype=float)
@@ -104,7 +113,8 @@ def wilcoxon_signed_rank(differences: Sequence[float]) -> WilcoxonOutcome:
     kept = d[d != 0]
     ranks = stats.rankdata(np.abs(kept))
     has_ties = np.unique(ranks).size < ranks.size
-    if (has_ties or nonzero < d.size) and d.size <= EXACT_PERMUTATION_MAX_N:
+    untied = not has_ties and nonzero == d.size
+    if (untied and d.size <= EXACT_MAX_N) or d.size <= EXACT_PERMUTATION_MAX_N:
         plus = float(ranks[kept > 0].sum())
         minus = float(ranks[kept < 0].sum())
         pvalue = _exact_permutation_pvalue(ranks, kept > 0)

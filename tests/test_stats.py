@@ -92,6 +92,17 @@ def test_wilcoxon_equals_scipy_to_the_last_bit_on_tied_grid_differences(seed):
     assert (ours.statistic, ours.pvalue) == _scipy_wilcoxon(largest)
 
 
+@pytest.mark.parametrize("seed", range(2))
+def test_wilcoxon_without_ties_equals_scipys_exact_test_to_the_last_bit(seed):
+    """Continuous differences (no ties, no zeros) up to scipy's exact limit of 50: the exact
+    distribution computed here gives scipy's statistic and p exactly; past 50, scipy's own."""
+    rng = np.random.default_rng(seed)
+    for n in (*range(1, 16), 20, 31, 49, 50, 51, 60):
+        d = rng.normal(0.3, 1.0, size=n)
+        ours = wilcoxon_signed_rank(d)
+        assert (ours.statistic, ours.pvalue) == _scipy_wilcoxon(d), n
+
+
 def test_wilcoxon_beyond_the_exact_limit_is_scipys_normal_approximation():
     # 14 differences with ties: scipy's auto method leaves the exact test for the normal one
     d = np.array([1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, -1, -2], dtype=float)
