@@ -98,16 +98,24 @@ def legend_label(text: str) -> str:
     return wrapped_title(head, LEGEND_WIDTH) + "\n" + wrapped_title("(" + tail, LEGEND_WIDTH)
 
 
-def side_legend(figure: Figure, ax: Axes) -> None:
+def side_legend(figure: Figure, ax: Axes, pad: float | None = None) -> None:
     """The axes' legend beside them, outside, in the figure's own layout: the constrained layout
-    makes room for it and a long label wraps, so no label is cut at the figure's edge."""
+    makes room for it and a long label wraps, so no label is cut at the figure's edge. A figure
+    laid out by hand (no layout engine) gives `pad`, the inches between the map (as its equal
+    aspect shrinks it) and the legend's upper left corner, level with the map's top."""
     handles, labels = ax.get_legend_handles_labels()
-    if handles:
-        figure.legend(
-            handles, [legend_label(text) for text in labels],
-            loc="outside right upper",
-            fontsize="small",
-        )  # fmt: skip
+    if not handles:
+        return
+    texts = [legend_label(text) for text in labels]
+    if pad is None:
+        figure.legend(handles, texts, loc="outside right upper", fontsize="small")
+        return
+    ax.apply_aspect()  # the box the map takes in its slot (no drawing needed)
+    box = ax.get_position()
+    figure.legend(
+        handles, texts, loc="upper left", fontsize="small", borderaxespad=0.0,
+        bbox_to_anchor=(box.x1 + pad / figure.get_figwidth(), box.y1),
+    )  # fmt: skip
 
 
 def map_figure(grid: GridMap, **drawing: Any) -> Figure:

@@ -13,8 +13,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from antbench.report.figures.style import Styles, new_figure
-from antbench.report.mapplot import draw_map, side_legend
+from antbench.report.figures.style import Styles, fixed_figure
+from antbench.report.mapplot import draw_map, side_legend, wrapped_title
 from antbench.results.reader import MapRecord, ProblemRecord, Results, TrialRecord
 
 
@@ -97,17 +97,35 @@ def path_overlay_figure(results: Results, map_key: str, styles: Styles) -> Figur
         for label, t in chosen.items()
         if t.trial_key in loaded and len(loaded[t.trial_key])
     }
-    aspect = max(0.6, min(1.6, record.width / max(record.height, 1)))
-    figure = new_figure(5.2 * aspect + 2.8, 5.2)  # room for the legend beside the map
-    ax = figure.add_subplot()
     optimum = "" if problem.optimal_cost is None else f", optimum {problem.optimal_cost:.2f}"
     query = "" if problem.name == record.name else f": {problem.name}"
     title = f"{record.name} ({record.family}){query}{optimum}"
+    figure = _fixed_map_figure(record, title)
+    ax = figure.add_subplot()
     _draw(ax, record, paths, problem, title, styles)
     if paths:
-        side_legend(figure, ax)
+        side_legend(figure, ax, pad=LEGEND_PAD)
     _draw_every_seed(ax, results, problem, chosen, styles)
     return figure
+
+
+# inches: the room right of the map held for its legend (labels wrap at mapplot.LEGEND_WIDTH
+# characters, under 2 in at the legend's size) and the legend's gap to the map
+LEGEND_ROOM, LEGEND_PAD = 2.35, 0.15
+TITLE_LINE = 0.23  # inches per line of the title at its font size
+
+
+def _fixed_map_figure(record: MapRecord, title: str) -> Figure:
+    """The figure of one map's paths, laid out by hand (style.fixed_figure): one of many alike
+    (a figure per map), where a layout engine made savefig lay each out by drawing it once more
+    (about a fifth of its cost). The margins hold the tick labels of a map up to 999 cells a
+    side, the title's wrapped lines and the legend's room; the figure's size is as before."""
+    aspect = max(0.6, min(1.6, record.width / max(record.height, 1)))
+    lines = wrapped_title(title).count("\n") + 1
+    return fixed_figure(
+        5.2 * aspect + 2.8, 5.2, left=0.55, right=LEGEND_ROOM, bottom=0.5,
+        top=0.1 + TITLE_LINE * lines, gap=0.0, columns=1,
+    )  # fmt: skip
 
 
 def _draw_every_seed(
