@@ -9,23 +9,21 @@ The store is `report-10k.toml` beside this file run through the harness (real tr
 generated maps, A* and two short colonies, 10,120 trials), so every row, path, trace and metric
 is what a run writes; the report's work grows with problems and trials, not with how long each
 trial planned, so short colonies make the store in minutes without changing what the report
-does. The report runs in a fresh process of its own, timed there after its imports, as
-`test_report_speed.py` times it; the peak memory is sampled (every 20 ms) over that process and
-its drawing workers (not over this test process, which holds what the speed suite's other
-benchmarks loaded). Figures: docs/report.md,
-"Cost", and docs/results-schema.md, "Size".
+does. The report runs in a fresh process of its own (report_process.py), timed there after its
+imports, wall and CPU (its drawing workers' included); the peak memory is sampled (every 20 ms)
+over that process and its drawing workers (not over this test process, which holds what the
+speed suite's other benchmarks loaded). The time target is judged on two free cores: the bound
+`free_two_core_seconds` (CPU over two, at least the parent's own), printed beside the wall time
+this machine gave. Figures: docs/report.md, "Cost", and docs/results-schema.md, "Size".
 """
 
 from __future__ import annotations
 
 import sqlite3
-import subprocess
-import sys
-import time
 from pathlib import Path
 
-import psutil
 import pytest
+from report_process import report_in_a_process
 
 from antbench.benchmarks import run_suite
 from antbench.benchmarks.suite import load_suite
@@ -49,44 +47,6 @@ def scale_store(tmp_path_factory, request) -> Path:
     return path
 
 
-# The report in a process of its own, so that its memory is the report's, not what this test
-# process (the speed suite's other benchmarks, their arenas and caches) holds; it prints the
-# report's own time, after its imports.
-REPORT_IN_A_PROCESS = """
-import sys, time
-from antbench.report.build import build_report
-started = time.perf_counter()
-written = build_report(sys.argv[1], sys.argv[2])
-print(time.perf_counter() - started, len(written))
-"""
-
-
-def report_in_a_process(store: Path, out: Path, every_s: float = 0.02) -> dict[str, float]:
-    """Build the report in a fresh Python process; sample (every `every_s`) the largest resident
-    memory of that process alone and of it with its drawing workers. Summing the workers' RSS
-    counts the pages they share with it (forked) once per process: an upper bound."""
-    proc = psutil.Popen(
-        [sys.executable, "-c", REPORT_IN_A_PROCESS, str(store), str(out)],
-        stdout=subprocess.PIPE,
-        text=True,
-    )
-    own_mb = total_mb = 0.0
-    while proc.poll() is None:
-        try:
-            own = proc.memory_info().rss
-            children = sum(c.memory_info().rss for c in proc.children(recursive=True))
-        except psutil.Error:  # a worker that ended between the listing and the read
-            time.sleep(every_s)
-            continue
-        own_mb = max(own_mb, own / 1e6)
-        total_mb = max(total_mb, (own + children) / 1e6)
-        time.sleep(every_s)
-    stdout, _ = proc.communicate()
-    assert proc.returncode == 0, stdout
-    seconds, files = stdout.split()[-2:]
-    return {"seconds": float(seconds), "files": int(files), "own_mb": own_mb, "total_mb": total_mb}
-
-
 def test_report_of_10000_trials(benchmark, scale_store, tmp_path, request):
     with sqlite3.connect(scale_store) as conn:
         trials = conn.execute("SELECT COUNT(*) FROM trials").fetchone()[0]
@@ -97,6 +57,10 @@ def test_report_of_10000_trials(benchmark, scale_store, tmp_path, request):
     benchmark.extra_info.update(
         trials=trials,
         seconds=seconds,
+        cpu_seconds=measured["cpu_seconds"],
+        parent_cpu_seconds=measured["parent_cpu_seconds"],
+        whole_cpu_seconds=measured["whole_cpu_seconds"],
+        free_two_core_seconds=measured["free_two_core_seconds"],
         figures=len(list((out / "figures").glob("*.png"))),
         files=measured["files"],
         index_html_mb=page_mb,
@@ -104,7 +68,9 @@ def test_report_of_10000_trials(benchmark, scale_store, tmp_path, request):
         peak_rss_with_workers_mb=measured["total_mb"],
     )
     print(
-        f"report of {trials} trials: {seconds:.1f} s (target {MAX_SECONDS:g}), index.html "
+        f"report of {trials} trials: {seconds:.1f} s wall here, {measured['cpu_seconds']:.1f} s "
+        f"CPU (parent {measured['parent_cpu_seconds']:.1f} s): on two free cores at least "
+        f"{measured['free_two_core_seconds']:.1f} s (target {MAX_SECONDS:g}), index.html "
         f"{page_mb:.1f} MB (target {MAX_PAGE_MB:g}), peak RSS {measured['own_mb']:.0f} MB, with "
         f"the drawing workers {measured['total_mb']:.0f} MB (target {MAX_RSS_MB:g})"
     )

@@ -12,7 +12,11 @@ after Python has started and imported it: reading the store, the statistics, the
 files. Baselines in the same run: `compare` with scipy's own Wilcoxon (one sign pattern at a
 time), the report with SVG beside PNG (the former default), and the report with every figure
 drawn in this process (`workers=1`; by default one worker process per usable CPU draws them).
-Figures: docs/report.md, "Cost".
+`test_default_report_in_a_process` measures the default report as issue 22's target states it
+(within 10 s on two free cores): in a fresh process, wall and CPU time after the imports, the
+drawing workers' CPU included, and the bound on two free cores (report_process.py); recorded and
+printed against the target, not asserted (the machine is shared). Figures: docs/report.md,
+"Cost".
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from report_process import report_in_a_process
 from scipy import stats as scipy_stats
 
 from antbench.benchmarks import run_suite
@@ -33,6 +38,9 @@ from antbench.report import stats
 from antbench.report.build import build_report
 from antbench.report.compare import compare_labels, format_comparison, parse_metrics
 from antbench.results.reader import load_results
+
+# issue 22: the default suite's report within this many seconds on two free cores
+DEFAULT_REPORT_TARGET_S = 10.0
 
 
 @pytest.fixture(scope="session")
@@ -130,5 +138,21 @@ def test_report_serial_baseline(benchmark, default_store, tmp_path):
     they were drawn in worker processes."""
     benchmark.pedantic(
         build_report, (default_store, tmp_path / "out"), {"workers": 1}, rounds=1, iterations=1
+    )
+    assert (tmp_path / "out" / "index.html").is_file()
+
+
+def test_default_report_in_a_process(benchmark, default_store, tmp_path):
+    """The default report as its target is stated: a fresh process, timed after its imports."""
+    measured = benchmark.pedantic(
+        report_in_a_process, (default_store, tmp_path / "out"), rounds=1, iterations=1
+    )
+    benchmark.extra_info.update(measured, trials=len(load_results(default_store).trials))
+    print(
+        f"default report: {measured['seconds']:.1f} s wall here, {measured['cpu_seconds']:.1f} s "
+        f"CPU (parent {measured['parent_cpu_seconds']:.1f} s, the whole process "
+        f"{measured['whole_cpu_seconds']:.1f} s): on two free cores at least "
+        f"{measured['free_two_core_seconds']:.1f} s (target {DEFAULT_REPORT_TARGET_S:g}), peak "
+        f"RSS {measured['own_mb']:.0f} MB"
     )
     assert (tmp_path / "out" / "index.html").is_file()
