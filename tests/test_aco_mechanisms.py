@@ -7,6 +7,8 @@ of random, roulette and greedy moves follow the schedule.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 from scipy.stats import binomtest, mannwhitneyu
@@ -141,6 +143,38 @@ def test_staged_shares_follow_the_schedule(open_diagonal, early_random, late_gre
     assert binomtest(int(late[2]), n_late, late_greedy).pvalue > 1e-3, late
     assert abs(early[0] / n_early - early_random) < 0.03
     assert abs(late[2] / n_late - late_greedy) < 0.03
+
+
+@pytest.mark.parametrize(("spent", "early_end", "late_start"), [(500, 0, 40), (900, 0, 0)])
+def test_stages_follow_the_seconds_of_a_time_budget(open_diagonal, spent, early_end, late_start):
+    """stage_clock="budget": a stage also ends when its share of the budget's seconds has
+    passed. The budget's clock is started `spent` of its 1,000 s ago (as the harness starts it
+    before solve), so the early stage's 200 s and (for 900) the late stage's 800 s are already
+    past while the 50 iterations take milliseconds: no outcome depends on the machine's speed.
+    "iterations" counts iterations alone."""
+    stats = {}
+    for clock in ("budget", "iterations"):
+        budget = Budget(seconds=1000.0, origin=time.perf_counter() - spent)
+        planner = ModifiedACO(iterations=50, stage_clock=clock, stage_draw="move")
+        stats[clock] = planner.solve(open_diagonal, budget, 0).stats
+    assert stats["budget"]["early_stage_end"] == early_end
+    assert stats["budget"]["late_stage_start"] == late_start
+    assert stats["budget"]["random_moves"] == 0  # no iteration ran in the early stage
+    assert stats["iterations"]["early_stage_end"] == 10
+    assert stats["iterations"]["late_stage_start"] == 40
+    assert stats["iterations"]["random_moves"] > 0
+
+
+def test_stage_clock_changes_nothing_without_a_time_budget(open_diagonal):
+    runs = [
+        ModifiedACO(iterations=30, stage_clock=clock).solve(open_diagonal, Budget(), seed)
+        for clock in ("budget", "iterations")
+        for seed in (0, 1)
+    ]
+    assert [np.asarray(r.path).tolist() for r in runs[:2]] == [
+        np.asarray(r.path).tolist() for r in runs[2:]
+    ]
+    assert [r.stats for r in runs[:2]] == [r.stats for r in runs[2:]]
 
 
 def test_unstaged_planner_only_uses_the_roulette(open_diagonal):
