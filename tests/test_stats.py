@@ -92,6 +92,17 @@ def test_wilcoxon_equals_scipy_to_the_last_bit_on_tied_grid_differences(seed):
     assert (ours.statistic, ours.pvalue) == _scipy_wilcoxon(largest)
 
 
+@pytest.mark.parametrize("seed", range(2))
+def test_wilcoxon_without_ties_equals_scipys_exact_test_to_the_last_bit(seed):
+    """Continuous differences (no ties, no zeros) up to scipy's exact limit of 50: the exact
+    distribution computed here gives scipy's statistic and p exactly; past 50, scipy's own."""
+    rng = np.random.default_rng(seed)
+    for n in (*range(1, 16), 20, 31, 49, 50, 51, 60):
+        d = rng.normal(0.3, 1.0, size=n)
+        ours = wilcoxon_signed_rank(d)
+        assert (ours.statistic, ours.pvalue) == _scipy_wilcoxon(d), n
+
+
 def test_wilcoxon_beyond_the_exact_limit_is_scipys_normal_approximation():
     # 14 differences with ties: scipy's auto method leaves the exact test for the normal one
     d = np.array([1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, -1, -2], dtype=float)
@@ -162,6 +173,30 @@ def test_bootstrap_interval_contains_the_median_and_repeats_with_the_seed():
     # a wider confidence level gives a wider interval
     _, low99, high99 = median_difference_ci(diffs, seed=3, confidence=0.99)
     assert low99 <= low and high99 >= high
+
+
+@pytest.mark.parametrize("n", [2, 3, 10, 11, 40])
+def test_bootstrap_interval_is_scipys_to_the_last_bit(n):
+    """The interval is scipy.stats.bootstrap's (percentile method, the same seeded draws), computed
+    without its per-call overhead: equal as floats, with ties and at several levels and sizes."""
+    rng = np.random.default_rng(n)
+    samples = [
+        rng.normal(size=n),
+        rng.integers(-2, 3, size=n).astype(float),
+        rng.exponential(size=n),
+    ]
+    for values in samples:
+        if np.all(values == values[0]):
+            continue
+        for confidence, resamples, seed in ((0.95, 2000, 0), (0.99, 999, 3), (0.5, 100, 7)):
+            ours = median_difference_ci(
+                values, confidence=confidence, n_resamples=resamples, seed=seed
+            )
+            theirs = scipy_stats.bootstrap(
+                (values,), np.median, n_resamples=resamples, confidence_level=confidence,
+                method="percentile", vectorized=True, rng=np.random.default_rng(seed),
+            ).confidence_interval  # fmt: skip
+            assert ours == (float(np.median(values)), float(theirs.low), float(theirs.high))
 
 
 def test_bootstrap_of_constant_or_empty_differences():
