@@ -14,12 +14,14 @@ from typing import Any
 # `trace`; `antbench.results.arrays`) where version 2 held JSON text (`path_json`, `trace_json`),
 # and its metric values by integer ids (`trial_values`; `trial_metrics` is a view of them, which
 # reads and writes as the version-2 table did) where version 2 repeated the 64-character trial
-# key and the metric's name in every row.
-SCHEMA_VERSION = 3
+# key and the metric's name in every row. Version 4 writes those arrays in layout 2 (narrower
+# integers, derived columns stored once, LZMA2; a trace's wall times to 0.1 us) where version 3
+# wrote layout 1; the tables are the same.
+SCHEMA_VERSION = 4
 STORED_VERSION = str(SCHEMA_VERSION)
-# The versions every reader reads (a version-2 store reads as before); only the current one is
-# written into (a resume into an older file is refused: its rows would mix two layouts).
-READ_VERSIONS = ("2", STORED_VERSION)
+# The versions every reader reads (version-2 and -3 stores read as before); only the current one
+# is written into (a resume into an older file is refused: its rows would mix two layouts).
+READ_VERSIONS = ("2", "3", STORED_VERSION)
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT);
@@ -192,7 +194,8 @@ def schema_mismatch(path: str | Path, found: Any, *, readable: bool = False) -> 
         )
     return (
         f"{path}: results schema version {shown}; this antbench reads versions "
-        f"{' and '.join(READ_VERSIONS)} and writes version {SCHEMA_VERSION}. Re-run the suite "
+        f"{', '.join(READ_VERSIONS[:-1])} and {READ_VERSIONS[-1]} and writes version "
+        f"{SCHEMA_VERSION}. Re-run the suite "
         "into a new file (antbench run SUITE -o NEW.db); the old file is left as it is"
     )
 

@@ -1,5 +1,6 @@
-"""The compact store (schema 3): paths and traces as binary arrays, exact; version-2 stores still
-read the same; a resume into one is refused in one line."""
+"""The compact store (schema 4): paths and traces as binary arrays (layout 2), exact but a trace's
+wall times (to `TICK_S`); version-2 and version-3 (layout 1) stores still read the same; a resume
+into one is refused in one line."""
 
 from __future__ import annotations
 
@@ -10,12 +11,20 @@ import zlib
 import numpy as np
 import pytest
 
+from antbench.maps.grid import MotionModel
+from antbench.planners import registry
+from antbench.planners.api import Budget, Problem
+from antbench.planners.testing import random_map
 from antbench.results.arrays import (
+    MAGIC_1,
+    TICK_S,
+    TIMED,
     decode_arrays,
     decode_path,
     decode_trace,
     encode_arrays,
     encode_path,
+    encode_trace,
 )
 from antbench.results.errors import StoreError
 from antbench.results.reader import load_results
@@ -55,6 +64,58 @@ def test_every_array_comes_back_bit_for_bit(seed):
     assert all(_same_bits(some[name], columns[name]) for name in some)
 
 
+def test_a_timed_column_keeps_its_values_to_the_tick_and_every_other_exactly():
+    rng = np.random.default_rng(3)
+    seconds = np.cumsum(rng.random(200) * 1e-3) + 12.345
+    columns = {"iteration": np.arange(1, 201), "seconds": seconds, "best_cost": seconds * 3}
+    back = decode_trace(encode_trace(columns))
+    assert back["seconds"].dtype == np.float64
+    assert np.max(np.abs(back["seconds"] - seconds)) <= TICK_S / 2 * (1 + 1e-6)
+    assert _same_bits(back["best_cost"], columns["best_cost"])
+    assert _same_bits(back["iteration"], columns["iteration"])
+    # a timing that is not finite is kept exactly, and a column is never derived from a timing
+    odd = {"seconds": np.array([0.5, np.nan, np.inf]), "copy": np.array([0.5, np.nan, np.inf])}
+    assert all(_same_bits(decode_trace(encode_trace(odd))[n], v) for n, v in odd.items())
+
+
+def test_derived_columns_are_stored_once_and_come_back_bit_for_bit():
+    rng = np.random.default_rng(5)
+    best = rng.normal(size=300) * 10
+    columns = {"iteration_best": best, "best": np.minimum.accumulate(best), "again": best.copy()}
+    blob = encode_arrays(columns)
+    assert len(blob) < len(encode_arrays({"iteration_best": best})) + 60
+    back = decode_arrays(blob)
+    assert all(_same_bits(back[n], v) for n, v in columns.items())
+    assert list(decode_arrays(blob, {"best"})) == ["best"]
+
+
+def _problem(seed: int) -> Problem:
+    grid = random_map(MotionModel(connectivity=8, corner_cutting=False), 0.2, 16)
+    free = np.argwhere(~grid.blocked)
+    return Problem(grid, tuple(int(v) for v in free[0]), tuple(int(v) for v in free[-1]))
+
+
+@pytest.mark.parametrize("name", sorted(registry.available()))
+def test_every_series_of_every_installed_planner_reads_back_as_written(name):
+    """What each planner's trials hand the store (its trace's columns and its path) comes back
+    bit for bit, but the trace's wall times, which come back to the tick."""
+    planner = registry.make(name)
+    for seed in range(3):
+        result = planner.solve(_problem(seed), Budget(iterations=30, seconds=0.5), seed)
+        columns = result.trace.columns()
+        back = decode_trace(encode_trace(columns))
+        assert list(back) == list(columns)
+        for series, values in columns.items():
+            if series in TIMED:
+                assert back[series].dtype == values.dtype and back[series].shape == values.shape
+                assert np.all(np.abs(back[series] - values) <= TICK_S / 2 * (1 + 1e-6)), series
+            else:
+                assert _same_bits(back[series], values), series
+        if result.path is not None:
+            path = np.asarray(result.path, dtype=np.float64).reshape(-1, 2)
+            assert _same_bits(decode_path(encode_path(path)), path)
+
+
 def test_paths_and_traces_round_trip():
     path = np.array([[0, 0], [1, 1], [2.5, 3.25], [np.nan, 4]])
     assert _same_bits(decode_path(encode_path(path)), path)
@@ -63,7 +124,9 @@ def test_paths_and_traces_round_trip():
 
 
 def test_bytes_it_did_not_write_are_a_value_error():
-    for blob in (b"junk", zlib.compress(b"no header"), zlib.compress(b"ABA1\x00")):
+    blobs = (b"junk", zlib.compress(b"no header"), zlib.compress(b"ABA1\x00"), b"ABA2junk")
+    cut = encode_arrays({"a": np.arange(100.0) ** 1.5})
+    for blob in (*blobs, cut[:-8]):
         with pytest.raises(ValueError, match="not a stored array blob"):
             decode_arrays(blob)
 
@@ -94,7 +157,66 @@ def _as_version_2(source, target) -> None:
         conn.execute("UPDATE meta SET value = '2' WHERE key = 'schema_version'")
 
 
-def test_a_version_2_store_reads_as_the_same_store_in_version_3(tmp_path):
+def _layout_1(columns) -> bytes:
+    """A blob as schema 3 wrote it (layout 1: zlib, every column "plain")."""
+    header, parts = [], []
+    for name, values in columns.items():
+        array = np.ascontiguousarray(values)
+        header.append([name, array.dtype.str, list(array.shape), "plain"])
+        raw = array.view(np.uint8).reshape(-1, array.dtype.itemsize)
+        parts.append(raw.T.tobytes())
+    head = json.dumps(header).encode()
+    return zlib.compress(MAGIC_1 + len(head).to_bytes(4, "little") + head + b"".join(parts))
+
+
+def _as_version_3(source, target) -> None:
+    """`source` (written by this schema) rewritten as a version-3 store held it: its path and
+    trace blobs in layout 1."""
+    target.write_bytes(source.read_bytes())
+    with sqlite3.connect(target) as conn:
+        rows = conn.execute("SELECT trial_key, path, trace FROM trials").fetchall()
+        for key, path, trace in rows:
+            conn.execute(
+                "UPDATE trials SET path = ?, trace = ? WHERE trial_key = ?",
+                (
+                    _layout_1(decode_arrays(path)) if path else path,
+                    _layout_1(decode_trace(trace)) if trace else trace,
+                    key,
+                ),
+            )
+        conn.execute("UPDATE meta SET value = '3' WHERE key = 'schema_version'")
+
+
+def test_layout_1_blobs_read_as_written():
+    columns = {"iteration": np.arange(1, 5), "seconds": np.array([0.1, 0.2, np.inf, -0.0])}
+    back = decode_arrays(_layout_1(columns))
+    assert all(_same_bits(back[n], v) for n, v in columns.items())
+
+
+def test_a_version_3_store_reads_as_the_same_store_in_version_4(tmp_path):
+    new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
+    old = tmp_path / "old.db"
+    _as_version_3(new, old)
+    with sqlite3.connect(old) as conn:
+        assert all(
+            zlib.decompress(blob).startswith(MAGIC_1)
+            for (blob,) in conn.execute("SELECT trace FROM trials WHERE trace IS NOT NULL")
+        )
+    ours, theirs = load_results(new), load_results(old)
+    keys = [t.trial_key for t in ours.trials]
+    assert keys == [t.trial_key for t in theirs.trials]
+    for key, path in ours.paths(keys).items():
+        assert _same_bits(theirs.paths([key])[key], path)
+    curves, old_curves = ours.length_curves(keys), theirs.length_curves(keys)
+    for key, curve in curves.items():
+        other = old_curves[key]
+        assert _same_bits(curve.iteration, other.iteration)
+        assert _same_bits(curve.best_length, other.best_length)
+        assert _same_bits(curve.seconds, other.seconds)
+    assert read_table(new).rows == read_table(old).rows
+
+
+def test_a_version_2_store_reads_as_the_same_store_in_version_4(tmp_path):
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
     old = tmp_path / "old.db"
     _as_version_2(new, old)
@@ -114,17 +236,18 @@ def test_a_version_2_store_reads_as_the_same_store_in_version_3(tmp_path):
     assert "path" not in table.names and "path_json" not in old_table.names
 
 
-def test_a_run_into_a_version_2_store_is_refused_in_one_line(tmp_path):
+@pytest.mark.parametrize("version", ["2", "3"])
+def test_a_run_into_an_older_store_is_refused_in_one_line(tmp_path, version):
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=1))
     old = tmp_path / "old.db"
-    _as_version_2(new, old)
+    (_as_version_2 if version == "2" else _as_version_3)(new, old)
     before = read_table(old).rows
     with pytest.raises(StoreError) as refused:
         ResultStore(old)
     message = str(refused.value)
-    assert "\n" not in message and "version 2" in message and "writes only version 3" in message
-    assert "-o NEW.db" in message
+    assert "\n" not in message and f"version {version};" in message
+    assert "writes only version 4" in message and "-o NEW.db" in message
     ResultStore.check_existing(tmp_path / "missing.db")  # a new file is fine
-    with pytest.raises(StoreError, match="writes only version 3"):
+    with pytest.raises(StoreError, match="writes only version 4"):
         ResultStore.check_existing(old)  # what `run --resume` asks before it reads its suite
     assert read_table(old).rows == before
