@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from antbench.benchmarks.map_cache import MapCache
 from antbench.benchmarks.suite_values import SuiteChecker
 from antbench.benchmarks.trials import problem_key
 from antbench.maps.checks import BadValue
@@ -79,6 +80,7 @@ class MapSources:
         self.roots = [r.resolve() for r in (roots if roots is not None else [base])]
         self.optima: dict[str, tuple[float | None, str]] = {}
         self.anyangle: dict[str, tuple[float | None, str | None]] = {}
+        self.cache = MapCache.default()  # generated maps and optima kept across runs
         self.problem_count = 0
         self._max_problems: int | None = None
         self._per_problem = 1
@@ -151,7 +153,6 @@ class MapSources:
         return [self.one_query_map(loaded, entry, where, motion, name, {"preset": name})]
 
     def generator(self, entry: dict[str, Any], where: str, motion: MotionModel) -> list[SuiteMap]:
-        from antbench.maps import generators
 
         gen = self.check.text(f"{where}.generator", entry["generator"])
         params = dict(self.check.table(f"{where}.params", entry.get("params", {})))
@@ -174,7 +175,7 @@ class MapSources:
             base = f"{gen}-{call['height']}x{call['width']}" + (f"[{shown}]" if shown else "")
             for seed in seeds:
                 try:
-                    loaded = generators.generate(gen, seed=seed, **call)
+                    loaded = self.cache.generated(gen, call, seed)
                 except MapError as error:
                     raise self.generator_error(where, entry, gen, call, error) from None
                 except (TypeError, KeyError, LookupError, ValueError) as error:
@@ -486,9 +487,12 @@ class MapSources:
         self._room_for(where, name, 1)
         self.problem_count += 1
         key = problem_key(grid.key, start, goal)
+        cached = None if key in self.anyangle else self.cache.optima(key)
         if key not in self.optima:
             if optimum is not None:
                 self.optima[key] = (None if optimum[0] is None else float(optimum[0]), optimum[1])
+            elif cached is not None and cached.get("grid") is not None:
+                self.optima[key] = _cost(cached["grid"][0]), "dijkstra"
             else:
                 from antbench.maps.shortest import optimal_cost
 
@@ -498,12 +502,25 @@ class MapSources:
                     raise self.check.fail(where, name, _message(error)) from None
         cost, source = self.optima[key]
         if key not in self.anyangle:
-            from antbench.maps.anyangle import anyangle_optimum
+            if cached is not None and cached.get("anyangle") is not None:
+                found_cost, found_note = cached["anyangle"]
+                self.anyangle[key] = (_cost(found_cost), found_note)
+            else:
+                from antbench.maps.anyangle import anyangle_optimum
 
-            found = anyangle_optimum(grid, start, goal, grid_optimum=cost)
-            self.anyangle[key] = (found.cost, found.note)
+                found = anyangle_optimum(grid, start, goal, grid_optimum=cost)
+                self.anyangle[key] = (found.cost, found.note)
+            mine = list(self.optima[key]) if source == "dijkstra" else None
+            known = {"grid": mine or (cached or {}).get("grid"), "anyangle": [*self.anyangle[key]]}
+            if cached is None or any(cached.get(k) != v for k, v in known.items()):
+                self.cache.keep_optima(key, known["grid"], known["anyangle"])
         anyangle_cost, note = self.anyangle[key]
         return SuiteProblem(name, start, goal, cost, source, key, anyangle_cost, note)
+
+
+def _cost(value: Any) -> float | None:
+    """A cached optimum: a number, or None for an unreachable goal."""
+    return None if value is None else float(value)
 
 
 def short_text(value: Any) -> str:

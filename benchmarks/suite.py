@@ -30,6 +30,7 @@ from antbench.benchmarks.suite_values import SuiteChecker
 from antbench.benchmarks.trials import Trial
 from antbench.maps.checks import BadValue
 from antbench.maps.grid import MotionModel
+from antbench.maps.memory import read_once
 from antbench.planners.api import Planner
 from antbench.results.fields import DEFAULT_POLICY
 
@@ -324,14 +325,17 @@ class _Parser:
         per_problem = trials_per_problem(planners, len(seeds))
         self.sources.limit(self.options.max_trials, per_problem, _LIMIT_HINT)
         maps: list[SuiteMap] = []
-        for i, entry in enumerate(maps_value):
-            where = f"maps[{i}]"
-            table = dict(self.check.table(where, entry))
-            # a map's own motion model (a published map under its source's rule) or the suite's
-            own = (
-                self.motion(table.pop("motion"), f"{where}.motion") if "motion" in table else motion
-            )
-            maps.extend(self.sources.read(table, where, own))
+        with read_once():  # the memory a map may take is asked once per suite, not per map
+            for i, entry in enumerate(maps_value):
+                where = f"maps[{i}]"
+                table = dict(self.check.table(where, entry))
+                # a map's own motion model (a published map under its source's rule) or the suite's
+                own = (
+                    self.motion(table.pop("motion"), f"{where}.motion")
+                    if "motion" in table
+                    else motion
+                )
+                maps.extend(self.sources.read(table, where, own))
         seen: dict[str, str] = {}
         for suite_map in maps:
             if suite_map.name in seen and seen[suite_map.name] != suite_map.grid.key:

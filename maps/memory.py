@@ -9,8 +9,10 @@ MemoryError or the kernel's out-of-memory killer minutes later.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import resource
+from collections.abc import Iterator
 
 from antbench.maps.errors import MapError
 
@@ -42,8 +44,28 @@ def _address_space_left() -> int | None:
     return max(0, soft - used)
 
 
+# what `available_bytes` said when the innermost `read_once` began (empty outside one)
+_held: list[int | None] = []
+
+
+@contextlib.contextmanager
+def read_once() -> Iterator[None]:
+    """Within it, `available_bytes` asks the system once: reading a suite asks it four times a
+    map (about 14% of reading a suite of small maps), and the maps it makes are small beside it."""
+    _held.append(_measured())
+    try:
+        yield
+    finally:
+        _held.pop()
+
+
 def available_bytes() -> int | None:
-    """Memory a new allocation can have now, or None when the system does not say."""
+    """Memory a new allocation can have now (inside `read_once`: when it began), or None when the
+    system does not say."""
+    return _held[-1] if _held else _measured()
+
+
+def _measured() -> int | None:
     found = [_meminfo("MemAvailable"), _address_space_left()]
     if found[0] is None:
         try:

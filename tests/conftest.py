@@ -8,6 +8,10 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
+# Tests read suites without the map cache (benchmarks/map_cache.py): a test's own generator or a
+# patched one must run, and nothing is left in the user's cache folder. tests/test_map_cache.py
+# gives the cache a folder of its own. Subprocesses (`antbench run`) inherit this.
+os.environ["ANTBENCH_CACHE_DIR"] = "off"
 
 
 def shared_dir() -> Path | None:
