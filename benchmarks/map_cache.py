@@ -25,7 +25,7 @@ import hashlib
 import inspect
 import json
 import os
-import tempfile
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -74,6 +74,8 @@ class MapCache:
     def __init__(self, folder: Path | None) -> None:
         self.folder = folder
         self.hits = self.misses = 0
+        self._written = 0
+        self._folders: set[Path] = set()  # the entry folders made (or found) so far
 
     @classmethod
     def default(cls) -> MapCache:
@@ -100,15 +102,20 @@ class MapCache:
         path = self._path(kind, key)
         if path is None:
             return
+        # a name no other writer uses (process, thread, count), then renamed over the entry
+        self._written += 1
+        temporary = path.parent / f".{os.getpid()}-{threading.get_ident()}-{self._written}.part"
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fd, temporary = tempfile.mkstemp(dir=path.parent, prefix=".", suffix=".part")
+            if path.parent not in self._folders:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                self._folders.add(path.parent)
+            fd = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
             try:
                 with os.fdopen(fd, "wb") as handle:
                     handle.write(hashlib.sha256(payload).hexdigest().encode() + b"\n" + payload)
                 os.replace(temporary, path)
             except BaseException:
-                Path(temporary).unlink(missing_ok=True)
+                temporary.unlink(missing_ok=True)
                 raise
         except OSError:  # a read-only or full disk: the cache is a help, never a requirement
             pass
