@@ -2,13 +2,13 @@
 grid and any-angle optimum) in this process, after a small read that imports and compiles what
 reading needs (not timed).
 
-    ANTBENCH_CACHE_DIR=off  python studies/suite_read.py off     # no cache (what main did)
-    ANTBENCH_CACHE_DIR=DIR  python studies/suite_read.py cold    # DIR empty: made and written
-    ANTBENCH_CACHE_DIR=DIR  python studies/suite_read.py warm    # DIR filled by the cold read
+    ANTBENCH_CACHE_DIR=off  python -m studies.suite_read off     # no cache (what main did)
+    ANTBENCH_CACHE_DIR=DIR  python -m studies.suite_read cold    # DIR empty: made and written
+    ANTBENCH_CACHE_DIR=DIR  python -m studies.suite_read warm    # DIR filled by the cold read
 
 Prints one JSON line: the label, CPU seconds (`time.process_time`) and wall seconds. It imports
 only `antbench.benchmarks.suite.parse_suite`, so another checkout's interpreter runs it as it is
-(`/path/to/main/.venv/bin/python studies/suite_read.py main`): the figures of docs/suites.md, "The
+(from this checkout's root, `/path/to/main/.venv/bin/python -m studies.suite_read main`): the figures of docs/suites.md, "The
 map cache", alternate the two checkouts in one session. The pytest-benchmark form of the same
 reads is benchmarks/speed/test_suite_read_speed.py.
 """
