@@ -8,9 +8,9 @@ reading needs (not timed).
 
 Prints one JSON line: the label, CPU seconds (`time.process_time`) and wall seconds. It imports
 only `antbench.benchmarks.suite.parse_suite`, so another checkout's interpreter runs it as it is
-(from this checkout's root, `/path/to/main/.venv/bin/python -m studies.suite_read main`): the figures of docs/suites.md, "The
-map cache", alternate the two checkouts in one session. The pytest-benchmark form of the same
-reads is benchmarks/speed/test_suite_read_speed.py.
+from this checkout's root (`/path/to/main/.venv/bin/python -m studies.suite_read main`): the
+figures of docs/suites.md, "The map cache", alternate the two checkouts in one session. The
+pytest-benchmark form of the same reads is benchmarks/speed/test_suite_read_speed.py.
 """
 
 from __future__ import annotations
