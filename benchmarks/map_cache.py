@@ -50,17 +50,23 @@ def cache_dir() -> Path | None:
 
 
 @functools.cache
-def _source_hash(*modules: str) -> str:
-    """The SHA-256 of the named modules' source files (a package: every .py under it)."""
+def _source_hash(*modules: str) -> str | None:
+    """The SHA-256 of the named modules' source files (a package: every .py under it), or None
+    when a source cannot be read (then nothing that depends on it is cached)."""
     import importlib
 
     digest = hashlib.sha256()
-    for name in modules:
-        module = importlib.import_module(name)
-        origin = Path(inspect.getsourcefile(module) or "")
-        files = sorted(origin.parent.rglob("*.py")) if origin.name == "__init__.py" else [origin]
-        for file in files:
-            digest.update(file.read_bytes())
+    try:
+        for name in modules:
+            module = importlib.import_module(name)
+            origin = Path(inspect.getsourcefile(module) or "")
+            if not origin.is_file():
+                return None
+            package = origin.name == "__init__.py"
+            for file in sorted(origin.parent.rglob("*.py")) if package else [origin]:
+                digest.update(file.read_bytes())
+    except (OSError, ImportError, TypeError):
+        return None
     return digest.hexdigest()
 
 
@@ -131,9 +137,10 @@ class MapCache:
 
         if self.folder is None:
             return make()
-
-        function = generators._loaded(generator)
+        function = generators._loaded(generator)  # an unknown name: generate's own error
         code = _source_hash(function.__module__, generators.__name__)
+        if code is None:
+            return make()
         key = _key("generated", generator, call, seed, code, np.__version__)
         found = self._read("generated", key)
         if found is not None:
@@ -147,15 +154,16 @@ class MapCache:
         return loaded
 
     # -- optima ------------------------------------------------------------------------------------
-    def _optima_key(self, problem_key: str) -> str:
+    def _optima_key(self, problem_key: str) -> str | None:
         code = _source_hash("antbench.maps.shortest", "antbench.maps.anyangle")
-        return _key("optima", problem_key, code)
+        return None if code is None else _key("optima", problem_key, code)
 
     def optima(self, problem_key: str) -> dict[str, Any] | None:
         """The stored {"grid": [cost, source] or None, "anyangle": [cost, note] or None}."""
-        if self.folder is None:
+        key = self._optima_key(problem_key)
+        if self.folder is None or key is None:
             return None
-        found = self._read("optima", self._optima_key(problem_key))
+        found = self._read("optima", key)
         try:
             value = json.loads(found) if found is not None else None
         except ValueError:
@@ -169,14 +177,15 @@ class MapCache:
     def keep_optima(self, problem_key: str, grid: list[Any] | None, anyangle: list[Any]) -> None:
         """Store a problem's Dijkstra optimum (None when it came from elsewhere, a `.scen`) and
         its any-angle optimum."""
-        if self.folder is None:
+        key = self._optima_key(problem_key)
+        if self.folder is None or key is None:
             return
         value = {
             "problem": problem_key,
             "grid": grid,
             "anyangle": anyangle,
         }
-        self._write("optima", self._optima_key(problem_key), json.dumps(value).encode())
+        self._write("optima", key, json.dumps(value).encode())
 
 
 def _loaded_bytes(loaded: LoadedMap, entry: str) -> bytes:

@@ -164,3 +164,16 @@ def test_an_unwritable_folder_only_costs_the_cache(tmp_path):
     second = cache.generated("random", {"height": 9, "width": 9}, 1)
     assert np.array_equal(first.map.blocked, second.map.blocked)
     assert cache.hits == 0 and cache.misses == 2
+
+
+def test_a_bad_generator_is_the_same_error_with_the_cache(tmp_path, monkeypatch):
+    from antbench.benchmarks.errors import SuiteError
+
+    bad = SUITE.replace('generator = "concave-traps"', 'generator = "no-such-generator"')
+    errors = []
+    for folder in ("off", str(tmp_path)):
+        monkeypatch.setenv(map_cache.ENVIRONMENT, folder)
+        with pytest.raises(SuiteError) as raised:
+            parse_suite(bad)
+        errors.append(str(raised.value))
+    assert errors[0] == errors[1] and "maps[1].generator" in errors[0]
