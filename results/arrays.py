@@ -5,11 +5,12 @@ as coded, byte-shuffled and compressed arrays it takes about 2.5 KB, every value
 compare or an export computes from kept exactly (inf, NaN and -0.0 too, which JSON could not
 hold). Light on purpose: numpy and the standard library, read by the report without the harness.
 
-Layout 2 (`MAGIC`, written since schema 4; docs/results-schema.md): `MAGIC`, then LZMA2 (raw, no
-container) of a 4-byte little-endian header length, the header (JSON: one `[name, dtype, shape,
+Layout 2 (`MAGIC`, written since schema 4; docs/results-schema.md): `MAGIC`, a byte saying how
+the rest is compressed (`L`: raw LZMA2; `Z`: zlib level 9, for a body above `LARGE`), then, so
+compressed, a 4-byte little-endian header length, the header (JSON: one `[name, dtype, shape,
 code, stored]` per column) and each column's stored bytes, shuffled, in order. Layout 1 (schema
-3: zlib of `MAGIC_1`, a 4-byte length, `[name, dtype, shape, code]` per column, the bytes) is still
-read.
+3: zlib of `MAGIC_1`, a 4-byte length, `[name, dtype, shape, code]` per column, the bytes) is
+still read.
 """
 
 from __future__ import annotations
@@ -30,6 +31,11 @@ LEVEL_1 = 9  # the zlib level layout 1 was written with
 # the regression suite's colony traces, 5% smaller than zlib level 9 for about 1 ms more per
 # trial in the worker; higher presets won under 2% more at 2-5x the time (docs/results-schema.md)
 FILTERS = [{"id": lzma.FILTER_LZMA2, "preset": 0, "dict_size": 1 << 16}]
+# Above this many bytes before compression (a trace of some 40,000 iterations) zlib at level 9
+# (layout 1's) instead: on millions of values LZMA2 took 4x zlib's time (5.5 against 1.3 s of CPU
+# for a 2,000,000-row trace), and the codings are chosen without a trial compression
+LARGE = 1 << 20
+LZMA, ZLIB = b"L", b"Z"  # the byte after MAGIC: how the rest is compressed
 PATH = "path"  # the one column of a stored path: (points, 2) float64, rows then columns
 # Measured timings are the one lossy column: a trace's `seconds` (Trace.seconds, wall time since
 # the solve began) is kept to the nearest TICK_S, as whole ticks; every other value is exact.
@@ -92,6 +98,10 @@ def _packed_size(data: bytes) -> int:
 
 
 def _smaller(*candidates: tuple[str, np.ndarray]) -> tuple[str, np.ndarray, bytes]:
+    """The candidate that compresses smaller; for a large array the last, untried."""
+    if candidates[-1][1].nbytes > LARGE // 4:
+        code, values = candidates[-1]
+        return code, values, _shuffled(values)
     coded = [(code, values, _shuffled(values)) for code, values in candidates]
     return min(coded, key=lambda c: _packed_size(c[2]))
 
@@ -184,15 +194,21 @@ def encode_arrays(columns: Mapping[str, Any], timed: Collection[str] = ()) -> by
             before[str(name)] = array
     head = json.dumps(header, separators=(",", ":")).encode()
     body = struct.pack("<I", len(head)) + head + b"".join(parts)
-    return MAGIC + lzma.compress(body, format=lzma.FORMAT_RAW, filters=FILTERS)
+    if len(body) > LARGE:
+        return MAGIC + ZLIB + zlib.compress(body, LEVEL_1)
+    return MAGIC + LZMA + lzma.compress(body, format=lzma.FORMAT_RAW, filters=FILTERS)
 
 
 def _opened(blob: bytes) -> tuple[bytes, int]:
     """The blob's uncompressed bytes and its layout (1 or 2)."""
     try:
         if bytes(blob[: len(MAGIC)]) == MAGIC:
-            data = lzma.decompress(blob[len(MAGIC) :], format=lzma.FORMAT_RAW, filters=FILTERS)
-            return data, 2
+            codec, rest = bytes(blob[len(MAGIC) : len(MAGIC) + 1]), blob[len(MAGIC) + 1 :]
+            if codec == LZMA:
+                return lzma.decompress(rest, format=lzma.FORMAT_RAW, filters=FILTERS), 2
+            if codec == ZLIB:
+                return zlib.decompress(rest), 2
+            raise ValueError(f"not a stored array blob (unknown compression {codec!r})")
         data = zlib.decompress(blob)
     except (lzma.LZMAError, zlib.error, TypeError) as error:
         raise ValueError(f"not a stored array blob ({error})") from None

@@ -78,6 +78,20 @@ def test_a_timed_column_keeps_its_values_to_the_tick_and_every_other_exactly():
     assert all(_same_bits(decode_trace(encode_trace(odd))[n], v) for n, v in odd.items())
 
 
+def test_a_large_blob_is_zlib_and_reads_back_the_same():
+    rng = np.random.default_rng(8)
+    n = 300_000
+    columns = {
+        "iteration": np.arange(1, n + 1),
+        "noise": rng.random(n),
+        "counts": np.round(rng.random(n) * 9),
+    }
+    blob = encode_arrays(columns)
+    assert blob[:5] == b"ABA2Z"
+    back = decode_arrays(blob)
+    assert all(_same_bits(back[name], values) for name, values in columns.items())
+
+
 def test_derived_columns_are_stored_once_and_come_back_bit_for_bit():
     rng = np.random.default_rng(5)
     best = rng.normal(size=300) * 10
@@ -126,7 +140,7 @@ def test_paths_and_traces_round_trip():
 def test_bytes_it_did_not_write_are_a_value_error():
     blobs = (b"junk", zlib.compress(b"no header"), zlib.compress(b"ABA1\x00"), b"ABA2junk")
     cut = encode_arrays({"a": np.arange(100.0) ** 1.5})
-    for blob in (*blobs, cut[:-8]):
+    for blob in (*blobs, cut[:-8], b"ABA2X" + cut[5:]):
         with pytest.raises(ValueError, match="not a stored array blob"):
             decode_arrays(blob)
 
