@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from antbench.report import attribution, tables, views
+from antbench.report import attribution, strongest, tables, views
 from antbench.report.bounded import choose_problems
 from antbench.report.compare import COLUMNS as COMPARISON_COLUMNS
 from antbench.report.compare import (
@@ -289,6 +289,8 @@ def _tables(
         credited = attribution.add_to_report(content, attributed, results.metrics, folder)
     else:
         claims = []
+    found = strongest.evaluate_strongest(results, roles, metrics, seed=seed)
+    named = strongest.add_to_report(content, found, roles.family, folder)
     content.verdict = verdict_table(family_rows, results.metrics, content.csv_files[0])
     evidence = Evidence(
         results=results,
@@ -302,7 +304,7 @@ def _tables(
         requested=roles.summary_pairs(pairs, given=not content.suite_pairs),
         family=roles.family,
     )
-    content.findings = findings(evidence) + credited
+    content.findings = findings(evidence) + credited + named
 
 
 def check_formats(formats: Sequence[str] | str | None) -> tuple[str, ...]:

@@ -111,13 +111,13 @@ class Roles:
 
     def claims_pair(self) -> tuple[str, str] | None:
         """(reference, candidate) of one family for the paper's claims, or None."""
-        for reference in self._preferred("reference"):
-            for candidate in self._preferred("candidate"):
+        for reference in self.preferred("reference"):
+            for candidate in self.preferred("candidate"):
                 if self.family[candidate] == self.family[reference]:
                     return reference, candidate
         return None
 
-    def _preferred(self, standing: str) -> list[str]:
+    def preferred(self, standing: str) -> list[str]:
         """The labels of a standing in suite order, those with their planner's defaults first."""
         found = [label for label in self.order if self.standing.get(label) == standing]
         return sorted(found, key=lambda label: label not in self.defaults)
