@@ -71,7 +71,7 @@ STANDING_COLUMNS = (
     "family", "label", "settings", "strongest", "rank", "problems", "success", "median_gap",
     "median_length", "median_runtime_s", "candidate_label",
 )  # fmt: skip
-TEST_COLUMNS = ("family", "baseline_label", "candidate_label", *COMPARISON_COLUMNS)
+TEST_COLUMNS = ("map_family", "baseline_label", "candidate_label", *COMPARISON_COLUMNS)
 
 
 @dataclass(frozen=True)
@@ -344,7 +344,7 @@ def standing_dicts(found: Sequence[Strongest]) -> list[dict[str, Any]]:
 
 def test_dicts(found: Sequence[Strongest]) -> list[dict[str, Any]]:
     return [
-        {"family": f.family, **row}
+        {"map_family": f.family, **row}
         for f in found
         if f.comparison is not None
         for row in as_dicts(f.comparison)

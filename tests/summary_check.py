@@ -1,5 +1,7 @@
 """Reads a written report as a reader would and checks every sentence of its summary against its
-tables: each comparison's direction and n against the rows of `comparisons.csv`, each claim's
+tables: each comparison's direction and n against the rows of `comparisons.csv` (the
+strongest standard colony's against `strongest_tests.csv`, the colony it names and its numbers
+against `strongest.csv` and the rule), each claim's
 verdict and counts against `claims.csv` (and the mechanisms it names as carrying it against
 `attribution.csv`), each attribution sentence's groups, numbers, n and verdicts against
 `attribution.csv`, the verdict table's marks and numbers against
@@ -39,6 +41,13 @@ NONE_OF = re.compile(r"^no detectable difference on any of (?P<total>\d+) maps?$
 
 
 ATTRIBUTION_QUESTION = "Which mechanisms carry it: "
+STRONGEST_QUESTION = "Against the strongest standard colony on "
+STRONGEST_SELECTION = re.compile(
+    r"^(?P<label>.+?) \((?P<settings>.+?)\) is (?:the strongest of (?P<k>\d+) standard colonies|"
+    r"the only standard colony): success (?P<success>\d+|–)%?, median (?:gap|length) [^,]+, "
+    r"runtime [^,]+ over (?P<n>\d+) problems? \(.+\); chosen on the same trials it is tested "
+    r"on, which favours it \(the winner's curse\)"
+)
 LEADS = {
     "Carried by": "carries",
     "Carried on some maps by": "carries on some maps",
@@ -60,6 +69,10 @@ class Checked:
     verdict_rows: int = 0
     # claim, mechanism, its standing, the pairs whose numbers the sentence gives
     attributions: list[tuple[str, str, str, int]] = field(default_factory=list)
+    # map family, the strongest standard colony the sentence names
+    strongest: list[tuple[str, str]] = field(default_factory=list)
+    # the tests of those sentences: family, metric, direction, n
+    strongest_clauses: list[tuple[str, str, str, str]] = field(default_factory=list)
 
 
 def _csv(path: Path) -> list[dict[str, str]]:
@@ -334,6 +347,43 @@ def _check_attribution(
     return out
 
 
+def _rule_key(row: dict[str, str]) -> tuple[float, float, float]:
+    """The strongest-colony rule (docs/report.md): highest success, then lowest median gap (the
+    length when the store has no gap), then lowest median runtime."""
+    path = row["median_gap"] or row["median_length"]
+    return (
+        -float(row["success"]),
+        float(path) if path else math.inf,
+        float(row["median_runtime_s"]) if row["median_runtime_s"] else math.inf,
+    )
+
+
+def _check_strongest(
+    question: str,
+    text: str,
+    standings: list[dict[str, str]],
+    tests: list[dict[str, str]],
+    names: dict[str, str],
+    alpha: float,
+) -> tuple[tuple[str, str], list[tuple[str, str, str, str]]]:
+    family, _, label = question.removeprefix(STRONGEST_QUESTION).partition(" maps, ")
+    ranked = [r for r in standings if r["family"] == family]
+    assert ranked, f"{question}: no rows in strongest.csv"
+    top = ranked[0]
+    assert top["strongest"] == "True" and top["label"] == label, f"{question}: {top['label']}"
+    assert all(_rule_key(top) <= _rule_key(r) for r in ranked), f"{question}: not the strongest"
+    selection, _, against = text.partition(". Against it: ")
+    parsed = STRONGEST_SELECTION.match(selection)
+    assert parsed, f"{question}: {selection[:80]!r}"
+    assert parsed["label"] == label and parsed["settings"] == top["settings"], question
+    assert int(parsed["k"] or 1) == len(ranked), f"{question}: {parsed['k']} of {len(ranked)}"
+    assert parsed["success"] == f"{100 * float(top['success']):.0f}", question
+    assert int(parsed["n"]) == int(top["problems"]), question
+    rows = [r for r in tests if r["map_family"] == family]
+    pair = f"{top['candidate_label']} against {label}"
+    return (family, label), _check_comparison(pair, against, rows, names, alpha)
+
+
 def _verdict_table(summary: str) -> list[list[str]]:
     lines = [line for line in summary.splitlines() if line.startswith("|")]
     return [[c.strip() for c in line.strip("|").split(" | ")] for line in lines[2:]]
@@ -392,6 +442,9 @@ def check_summary(out_dir: Path, db: Path, alpha: float = 0.05) -> Checked:
     attribution_csv = out_dir / "tables" / "attribution.csv"
     attribution = _csv(attribution_csv) if attribution_csv.exists() else []
     names = _metric_names(db)
+    standings_csv = out_dir / "tables" / "strongest.csv"
+    standings = _csv(standings_csv) if standings_csv.exists() else []
+    tests = _csv(out_dir / "tables" / "strongest_tests.csv") if standings else []
     out = Checked(verdict_rows=_check_verdict_table(summary, out_dir))
     for line in summary.splitlines():
         bullet = BULLET.match(line)
@@ -401,6 +454,10 @@ def check_summary(out_dir: Path, db: Path, alpha: float = 0.05) -> Checked:
         if question.startswith("The paper's claim: "):
             name = question.split(": ", 1)[1]
             out.claims.append(_check_claim(name, sentence, claims, attribution))
+        elif question.startswith(STRONGEST_QUESTION):
+            named, clauses = _check_strongest(question, sentence, standings, tests, names, alpha)
+            out.strongest.append(named)
+            out.strongest_clauses += [(named[0], *clause[1:]) for clause in clauses]
         elif question.startswith(ATTRIBUTION_QUESTION):
             claim = question.removeprefix(ATTRIBUTION_QUESTION)
             out.attributions += _check_attribution(claim, sentence, attribution, names)
