@@ -44,7 +44,7 @@ from antbench.report.compare import COLUMNS as COMPARISON_COLUMNS
 from antbench.report.compare import SUCCESS, Comparison, as_dicts, compare_labels
 from antbench.report.content import Cell, Finding, ReportContent, TableItem, counted
 from antbench.report.errors import ReportError
-from antbench.report.findings import comparison_sentence
+from antbench.report.findings import comparison_sentence, tally
 from antbench.report.judgement import NOT_TESTED, TOO_FEW, judge
 from antbench.report.roles import STANDARD, Roles
 from antbench.report.views import anchor, difference_text, difference_unit
@@ -247,10 +247,10 @@ def _rate(value: float) -> str:
 
 
 def _path_text(standing: Standing, by_gap: bool, metrics: Catalogue) -> str:
-    name = GAP if by_gap else LENGTH
-    value = standing.gap if by_gap else standing.length
-    metric = metrics.get(name)
-    return rounding.median_cell(value, math.nan, math.nan, metric)[0]
+    """The rule's path number: the gap in % with one decimal, else the length as tables show it."""
+    if by_gap:
+        return f"{rounding.number(100 * standing.gap, 1)}%" if math.isfinite(standing.gap) else "–"
+    return rounding.median_cell(standing.length, math.nan, math.nan, metrics.get(LENGTH))[0]
 
 
 def _runtime_text(standing: Standing, metrics: Catalogue) -> str:
@@ -313,7 +313,8 @@ def verdict_text(comparison: Comparison | None, metrics: Catalogue) -> str:
         shown = "success" if metric.name == SUCCESS.name else metric.label.lower()
         direction = judgement.direction
         if direction in (TOO_FEW, NOT_TESTED) or judgement.test is None:
-            parts.append(f"{shown} {direction}")
+            per_map = tally(judgement) if direction == TOO_FEW else ""
+            parts.append(f"{shown} {direction}" + (f", per map {per_map}" if per_map else ""))
             continue
         diff, interval = difference_text(judgement.test, metric)
         unit = difference_unit(metric, comparison.iteration_unit)
