@@ -55,6 +55,7 @@ TITLE = "The strongest standard colony per family"
 ANCHOR = anchor(TITLE)
 QUESTION = "Against the strongest standard colony on "  # + "{family} maps, {label}"
 AGAINST_IT = ". Against it: "  # between a sentence's selection and its tests
+NO_PAIRS = "no paired trials."  # the tests' part when the two labels share no problem and seed
 RULE = (
     "the highest success rate (the mean over the family's problems of each problem's rate over "
     "its seeds), ties broken by the lower median gap to the optimum (the median over problems of "
@@ -285,12 +286,15 @@ def sentence(found: Strongest, family: Mapping[str, str], metrics: Catalogue) ->
     tests = (
         comparison_sentence(found.comparison, family)
         if found.comparison is not None and found.comparison.rows
-        else "no paired trials."
+        else NO_PAIRS
     )
     return selection_text(found, metrics) + AGAINST_IT + tests
 
 
-def findings(found: Sequence[Strongest], family: Mapping[str, str], metrics: Catalogue):
+def findings(
+    found: Sequence[Strongest], family: Mapping[str, str], metrics: Catalogue
+) -> list[Finding]:
+    """One sentence per family: the colony named, then the candidate's tests against it."""
     return [
         Finding(
             question=f"{QUESTION}{f.family} maps, {f.strongest.label}",

@@ -380,6 +380,9 @@ def _check_strongest(
     assert parsed["success"] == f"{100 * float(top['success']):.0f}", question
     assert int(parsed["n"]) == int(top["problems"]), question
     rows = [r for r in tests if r["map_family"] == family]
+    if against == "no paired trials.":
+        assert not rows, f"{question}: says no pairs, strongest_tests.csv has {len(rows)} rows"
+        return (family, label), []
     pair = f"{top['candidate_label']} against {label}"
     return (family, label), _check_comparison(pair, against, rows, names, alpha)
 
