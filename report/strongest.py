@@ -21,8 +21,8 @@ tests the candidate against that one. Nothing here knows a planner or a paramete
 
 The test is the report's paired comparison (`antbench.report.compare.compare_labels`) on the
 family's maps alone: per metric each map's test and the pooled test over the family's problems
-(the problem as the unit), Holm over the comparison's own tests, read through
-`antbench.report.judgement` ("too few problems to test" when the pooled test cannot decide).
+(the problem as the unit), Holm over each metric's tests (its maps and the pooled one), read
+through `antbench.report.judgement` ("too few problems to test" when the pooled test cannot decide).
 The strongest is selected on the same trials it is then tested on, which favours it (the winner's
 curse): a "better" verdict for the candidate is conservative, a "worse" one may overstate the
 gap. Every sentence says so.
