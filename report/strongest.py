@@ -262,9 +262,8 @@ def _runtime_text(standing: Standing, metrics: Catalogue) -> str:
 
 
 def selection_text(found: Strongest, metrics: Catalogue) -> str:
-    """'aco-acs stepping back (dead_end = backtrack) is the strongest of 6 standard colonies:
-    success 100%, median gap 2.1%, runtime 0.0061 s over 5 problems, by the rule ...; chosen on
-    the same trials ...'."""
+    """'LABEL (dead_end = backtrack) is the strongest of 6 standard colonies: success 100%,
+    median gap 2.1%, runtime 0.0061 s over 5 problems (the rule); chosen on the same trials ...'."""
     top = found.strongest
     of = (
         f"the strongest of {len(found.ranked)} standard colonies"
