@@ -3,15 +3,23 @@
     pytest benchmarks/speed/test_colony_scaling.py                       # measure, assert the ratio
     pytest benchmarks/speed/test_colony_scaling.py --benchmark-disable   # smoke test (CI)
 
-The 512x512 map is paper-style-20a in its top-left corner with every other cell blocked: the
-ants walk exactly the walks of the 20x20 map (the same seed gives the same steps, asserted), so
-the two rates differ only by what the map's size costs a solve: its setup, the passes over the
-map, the field for the report, the memory its arrays span. Each colony at its defaults (25 ants
-x 200 iterations); the rate is ant steps per second of thread time of a whole `solve` after a
-warm-up solve on each map (no import, cache load or compile), the best of interleaved rounds.
-With timing enabled the ratio (20x20 rate / 512x512 rate) must be at most 1.5; with
-`--benchmark-disable` one round of each checks that the walks agree (a few seconds in all).
-Rates on a random 512x512 map, where the walks themselves differ: docs/aco.md, "Scale".
+Two measurements, each the ratio (20x20 rate / 512x512 rate) that must be at most 1.5 when timed:
+
+- `test_real_walk_rate_512_within_1_5x_of_20`, the done-when's: a generated random 512x512 map
+  (density 0.2, corner to corner), where the ants' walks sweep the map and read arrays spread
+  over all of it, against paper-style-20a. Every colony steps back at a dead end
+  (`dead_end="backtrack"`, the modified colony's default), so that its walks are real walks and
+  not deaths a few steps from the start; the same parameters on both maps, 25 ants, 200
+  iterations on the 20x20 map and a few (`LARGE_ITERATIONS`, millions of steps) on the 512x512.
+- `test_embedded_map_rate_512_within_1_5x_of_20`: the 512x512 map is paper-style-20a in its
+  top-left corner with every other cell blocked, so the ants walk exactly the walks of the 20x20
+  map (asserted) and the two rates differ only by what the map's size costs a solve besides its
+  walks (setup, passes over the map, the field for the report). It isolates setup, not memory.
+
+The rate is ant steps per second of thread time of a whole `solve` after a warm-up solve on each
+map (no import, cache load or compile), the best of interleaved rounds. With
+`--benchmark-disable` one short round of each checks that the runs work (a few seconds in all).
+Figures: docs/aco.md, "Scale".
 """
 
 from __future__ import annotations
@@ -21,6 +29,7 @@ import time
 import numpy as np
 import pytest
 
+from antbench.maps.generators import generate
 from antbench.maps.grid import GridMap
 from antbench.maps.presets import load
 from antbench.planners.api import Budget, Problem
@@ -29,17 +38,14 @@ from antbench.planners.registry import make
 COLONIES = ("aco-classic", "aco-modified", "aco-mmas", "aco-acs")
 MAX_RATIO = 1.5  # issue 23: the rate at 512x512 within 1.5x of the 20x20 rate
 ROUNDS = 7  # interleaved rounds when timing (the best of each size counts)
+REAL_ROUNDS = 3  # the same for the real walks (a 512x512 solve is seconds of thread time)
 LARGE = 512
-
-
-def _problems() -> tuple[Problem, Problem]:
-    small = load("paper-style-20a")
-    blocked = np.ones((LARGE, LARGE), dtype=bool)
-    h, w = small.map.shape
-    blocked[:h, :w] = small.map.blocked
-    grid = GridMap(blocked, motion=small.map.motion, name="paper-style-20a-in-512")
-    start, goal = small.default_start, small.default_goal
-    return Problem(small.map, start, goal, name="20x20"), Problem(grid, start, goal, name="512")
+# the real 512x512 map: generate("random", ...) with these, corner to corner
+RANDOM_512 = {"height": LARGE, "width": LARGE, "seed": 1001, "density": 0.2}
+# iterations on it: millions of ant steps per solve, so that its setup is a small share (ACS's
+# walks run nearly straight to the goal, about 900 steps; the others sweep the map)
+LARGE_ITERATIONS = {"aco-classic": 4, "aco-modified": 4, "aco-mmas": 4, "aco-acs": 100}
+STEPPING_BACK = {"dead_end": "backtrack"}
 
 
 def _timed_solve(planner, problem: Problem) -> tuple[float, object]:
@@ -48,46 +54,95 @@ def _timed_solve(planner, problem: Problem) -> tuple[float, object]:
     return time.thread_time() - began, result
 
 
-@pytest.mark.benchmark(group="colony-scaling")
-@pytest.mark.parametrize("name", COLONIES)
-def test_ant_step_rate_512_within_1_5x_of_20(benchmark, name):
-    planner = make(name)
-    small, large = _problems()
-    for problem in (small, large):  # warm-up: the kernel loaded, the per-map tables cached
+def _paper_20x20() -> Problem:
+    small = load("paper-style-20a")
+    return Problem(small.map, small.default_start, small.default_goal, name="20x20")
+
+
+def _random_512() -> Problem:
+    loaded = generate("random", **RANDOM_512)
+    return Problem(loaded.map, loaded.default_start, loaded.default_goal, name="512")
+
+
+def _best_rates(pairs, rounds: int) -> tuple[dict[str, float], dict[str, object]]:
+    """The best rate (ant steps per thread second) of each (planner, problem), interleaved."""
+    for planner, problem in pairs:  # warm-up: the kernel loaded, the per-map tables cached
         planner.solve(problem, Budget(), 0)
-    rounds = 1 if benchmark.disabled else ROUNDS
-    best = {"20x20": np.inf, "512": np.inf}
+    best = {problem.name: 0.0 for _planner, problem in pairs}
     results = {}
     for _ in range(rounds):
-        for problem in (small, large):
+        for planner, problem in pairs:
             seconds, results[problem.name] = _timed_solve(planner, problem)
-            best[problem.name] = min(best[problem.name], seconds)
-    steps = results["20x20"].stats["ant_steps"]
-    assert results["512"].stats["ant_steps"] == steps, "the embedded map must give the same walks"
-    np.testing.assert_array_equal(results["512"].path, results["20x20"].path)
-    benchmark.pedantic(planner.solve, args=(large, Budget(), 0), rounds=1, iterations=1)
-    rate_small, rate_large = steps / best["20x20"], steps / best["512"]
-    ratio = rate_small / rate_large
+            rate = results[problem.name].stats["ant_steps"] / seconds
+            best[problem.name] = max(best[problem.name], rate)
+    return best, results
+
+
+def _record(benchmark, name: str, rates: dict[str, float], steps: dict[str, int]) -> None:
+    ratio = rates["20x20"] / rates["512"]
     benchmark.extra_info.update(
-        ant_steps=steps,
-        rate_20x20_M_per_s=rate_small / 1e6,
-        rate_512_M_per_s=rate_large / 1e6,
+        ant_steps_20x20=steps["20x20"],
+        ant_steps_512=steps["512"],
+        rate_20x20_M_per_s=rates["20x20"] / 1e6,
+        rate_512_M_per_s=rates["512"] / 1e6,
         ratio=ratio,
     )
     if not benchmark.disabled:
         assert ratio <= MAX_RATIO, (
-            f"{name}: {rate_small / 1e6:.1f} M steps/s at 20x20, {rate_large / 1e6:.1f} at "
+            f"{name}: {rates['20x20'] / 1e6:.1f} M steps/s at 20x20, {rates['512'] / 1e6:.1f} at "
             f"512x512: ratio {ratio:.2f} > {MAX_RATIO}"
         )
+
+
+@pytest.mark.benchmark(group="colony-scaling")
+@pytest.mark.parametrize("name", COLONIES)
+def test_real_walk_rate_512_within_1_5x_of_20(benchmark, name):
+    small, large = _paper_20x20(), _random_512()
+    iterations = 1 if benchmark.disabled else LARGE_ITERATIONS[name]
+    planner_small = make(name, **STEPPING_BACK)
+    planner_large = make(name, iterations=iterations, **STEPPING_BACK)
+    pairs = ((planner_small, small), (planner_large, large))
+    rates, results = _best_rates(pairs, 1 if benchmark.disabled else REAL_ROUNDS)
+    steps = {key: int(result.stats["ant_steps"]) for key, result in results.items()}
+    walks = int(results["512"].stats["iterations_run"]) * 25
+    # real walks: on average at least the 511 moves from corner to corner, not deaths near the start
+    assert steps["512"] >= (LARGE - 1) * walks, f"{name}: {steps['512']} steps in {walks} walks"
+    benchmark.pedantic(planner_large.solve, args=(large, Budget(), 0), rounds=1, iterations=1)
+    _record(benchmark, name, rates, steps)
+
+
+def _embedded_512() -> Problem:
+    """paper-style-20a in the top-left corner of a 512x512 map, every other cell blocked."""
+    small = load("paper-style-20a")
+    blocked = np.ones((LARGE, LARGE), dtype=bool)
+    h, w = small.map.shape
+    blocked[:h, :w] = small.map.blocked
+    grid = GridMap(blocked, motion=small.map.motion, name="paper-style-20a-in-512")
+    return Problem(grid, small.default_start, small.default_goal, name="512")
+
+
+@pytest.mark.benchmark(group="colony-scaling-embedded")
+@pytest.mark.parametrize("name", COLONIES)
+def test_embedded_map_rate_512_within_1_5x_of_20(benchmark, name):
+    planner = make(name)
+    small, large = _paper_20x20(), _embedded_512()
+    pairs = ((planner, small), (planner, large))
+    rates, results = _best_rates(pairs, 1 if benchmark.disabled else ROUNDS)
+    steps = {key: int(result.stats["ant_steps"]) for key, result in results.items()}
+    assert steps["512"] == steps["20x20"], "the embedded map must give the same walks"
+    np.testing.assert_array_equal(results["512"].path, results["20x20"].path)
+    benchmark.pedantic(planner.solve, args=(large, Budget(), 0), rounds=1, iterations=1)
+    _record(benchmark, name, rates, steps)
 
 
 @pytest.mark.benchmark(group="colony-setup")
 @pytest.mark.parametrize("name", COLONIES)
 def test_setup_of_a_one_ant_solve(benchmark, name):
-    """A 1-ant, 1-iteration solve on the 20x20 map and on the 512x512 one (the same walk): what a
-    solve costs besides its walks (docs/aco.md, "Scale"). No target; extra_info has both."""
+    """A 1-ant, 1-iteration solve on the 20x20 map and on the embedded 512x512 one (the same
+    walk): what a solve costs besides its walks (docs/aco.md, "Scale"). No target; extra_info
+    has both."""
     planner = make(name, ants=1, iterations=1)
-    small, large = _problems()
+    small, large = _paper_20x20(), _embedded_512()
     best = {}
     for problem in (small, large):
         planner.solve(problem, Budget(), 0)
