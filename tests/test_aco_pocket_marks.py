@@ -40,6 +40,7 @@ def _rule(grid: GridMap):
     turn_beta, turn_cost = turn_tables(grid.motion.offsets, None, 6.0, (1.0,) * 5)
     tables = kernel.MapTables(
         legal=moves.legal,
+        move_bits=moves.move_bits,
         move_delta=moves.move_delta,
         reverse_move=moves.reverse_move,
         step_len=moves.step_len,

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from antbench.planners.aco.kernel import Scratch
+from antbench.planners.aco.kernel import FOREVER, Scratch
+from antbench.planners.aco.layout import STAMP_DTYPE, aligned_empty, aligned_zeros
 
 KEPT_SHAPES = 2  # map shapes (cells, moves) whose arrays a worker keeps between runs
 
@@ -41,22 +42,32 @@ _lock = threading.Lock()
 def _fresh(n_cells: int, n_moves: int) -> Arena:
     edges = n_cells * n_moves
     scratch = Scratch(
-        closed=np.zeros(n_cells, dtype=np.int64),
-        weight=np.empty(edges, dtype=np.float64),
-        delta=np.zeros(edges, dtype=np.float64),
+        closed=np.zeros(n_cells, dtype=STAMP_DTYPE),
+        weight=aligned_empty(edges, np.float64),  # a cell's records on one cache line each
+        delta=aligned_zeros(edges, np.float64),
         touched=np.empty(edges, dtype=np.int32),
         init_cells=np.empty(n_cells, dtype=np.int64),
         walks=np.zeros(3, dtype=np.int64),
         bases=np.zeros(3, dtype=np.float64),
     )
-    return Arena(tau=np.empty(edges, dtype=np.float64), scratch=scratch)
+    return Arena(tau=aligned_empty(edges, np.float64), scratch=scratch)
 
 
-def take(n_cells: int, n_moves: int) -> Arena:
-    """The kept arrays of this shape, or new ones; no other run holds them until `give_back`."""
+def take(n_cells: int, n_moves: int, walks: int) -> Arena:
+    """The kept arrays of this shape, or new ones, with room for `walks` more walk numbers
+    below `kernel.FOREVER` (int32 stamps); no other run holds them until `give_back`."""
+    if walks + 2 >= FOREVER:
+        raise ValueError(f"a colony run of {walks} walks (ants x iterations) is more than the "
+                         f"tabu stamps number: at most {FOREVER - 3}")  # fmt: skip
     with _lock:
         arena = _kept.pop((n_cells, n_moves), None)
-    return arena if arena is not None else _fresh(n_cells, n_moves)
+    if arena is None:
+        return _fresh(n_cells, n_moves)
+    if arena.scratch.walks[0] + walks + 2 >= FOREVER:
+        # numbering from 0 again: every stamp of the earlier runs cleared (once in ~10^4 runs)
+        arena.scratch.closed.fill(0)
+        arena.scratch.walks[0] = 0
+    return arena
 
 
 def give_back(arena: Arena) -> None:

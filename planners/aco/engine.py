@@ -186,13 +186,14 @@ def _run(
     frame_len = np.zeros(frame_at.size, dtype=np.int64)
     marked = np.zeros(h * w, dtype=np.uint8)  # the marked cells set at the end of the run
     # the edge-sized arrays, reused from this worker's last run on a map of this shape (arena)
-    work = arena.take(h * w, n_moves)
+    work = arena.take(h * w, n_moves, int(own["ants"]) * int(iterations))
     remaining = deadline.remaining_seconds()
     stop_at = time.perf_counter() + remaining if math.isfinite(remaining) else math.inf
 
     run = kernel.ColonyRun(
         tables=kernel.MapTables(
             legal=legal,
+            move_bits=moves.move_bits,
             move_delta=move_delta,
             reverse_move=moves.reverse_move,
             step_len=step_len,

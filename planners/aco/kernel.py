@@ -100,8 +100,9 @@ DEPOSIT_ALL = 0  # every ant that reached the goal (Ant System)
 DEPOSIT_ITERATION_BEST = 1  # the iteration's best ant, or the best so far every k-th (MAX-MIN)
 DEPOSIT_GLOBAL_BEST = 2  # the best ant so far (Ant Colony System)
 
-# A mark's stamp when it lasts the rest of the run.
-FOREVER = 1 << 62
+# A mark's stamp when it lasts the rest of the run: the largest int32, the stamps' type
+# (`layout.STAMP_DTYPE`); the arena keeps every walk number below it (`arena.take`).
+FOREVER = (1 << 31) - 1
 
 # Pheromone kept at or above this after a renormalisation, so that weights never underflow to 0.
 TAU_FLOOR = 1e-250
@@ -490,6 +491,7 @@ class MapTables(NamedTuple):
     c * moves + k. Read-only (cached per map by `setup_cache`)."""
 
     legal: np.ndarray  # uint8 (cells * moves): move k legal from cell c
+    move_bits: np.ndarray  # uint8 (cells): bit k set when move k is legal (`layout.move_bits`)
     move_delta: np.ndarray  # int64 (moves): index offset of each move
     reverse_move: np.ndarray  # int64 (moves): the move that undoes move k
     step_len: np.ndarray  # float64 (moves)
@@ -569,7 +571,7 @@ class Scratch(NamedTuple):
     `closed` keeps the tabu stamps of earlier runs (all <= walks[0]), `delta` is all zero
     between runs."""
 
-    closed: np.ndarray  # int64 (cells): tabu stamps and marks (`run_colony`), <= walks[0] before
+    closed: np.ndarray  # int32 (cells): tabu stamps and marks (`run_colony`), <= walks[0] before
     weight: np.ndarray  # float64 (edges): tau^alpha * eta^beta in stored units
     delta: np.ndarray  # float64 (edges): the iteration's deposits; all zero between runs
     touched: np.ndarray  # int32 (edges): the edges with a deposit
@@ -608,7 +610,7 @@ class ColonyRun(NamedTuple):
 class Work(NamedTuple):
     """The run's scratch arrays, allocated once per run (`_work`)."""
 
-    closed: np.ndarray  # int64 (cells): tabu stamps and marks, see `run_colony`
+    closed: np.ndarray  # int32 (cells): tabu stamps and marks, see `run_colony`
     init_cells: np.ndarray  # int64 (cells): the cells whose edges this run initialised
     path: np.ndarray  # int64 (cells): the walking ant's cells
     path_dir: np.ndarray  # int64 (cells): the move into each of them (no_heading first)
@@ -778,7 +780,7 @@ def _work(tables: MapTables, settings: KernelSettings, tau_stored: np.ndarray) -
     work = _work_in(
         tables,
         settings,
-        np.zeros(n_cells, dtype=np.int64),
+        np.zeros(n_cells, dtype=np.int32),
         np.empty(n_cells, dtype=np.int64),
         np.zeros(tau_stored.size, dtype=np.float64),
         np.empty(tau_stored.size, dtype=np.int32),
@@ -1119,7 +1121,7 @@ def _walk(
     work.counts.
     """
     tables, settings, query = run.tables, run.settings, run.query
-    legal, move_delta, eta_beta = tables.legal, tables.move_delta, tables.eta_beta
+    move_bits, move_delta, eta_beta = tables.move_bits, tables.move_delta, tables.eta_beta
     turn_beta, reverse_move = tables.turn_beta, tables.reverse_move
     closed, path, path_dir = work.closed, work.path, work.path_dir
     weight, cum, cand_w = work.weight, work.cum, work.cand_w
@@ -1188,9 +1190,10 @@ def _walk(
         if variant:
             count, total = _variant_candidates(run, work, cur, heading, walk, floor_w)
         else:
+            bits = move_bits[cur]  # the legal moves: one byte per cell, not one per move
             for k in range(n_moves):
                 edge = base + k
-                ok = closed[cur + move_delta[k] * legal[edge]] < walk
+                ok = closed[cur + move_delta[k] * ((bits >> k) & 1)] < walk
                 count += ok
                 w = weight[edge]
                 if bounded:
@@ -1582,6 +1585,7 @@ def _iteration(
     lifetime = settings.mark_lifetime
     walk_base = counts[C_WALK_BASE]
     mark_until = walk_base + (it + lifetime) * settings.ants if lifetime > 0 else FOREVER
+    mark_until = min(mark_until, FOREVER)  # past the run's last walk: the same as forever
     for slot in range(C_ITERATION_COUNTS):
         counts[slot] = 0
     counts[C_TOUCHED] = 0

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from antbench.maps.grid import step_cost
-from antbench.planners.aco import tables
+from antbench.planners.aco import layout, tables
 from antbench.planners.bounded_cache import BoundedCache, CacheInfo
 
 if TYPE_CHECKING:
@@ -32,7 +32,8 @@ SETUP_CACHE_BYTES = 256 * 2**20  # a 512x512 8-connected map: 2 MB of moves, 16 
 class MoveTables:
     """What the kernel needs of a map's moves, flat over (cell, move) like the pheromone."""
 
-    legal: np.ndarray  # uint8 (cells * moves): move k legal from cell c
+    legal: np.ndarray  # uint8 (cells * moves): move k legal from cell c (cache-line aligned)
+    move_bits: np.ndarray  # uint8 (cells): bit k set when move k is legal (what the walk reads)
     move_delta: np.ndarray  # int64 (moves,): flat index offset of move k
     step_len: np.ndarray  # float64 (moves,): length of move k
     reverse_move: np.ndarray  # int64 (moves,): the move that undoes move k
@@ -43,7 +44,7 @@ class MoveTables:
     @property
     def nbytes(self) -> int:
         arrays = (self.legal, self.move_delta, self.step_len, self.reverse_move, self.move_rc)
-        return sum(a.nbytes for a in arrays) + self.incoming.nbytes
+        return sum(a.nbytes for a in arrays) + self.incoming.nbytes + self.move_bits.nbytes
 
 
 _cache: BoundedCache[object] = BoundedCache(SETUP_CACHE_SIZE, SETUP_CACHE_BYTES)
@@ -65,9 +66,10 @@ def move_tables(grid: GridMap) -> MoveTables:
         width = grid.width
         offsets = grid.motion.offsets
         mask = grid.move_mask  # (moves, height, width)
-        legal = np.moveaxis(mask, 0, -1).reshape(-1).astype(np.uint8)
+        legal = layout.aligned_copy(np.moveaxis(mask, 0, -1).astype(np.uint8))
         return MoveTables(
             legal=_read_only(legal),
+            move_bits=_read_only(layout.move_bits(legal, len(offsets))),
             move_delta=_read_only(np.array([dr * width + dc for dr, dc in offsets], np.int64)),
             step_len=_read_only(np.array([step_cost(dr, dc) for dr, dc in offsets], np.float64)),
             reverse_move=_read_only(
@@ -101,7 +103,8 @@ def heuristic_weight(
     key += (float(goal_distance),) if kind == "goal" else ()
 
     def build() -> np.ndarray:
-        return _read_only(tables.heuristic_weight(grid, goal, kind, float(beta), goal_distance))
+        eta = tables.heuristic_weight(grid, goal, kind, float(beta), goal_distance)
+        return _read_only(layout.aligned_copy(eta))  # a cell's 8 weights on one cache line
 
     eta, _cached = _cache.get_or_build(key, build, _nbytes)
     return eta  # type: ignore[return-value]
