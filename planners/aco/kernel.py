@@ -40,6 +40,7 @@ import numpy as np
 from numba import njit, objmode
 
 from antbench.planners.aco.hooks import Hooks
+from antbench.planners.aco.prefetch import prefetch
 
 # Indices of the int64 `stats` output.
 ANT_STEPS = 0
@@ -1193,7 +1194,13 @@ def _walk(
             bits = move_bits[cur]  # the legal moves: one byte per cell, not one per move
             for k in range(n_moves):
                 edge = base + k
-                ok = closed[cur + move_delta[k] * ((bits >> k) & 1)] < walk
+                nxt = cur + move_delta[k] * ((bits >> k) & 1)
+                ok = closed[nxt] < walk
+                if ok:  # the lines the next step reads if it goes there: asked for now
+                    prefetch(weight, nxt * n_moves)
+                    prefetch(closed, nxt + move_delta[k])
+                    if bounded:
+                        prefetch(eta_beta, nxt * n_moves)
                 count += ok
                 w = weight[edge]
                 if bounded:
