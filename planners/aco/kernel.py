@@ -692,7 +692,8 @@ def _init_cell(run: ColonyRun, work: Work, cell: int) -> None:
     """The first time this run reaches `cell`: its edges take the pheromone every untouched edge
     holds (the bases) and their weights; the cell is stamped as initialised."""
     tables, tau_stored = run.tables, run.query.tau_stored
-    legal, eta_beta, weight = tables.legal, tables.eta_beta, work.weight
+    eta_beta, weight = tables.eta_beta, work.weight
+    bits = tables.move_bits[cell]  # the legal moves (a byte per cell: fewer lines than `legal`)
     alpha = run.settings.alpha
     n_moves = tables.move_delta.size
     base_legal, base_illegal = work.floats[F_BASE], work.floats[F_BASE_ILLEGAL]
@@ -700,8 +701,9 @@ def _init_cell(run: ColonyRun, work: Work, cell: int) -> None:
     # a variant's initial pheromone per edge (hooks.tau_init), until the first fill of every edge
     own_init = run.hooks.tau_init.size > 1 and run.hooks.scratch[2] > 0.0
     for edge in range(first, first + n_moves):
-        tau = base_legal if legal[edge] else base_illegal
-        if own_init and legal[edge]:
+        is_legal = (bits >> (edge - first)) & 1
+        tau = base_legal if is_legal else base_illegal
+        if own_init and is_legal:
             tau = base_legal * run.hooks.tau_init[edge] / work.floats[F_TAU0]
         tau_stored[edge] = tau
         weight[edge] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[edge]
@@ -921,18 +923,18 @@ def _pocket_mark_ok(cur: int, walk: int, tables: MapTables, work: Work) -> bool:
     no optimum and no start-goal bookkeeping. Tests: tests/test_aco_pocket_marks.py; docs/aco.md,
     "Marks".
     """
-    legal, move_delta, move_rc = tables.legal, tables.move_delta, tables.move_rc
+    move_bits, move_delta, move_rc = tables.move_bits, tables.move_delta, tables.move_rc
     step_len, reverse_move, closed = tables.step_len, tables.reverse_move, work.closed
     ring_cell, via, dist = work.ring_cell, work.ring_via, work.ring_dist
     n_moves = move_delta.size
-    base = cur * n_moves
+    bits = move_bits[cur]  # the legal moves, a bit each (fewer cache lines than `legal`)
     # quick reject: two open neighbours on opposite sides have no detour as short inside the
     # ring (2 against 2.83 orthogonally, 2.83 against 3.41 diagonally), under every motion
     # model; most cells of open space and of straight walls stop here
     for k in range(n_moves):
-        if legal[base + k] and closed[cur + move_delta[k]] <= walk:
+        if (bits >> k) & 1 and closed[cur + move_delta[k]] <= walk:
             back = reverse_move[k]
-            if legal[base + back] and closed[cur + move_delta[back]] <= walk:
+            if (bits >> back) & 1 and closed[cur + move_delta[back]] <= walk:
                 return False
     # ring slots (dr + 1) * 3 + (dc + 1); slot 4 is cur itself
     for slot in range(9):
@@ -940,7 +942,7 @@ def _pocket_mark_ok(cur: int, walk: int, tables: MapTables, work: Work) -> bool:
         via[slot] = math.inf  # length of the move cur -> slot, for open neighbours
     n_need = 0
     for k in range(n_moves):
-        if legal[base + k]:
+        if (bits >> k) & 1:
             nxt = cur + move_delta[k]
             if closed[nxt] <= walk:
                 slot = (move_rc[k, 0] + 1) * 3 + (move_rc[k, 1] + 1)
@@ -963,8 +965,9 @@ def _pocket_mark_ok(cur: int, walk: int, tables: MapTables, work: Work) -> bool:
                 continue
             sr = slot // 3 - 1
             sc = slot % 3 - 1
+            cell_bits = move_bits[cell]
             for k in range(n_moves):
-                if not legal[cell * n_moves + k]:
+                if not (cell_bits >> k) & 1:
                     continue
                 tr = sr + move_rc[k, 0]
                 tc = sc + move_rc[k, 1]
@@ -1003,13 +1006,14 @@ def _mark_dead_end(
     if rule == MARK_DEAD_END:
         # a dead end for every ant: at most one legal unmarked neighbour, the ant's own trail
         # counting as open (visits are stamps <= walk)
-        legal, move_delta = tables.legal, tables.move_delta
+        move_delta = tables.move_delta
         n_moves = move_delta.size
-        base = cur * n_moves
+        bits = tables.move_bits[cur]
         exits = 0
         for k in range(n_moves):
-            nxt = cur + move_delta[k] * legal[base + k]
-            exits += legal[base + k] != 0 and closed[nxt] <= walk
+            is_legal = (bits >> k) & 1
+            nxt = cur + move_delta[k] * is_legal
+            exits += is_legal != 0 and closed[nxt] <= walk
         if exits > 1:
             return False
     elif rule == MARK_POCKET:
