@@ -14,6 +14,7 @@ from antbench.maps.presets import load
 from antbench.planners.aco import arena, kernel, layout, setup_cache
 from antbench.planners.aco.prefetch import prefetch
 from antbench.planners.api import Budget, Problem
+from antbench.planners.errors import PlannerError
 from antbench.planners.registry import make
 
 
@@ -105,7 +106,7 @@ def test_stamps_near_their_limit_are_renumbered_with_the_same_result():
 
 
 def test_a_run_of_more_walks_than_the_stamps_number_is_refused():
-    with pytest.raises(ValueError, match="ants x iterations"):
+    with pytest.raises(PlannerError, match="ants x iterations"):
         arena.take(400, 8, kernel.FOREVER)
 
 

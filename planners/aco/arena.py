@@ -19,6 +19,7 @@ import numpy as np
 
 from antbench.planners.aco.kernel import FOREVER, Scratch
 from antbench.planners.aco.layout import STAMP_DTYPE, aligned_empty, aligned_zeros
+from antbench.planners.errors import PlannerError
 
 KEPT_SHAPES = 2  # map shapes (cells, moves) whose arrays a worker keeps between runs
 
@@ -57,8 +58,10 @@ def take(n_cells: int, n_moves: int, walks: int) -> Arena:
     """The kept arrays of this shape, or new ones, with room for `walks` more walk numbers
     below `kernel.FOREVER` (int32 stamps); no other run holds them until `give_back`."""
     if walks + 2 >= FOREVER:
-        raise ValueError(f"a colony run of {walks} walks (ants x iterations) is more than the "
-                         f"tabu stamps number: at most {FOREVER - 3}")  # fmt: skip
+        raise PlannerError(
+            f"a colony run of {walks} walks (ants x iterations) is more than its int32 tabu "
+            f"stamps can number: at most {FOREVER - 3}"
+        )
     with _lock:
         arena = _kept.pop((n_cells, n_moves), None)
     if arena is None:
