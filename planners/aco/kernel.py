@@ -40,6 +40,7 @@ import numpy as np
 from numba import njit, objmode
 
 from antbench.planners.aco.hooks import Hooks
+from antbench.planners.aco.prefetch import prefetch
 
 # Indices of the int64 `stats` output.
 ANT_STEPS = 0
@@ -100,8 +101,9 @@ DEPOSIT_ALL = 0  # every ant that reached the goal (Ant System)
 DEPOSIT_ITERATION_BEST = 1  # the iteration's best ant, or the best so far every k-th (MAX-MIN)
 DEPOSIT_GLOBAL_BEST = 2  # the best ant so far (Ant Colony System)
 
-# A mark's stamp when it lasts the rest of the run.
-FOREVER = 1 << 62
+# A mark's stamp when it lasts the rest of the run: the largest int32, the stamps' type
+# (`layout.STAMP_DTYPE`); the arena keeps every walk number below it (`arena.take`).
+FOREVER = (1 << 31) - 1
 
 # Pheromone kept at or above this after a renormalisation, so that weights never underflow to 0.
 TAU_FLOOR = 1e-250
@@ -490,6 +492,7 @@ class MapTables(NamedTuple):
     c * moves + k. Read-only (cached per map by `setup_cache`)."""
 
     legal: np.ndarray  # uint8 (cells * moves): move k legal from cell c
+    move_bits: np.ndarray  # uint8 (cells): bit k set when move k is legal (`layout.move_bits`)
     move_delta: np.ndarray  # int64 (moves): index offset of each move
     reverse_move: np.ndarray  # int64 (moves): the move that undoes move k
     step_len: np.ndarray  # float64 (moves)
@@ -573,7 +576,7 @@ class Scratch(NamedTuple):
     `closed` keeps the tabu stamps of earlier runs (all <= walks[0]), `delta` is all zero
     between runs."""
 
-    closed: np.ndarray  # int64 (cells): tabu stamps and marks (`run_colony`), <= walks[0] before
+    closed: np.ndarray  # int32 (cells): tabu stamps and marks (`run_colony`), <= walks[0] before
     weight: np.ndarray  # float64 (edges): tau^alpha * eta^beta in stored units
     delta: np.ndarray  # float64 (edges): the iteration's deposits; all zero between runs
     touched: np.ndarray  # int32 (edges): the edges with a deposit
@@ -612,7 +615,7 @@ class ColonyRun(NamedTuple):
 class Work(NamedTuple):
     """The run's scratch arrays, allocated once per run (`_work`)."""
 
-    closed: np.ndarray  # int64 (cells): tabu stamps and marks, see `run_colony`
+    closed: np.ndarray  # int32 (cells): tabu stamps and marks, see `run_colony`
     init_cells: np.ndarray  # int64 (cells): the cells whose edges this run initialised
     path: np.ndarray  # int64 (cells): the walking ant's cells
     path_dir: np.ndarray  # int64 (cells): the move into each of them (no_heading first)
@@ -693,7 +696,8 @@ def _init_cell(run: ColonyRun, work: Work, cell: int) -> None:
     """The first time this run reaches `cell`: its edges take the pheromone every untouched edge
     holds (the bases) and their weights; the cell is stamped as initialised."""
     tables, tau_stored = run.tables, run.query.tau_stored
-    legal, eta_beta, weight = tables.legal, tables.eta_beta, work.weight
+    eta_beta, weight = tables.eta_beta, work.weight
+    bits = tables.move_bits[cell]  # the legal moves (a byte per cell: fewer lines than `legal`)
     alpha = run.settings.alpha
     n_moves = tables.move_delta.size
     base_legal, base_illegal = work.floats[F_BASE], work.floats[F_BASE_ILLEGAL]
@@ -701,8 +705,9 @@ def _init_cell(run: ColonyRun, work: Work, cell: int) -> None:
     # a variant's initial pheromone per edge (hooks.tau_init), until the first fill of every edge
     own_init = run.hooks.tau_init.size > 1 and run.hooks.scratch[2] > 0.0
     for edge in range(first, first + n_moves):
-        tau = base_legal if legal[edge] else base_illegal
-        if own_init and legal[edge]:
+        is_legal = (bits >> (edge - first)) & 1
+        tau = base_legal if is_legal else base_illegal
+        if own_init and is_legal:
             tau = base_legal * run.hooks.tau_init[edge] / work.floats[F_TAU0]
         tau_stored[edge] = tau
         weight[edge] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[edge]
@@ -782,7 +787,7 @@ def _work(tables: MapTables, settings: KernelSettings, tau_stored: np.ndarray) -
     work = _work_in(
         tables,
         settings,
-        np.zeros(n_cells, dtype=np.int64),
+        np.zeros(n_cells, dtype=np.int32),
         np.empty(n_cells, dtype=np.int64),
         np.zeros(tau_stored.size, dtype=np.float64),
         np.empty(tau_stored.size, dtype=np.int32),
@@ -922,18 +927,18 @@ def _pocket_mark_ok(cur: int, walk: int, tables: MapTables, work: Work) -> bool:
     no optimum and no start-goal bookkeeping. Tests: tests/test_aco_pocket_marks.py; docs/aco.md,
     "Marks".
     """
-    legal, move_delta, move_rc = tables.legal, tables.move_delta, tables.move_rc
+    move_bits, move_delta, move_rc = tables.move_bits, tables.move_delta, tables.move_rc
     step_len, reverse_move, closed = tables.step_len, tables.reverse_move, work.closed
     ring_cell, via, dist = work.ring_cell, work.ring_via, work.ring_dist
     n_moves = move_delta.size
-    base = cur * n_moves
+    bits = move_bits[cur]  # the legal moves, a bit each (fewer cache lines than `legal`)
     # quick reject: two open neighbours on opposite sides have no detour as short inside the
     # ring (2 against 2.83 orthogonally, 2.83 against 3.41 diagonally), under every motion
     # model; most cells of open space and of straight walls stop here
     for k in range(n_moves):
-        if legal[base + k] and closed[cur + move_delta[k]] <= walk:
+        if (bits >> k) & 1 and closed[cur + move_delta[k]] <= walk:
             back = reverse_move[k]
-            if legal[base + back] and closed[cur + move_delta[back]] <= walk:
+            if (bits >> back) & 1 and closed[cur + move_delta[back]] <= walk:
                 return False
     # ring slots (dr + 1) * 3 + (dc + 1); slot 4 is cur itself
     for slot in range(9):
@@ -941,7 +946,7 @@ def _pocket_mark_ok(cur: int, walk: int, tables: MapTables, work: Work) -> bool:
         via[slot] = math.inf  # length of the move cur -> slot, for open neighbours
     n_need = 0
     for k in range(n_moves):
-        if legal[base + k]:
+        if (bits >> k) & 1:
             nxt = cur + move_delta[k]
             if closed[nxt] <= walk:
                 slot = (move_rc[k, 0] + 1) * 3 + (move_rc[k, 1] + 1)
@@ -964,8 +969,9 @@ def _pocket_mark_ok(cur: int, walk: int, tables: MapTables, work: Work) -> bool:
                 continue
             sr = slot // 3 - 1
             sc = slot % 3 - 1
+            cell_bits = move_bits[cell]
             for k in range(n_moves):
-                if not legal[cell * n_moves + k]:
+                if not (cell_bits >> k) & 1:
                     continue
                 tr = sr + move_rc[k, 0]
                 tc = sc + move_rc[k, 1]
@@ -1004,13 +1010,14 @@ def _mark_dead_end(
     if rule == MARK_DEAD_END:
         # a dead end for every ant: at most one legal unmarked neighbour, the ant's own trail
         # counting as open (visits are stamps <= walk)
-        legal, move_delta = tables.legal, tables.move_delta
+        move_delta = tables.move_delta
         n_moves = move_delta.size
-        base = cur * n_moves
+        bits = tables.move_bits[cur]
         exits = 0
         for k in range(n_moves):
-            nxt = cur + move_delta[k] * legal[base + k]
-            exits += legal[base + k] != 0 and closed[nxt] <= walk
+            is_legal = (bits >> k) & 1
+            nxt = cur + move_delta[k] * is_legal
+            exits += is_legal != 0 and closed[nxt] <= walk
         if exits > 1:
             return False
     elif rule == MARK_POCKET:
@@ -1123,7 +1130,7 @@ def _walk(
     work.counts.
     """
     tables, settings, query = run.tables, run.settings, run.query
-    legal, move_delta, eta_beta = tables.legal, tables.move_delta, tables.eta_beta
+    move_bits, move_delta, eta_beta = tables.move_bits, tables.move_delta, tables.eta_beta
     turn_beta, reverse_move = tables.turn_beta, tables.reverse_move
     closed, path, path_dir = work.closed, work.path, work.path_dir
     weight, cum, cand_w = work.weight, work.cum, work.cand_w
@@ -1192,9 +1199,16 @@ def _walk(
         if variant:
             count, total = _variant_candidates(run, work, cur, heading, walk, floor_w)
         else:
+            bits = move_bits[cur]  # the legal moves: one byte per cell, not one per move
             for k in range(n_moves):
                 edge = base + k
-                ok = closed[cur + move_delta[k] * legal[edge]] < walk
+                nxt = cur + move_delta[k] * ((bits >> k) & 1)
+                ok = closed[nxt] < walk
+                if ok:  # the lines the next step reads if it goes there: asked for now
+                    prefetch(weight, nxt * n_moves)
+                    prefetch(closed, nxt + move_delta[k])
+                    if bounded:
+                        prefetch(eta_beta, nxt * n_moves)
                 count += ok
                 w = weight[edge]
                 if bounded:
@@ -1594,6 +1608,7 @@ def _iteration(
     lifetime = settings.mark_lifetime
     walk_base = counts[C_WALK_BASE]
     mark_until = walk_base + (it + lifetime) * settings.ants if lifetime > 0 else FOREVER
+    mark_until = min(mark_until, FOREVER)  # past the run's last walk: the same as forever
     for slot in range(C_ITERATION_COUNTS):
         counts[slot] = 0
     counts[C_TOUCHED] = 0
