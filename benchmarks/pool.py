@@ -20,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import faulthandler
+import multiprocessing.process
 import os
 import pickle
 import queue
@@ -48,6 +49,7 @@ from antbench.benchmarks.execute import (
     failure_row,
     unmeasured_row,
 )
+from antbench.benchmarks.interrupts import SHUTDOWN_S, deferred
 from antbench.benchmarks.trials import Trial
 from antbench.results.arrays import decode_path
 
@@ -329,9 +331,18 @@ class _Worker:
     mark: MeasuringMark
     log_path: Path
     label: str
+    in_use: bool = True  # a thread of the runner starts it or runs a trial in it
+    reaped: bool = False
 
     def alive(self) -> bool:
         return self.proc.is_alive()
+
+    def end(self) -> None:
+        """SIGKILL its process group (and it): returns at once, whatever the worker is doing."""
+        with contextlib.suppress(OSError, ValueError, AttributeError):  # ValueError: reaped
+            _end_group(self.proc)
+            if self.proc.is_alive():
+                self.proc.kill()
 
 
 def _end_group(proc: Any) -> None:
@@ -354,7 +365,11 @@ class IsolatedRunner:
         self._ctx = fork_server.context()
         self._own_dir = None if log_dir is not None else tempfile.mkdtemp(prefix="antbench-")
         self._log_dir = Path(log_dir if log_dir is not None else self._own_dir)
-        self._workers: dict[str, _Worker] = {}  # by label, least recently used first
+        self._workers: dict[str, _Worker] = {}  # idle ones by label, least recently used first
+        # every worker process started and not reaped yet, a starting or busy one too: what
+        # close() ends. The lock guards these two dicts only and is never held while waiting
+        # (close() after an interrupt must not wait for a worker that starts or is ended).
+        self._owned: dict[int, _Worker] = {}
         self._lock = threading.Lock()
         self.closing = False
         self.started = 0  # worker processes started (1 + replacements)
@@ -368,10 +383,16 @@ class IsolatedRunner:
             args=(child_conn, list(sys.path), str(log_path), os.getpid(), mark),
             daemon=True,
         )
-        proc.start()
+        proc.start()  # waits for the fork server, which may be slow: close() does not wait
         child_conn.close()
         worker = _Worker(proc, parent_conn, mark, log_path, label)
-        self.started += 1
+        with self._lock:
+            self._owned[id(worker)] = worker
+            self.started += 1
+            closing = self.closing  # read under the lock: either close() saw it, or it is seen
+        if closing:
+            self._discard(worker)
+            raise Cancelled(label)
         ready = wait([parent_conn, proc.sentinel], timeout=STARTUP_S)
         message = None
         if parent_conn in ready:
@@ -380,6 +401,8 @@ class IsolatedRunner:
         if message != _READY:
             tail = _stderr_tail(log_path)
             self._discard(worker)
+            if self.closing:  # close() ended it while it started
+                raise Cancelled(label)
             raise WorkerStartError(
                 f"a worker process did not start within {STARTUP_S:g} s"
                 + (f":\n{tail}" if tail else "")
@@ -387,30 +410,53 @@ class IsolatedRunner:
         return worker
 
     def _worker_for(self, label: str) -> _Worker:
-        """The live worker of `label` (started if there is none), made the most recently used."""
-        worker = self._workers.pop(label, None)
-        if worker is not None and not worker.alive():
-            self._discard(worker)
-            worker = None
-        while worker is None and len(self._workers) >= MAX_WORKERS:
-            oldest = next(iter(self._workers))
-            self._discard(self._workers.pop(oldest))
-        if worker is None:
-            worker = self._start(label)
-        self._workers[label] = worker
-        return worker
+        """The live worker of `label` (started if there is none), taken for a trial; the worker
+        is started, and the others ended, without the lock held."""
+        stale: list[_Worker] = []
+        with self._lock:
+            if self.closing:
+                raise Cancelled(label)
+            worker = self._workers.pop(label, None)
+            if worker is not None:
+                worker.in_use = True
+                if not worker.alive():
+                    stale.append(worker)
+                    worker = None
+            while worker is None and len(self._workers) >= MAX_WORKERS:
+                oldest = self._workers.pop(next(iter(self._workers)))
+                oldest.in_use = True
+                stale.append(oldest)
+        for old in stale:
+            self._discard(old)
+        return worker if worker is not None else self._start(label)
 
-    def _discard(self, worker: _Worker) -> None:
-        """End a worker and its process group, and reap it."""
-        if self._workers.get(worker.label) is worker:
-            del self._workers[worker.label]
+    def _put_back(self, worker: _Worker) -> None:
+        """The worker's trial is done: it waits for its label's next one (most recently used)."""
+        with self._lock:
+            if worker.reaped:
+                return
+            worker.in_use = False
+            self._workers[worker.label] = worker
+            closing = self.closing
+        if closing:
+            self._discard(worker)
+
+    def _discard(self, worker: _Worker, wait_s: float = 5.0) -> None:
+        """End a worker and its process group, and reap it (once, whoever else tries too)."""
+        with self._lock:
+            if self._workers.get(worker.label) is worker:
+                del self._workers[worker.label]
+            if worker.reaped:
+                return
+            worker.reaped = True
+            self._owned.pop(id(worker), None)
+        worker.end()
         with contextlib.suppress(OSError):
             worker.conn.close()
-        _end_group(worker.proc)
-        if worker.proc.is_alive():
-            worker.proc.kill()
-        worker.proc.join(timeout=5)
-        with contextlib.suppress(ValueError, AttributeError):
+        with contextlib.suppress(ValueError, AttributeError, AssertionError):
+            worker.proc.join(timeout=wait_s)
+            if _forgotten(worker.proc):
+                return
             worker.proc.close()
 
     def run(self, trial: Trial) -> dict[str, Any]:
@@ -421,15 +467,15 @@ class IsolatedRunner:
         imports the planner), the warm-up and `solve` (each the trial's timeout), measuring the
         answer (MEASURE_S, the harness's own; a slow measurement is never the planner's timeout).
         """
-        with self._lock:
-            if self.closing:
-                raise Cancelled(trial.key)
-            worker = self._worker_for(trial.planner_label)
-        row = self._run_in(worker, trial)
+        worker = self._worker_for(trial.planner_label)
+        try:
+            row = self._run_in(worker, trial)
+        except BaseException:  # Cancelled by close(), or a harness bug: the worker goes
+            self._discard(worker)
+            raise
         if row.get("trial_key") != trial.key:  # written into the pipe by the planner
             name = f"{socket.gethostname()}:{worker.proc.pid}"
-            with self._lock:  # the pipe is out of step: the worker's own row may follow
-                self._discard(worker)
+            self._discard(worker)  # the pipe is out of step: the worker's own row may follow
             text = (
                 f"the worker's reply is not this trial's row (it names trial "
                 f"{str(row.get('trial_key'))[:12]!r}): something in the worker process (the "
@@ -438,8 +484,9 @@ class IsolatedRunner:
             return _with_worker(failure_row(trial, CRASHED, text), name)
         left = row.pop(_LEFT_BEHIND, None)
         if left is not None or row.get("status") == MEMORY:
-            with self._lock:  # it ends itself; its group goes with it now, not at the next trial
-                self._discard(worker)
+            self._discard(worker)  # it ends itself; its group goes with it now, not later
+        else:
+            self._put_back(worker)  # a no-op for a worker `_run_in` discarded
         return _rejudged(trial, row)
 
     def _run_in(self, worker: _Worker, trial: Trial) -> dict[str, Any]:
@@ -502,8 +549,7 @@ class IsolatedRunner:
             break
         elapsed = time.perf_counter() - started
         if message is _GARBLED:
-            with self._lock:
-                self._discard(worker)
+            self._discard(worker)
             text = (
                 "the worker's reply could not be read: something in the worker process (the "
                 "planner?) wrote into the harness's pipe"
@@ -519,8 +565,7 @@ class IsolatedRunner:
         if self.closing:
             raise Cancelled(trial.key)
         if not ready:
-            with self._lock:
-                self._discard(worker)
+            self._discard(worker)
             if phase == MEASURING:
                 reason = (
                     f"the harness could not measure the returned path ({answer.get('points', 0)} "
@@ -543,8 +588,7 @@ class IsolatedRunner:
         tail = _stderr_tail(worker.log_path)
         if phase == SOLVING and mark.measuring:
             phase, answer = MEASURING, mark.answer()
-        with self._lock:
-            self._discard(worker)
+        self._discard(worker)
         if phase == MEASURING:
             return _with_worker(_died_after_solve_row(trial, answer, reason, tail, setup_s), name)
         during = {WARMING: " during the planner's warm-up", _SETUP: " before solve"}.get(phase, "")
@@ -552,21 +596,66 @@ class IsolatedRunner:
         wall = elapsed if phase == SOLVING else None
         return _with_worker(failure_row(trial, CRASHED, text, wall, setup_s), name)
 
-    def close(self) -> None:
-        """Stop the workers (a running trial is cancelled) and remove the runner's files."""
+    def close(self, deadline: float | None = None, hurry: threading.Event | None = None) -> None:
+        """End every worker at once (a running trial is cancelled, a starting worker too) and
+        reap them until `deadline` (time.monotonic(); default SHUTDOWN_S from now) or until
+        `hurry` is set; then remove the runner's files. A worker in a thread's hands is reaped
+        by that thread, which its end wakes (it raises Cancelled); a thread that waits for the
+        fork server to fork (a worker with no process yet) ends its worker when the fork comes.
+        """
         self.closing = True
+        if deadline is None:
+            deadline = time.monotonic() + SHUTDOWN_S
         with self._lock:
-            for worker in list(self._workers.values()):
-                if worker.alive():
-                    with contextlib.suppress(OSError, ValueError):
-                        worker.conn.send(None)
-                self._discard(worker)
+            workers = list(self._owned.values())
+        for worker in workers:
+            worker.end()
+        _wait_gone(workers, deadline, hurry)
+        for worker in workers:
+            if not worker.in_use:  # an idle one; no thread takes it now (closing is set)
+                self._discard(worker, wait_s=_left(deadline, hurry))
+            else:
+                _forgotten(worker.proc)
         if self._own_dir is not None:
             for file in Path(self._own_dir).glob("*"):
                 with contextlib.suppress(OSError):
                     file.unlink()
             with contextlib.suppress(OSError):
                 os.rmdir(self._own_dir)
+
+
+def _forgotten(proc: Any) -> bool:
+    """Whether `proc`, sent SIGKILL, has not been reported gone (its fork server, which reaps
+    it, is slow or stopped): then multiprocessing's exit handler, which joins every child
+    without a bound, is told to forget it (it is ended already, and its own watcher ends it
+    when this process goes; `_watch_parent`)."""
+    with contextlib.suppress(ValueError, AttributeError, OSError):
+        if proc.exitcode is None:
+            multiprocessing.process._children.discard(proc)  # type: ignore[attr-defined]
+            return True
+    return False
+
+
+def _left(deadline: float, hurry: threading.Event | None) -> float:
+    """Seconds until `deadline` (time.monotonic()); none once `hurry` is set."""
+    if hurry is not None and hurry.is_set():
+        return 0.0
+    return max(0.0, deadline - time.monotonic())
+
+
+def _wait_gone(workers: list[_Worker], deadline: float, hurry: threading.Event | None) -> None:
+    """Wait until every worker process has exited, `deadline` passed or `hurry` is set; looks
+    at the processes' sentinels only (a thread that uses a worker may read its exit code)."""
+    sentinels = []
+    for worker in workers:
+        with contextlib.suppress(ValueError, AttributeError):
+            sentinels.append(worker.proc.sentinel)
+    while sentinels and _left(deadline, hurry) > 0:
+        try:
+            done = wait(sentinels, timeout=min(_left(deadline, hurry), 0.1))
+        except (OSError, ValueError):  # a sentinel closed meanwhile by the thread that reaped it
+            return
+        sentinels = [s for s in sentinels if s not in done]
 
 
 def _stderr_tail(log_path: Path) -> str:
@@ -679,8 +768,11 @@ def run_local(
     """Run trials on `workers` isolated local processes; `on_row` is called in this thread for
     each finished row (the single writer). Returns the number of worker processes started.
 
-    KeyboardInterrupt (or any exception from `on_row`) stops the run: running trials are killed
-    and get no row; rows that had finished are still handed to `on_row` before re-raising.
+    KeyboardInterrupt (or any exception from `on_row`) stops the run: every worker is ended at
+    once, whatever it is doing (starting, warming up, solving, being measured, idle); running
+    trials get no row; rows that had finished are still handed to `on_row` before re-raising.
+    Ctrl-C and SIGTERM are taken between rows (`antbench.benchmarks.interrupts`), and the stop
+    waits at most SHUTDOWN_S for the workers and their threads, whatever they wait for.
     """
     pending: queue.Queue[Trial | None] = queue.Queue()
     items = list(trials)
@@ -703,41 +795,53 @@ def run_local(
         except Cancelled:
             return
         except BaseException as error:  # a harness bug: stop the run and say so
-            errors.append(error)
-            results.put({"__harness_error__": True})
+            if not runner.closing:
+                errors.append(error)
+                results.put({"__harness_error__": True})
 
     threads = [threading.Thread(target=serve, args=(r,), daemon=True) for r in runners]
-    for thread in threads:
-        thread.start()
-    received = 0
-    try:
-        while received < len(items):
-            try:
-                row = results.get(timeout=0.2)
-            except queue.Empty:
-                continue
-            if "__harness_error__" in row:
-                raise errors[0]
-            received += 1
-            on_row(row)
-    except BaseException:
-        for runner in runners:
-            runner.closing = True
-        for runner in runners:
-            runner.close()
+    with deferred() as interrupts:
         for thread in threads:
-            thread.join(timeout=10)
-        while True:  # rows that finished before the stop are kept
-            try:
-                row = results.get_nowait()
-            except queue.Empty:
-                break
-            if "__harness_error__" not in row:
-                with contextlib.suppress(Exception):
-                    on_row(row)
-        raise
-    for runner in runners:
-        runner.close()
-    for thread in threads:
-        thread.join(timeout=10)
+            thread.start()
+        received = 0
+        try:
+            while received < len(items):
+                interrupts.check()
+                try:
+                    row = results.get(timeout=0.2)
+                except queue.Empty:
+                    continue
+                if "__harness_error__" in row:
+                    raise errors[0]
+                received += 1
+                on_row(row)
+            interrupts.check()
+        except BaseException:
+            _stop(runners, threads, interrupts.hurry)
+            while True:  # rows that finished before the stop are kept
+                try:
+                    row = results.get_nowait()
+                except queue.Empty:
+                    break
+                if "__harness_error__" not in row:
+                    with contextlib.suppress(Exception):
+                        on_row(row)
+            raise
+        _stop(runners, threads, interrupts.hurry)
     return sum(r.started for r in runners)
+
+
+def _stop(
+    runners: list[IsolatedRunner], threads: list[threading.Thread], hurry: threading.Event
+) -> None:
+    """End every runner's workers and wait for them and the threads, SHUTDOWN_S in all at most
+    (less once `hurry` is set): a thread still waiting then (for a fork server that does not
+    fork) is a daemon and ends its worker itself when the fork comes."""
+    deadline = time.monotonic() + SHUTDOWN_S
+    for runner in runners:
+        runner.closing = True
+    for runner in runners:
+        runner.close(deadline, hurry)
+    for thread in threads:
+        while thread.is_alive() and _left(deadline, hurry) > 0:
+            thread.join(timeout=min(_left(deadline, hurry), 0.1))

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from antbench.benchmarks import interrupts
 from antbench.benchmarks.errors import HarnessError, SchedulerLost
 from antbench.maps.checks import name_matches
 from antbench.results.errors import StoreError
@@ -414,48 +415,53 @@ def _run(
         main_thread = threading.current_thread() is threading.main_thread()
         previous = signal.signal(signal.SIGTERM, _on_sigterm) if main_thread else None
         started = time.perf_counter()
+        # Ctrl-C and SIGTERM are taken between rows of a local run (benchmarks/interrupts.py);
+        # one arriving after the last row, as the run is recorded finished, is raised after it
         try:
-            if dask:
-                from antbench.benchmarks.distributed import run_dask
+            with contextlib.nullcontext() if dask else interrupts.deferred():
+                try:
+                    if dask:
+                        from antbench.benchmarks.distributed import run_dask
 
-                run_dask(
-                    todo,
-                    on_row,
-                    address=address,
-                    local_workers=workers,
-                    on_workers=counter.set_workers,
-                )
-            else:
-                from antbench.benchmarks.pool import run_local
+                        run_dask(
+                            todo,
+                            on_row,
+                            address=address,
+                            local_workers=workers,
+                            on_workers=counter.set_workers,
+                        )
+                    else:
+                        from antbench.benchmarks.pool import run_local
 
-                run_local(todo, on_row, workers=workers)
-        except KeyboardInterrupt as interrupt:
-            if main_thread:
-                signal.signal(signal.SIGTERM, signal.SIG_IGN)
-            counter.close()
-            store.end_run(run_id, "interrupted")
-            done = summary("interrupted")
-            say(done.describe())
-            raise RunInterrupted(done, terminated=isinstance(interrupt, _Terminated)) from None
-        except SchedulerLost as lost:  # every pending trial went with it: an interrupted run
-            counter.close()
-            store.end_run(run_id, "interrupted")
-            lost.summary = summary("interrupted")
-            say(_scheduler_lost(lost, lost.summary))
-            raise
-        except BaseException:  # a harness or store error: the run's row must not stay "running"
-            counter.close()
-            with contextlib.suppress(Exception):
-                store.end_run(run_id, "failed")
-            raise
+                        run_local(todo, on_row, workers=workers)
+                except KeyboardInterrupt as interrupt:
+                    if main_thread:
+                        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+                    counter.close()
+                    store.end_run(run_id, "interrupted")
+                    done = summary("interrupted")
+                    say(done.describe())
+                    terminated = isinstance(interrupt, _Terminated)
+                    raise RunInterrupted(done, terminated=terminated) from None
+                except SchedulerLost as lost:  # every pending trial went with it: interrupted
+                    counter.close()
+                    store.end_run(run_id, "interrupted")
+                    lost.summary = summary("interrupted")
+                    say(_scheduler_lost(lost, lost.summary))
+                    raise
+                except BaseException:  # a harness or store error: the run must not stay "running"
+                    counter.close()
+                    with contextlib.suppress(Exception):
+                        store.end_run(run_id, "failed")
+                    raise
+                counter.close()
+                store.end_run(run_id, "finished")
+                done = summary("finished")
+                say(done.describe())
         finally:
             if main_thread:
                 with contextlib.suppress(ValueError, TypeError):
                     signal.signal(signal.SIGTERM, previous)
-        counter.close()
-        store.end_run(run_id, "finished")
-        done = summary("finished")
-        say(done.describe())
         return done
     finally:
         store.close()

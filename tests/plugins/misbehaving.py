@@ -86,18 +86,25 @@ class Held(SeededGood):
     """SeededGood that first waits until the file `release` exists (at most RELEASE_WAIT_S), so
     that a test can hold a run in progress until it has done what it must. A held trial (not the
     warm-up) creates `RELEASE.started` as it begins: the test's event that the run is under way
-    (its store open, its lock taken). `from_seed`: only trials of that seed or later wait."""
+    (its store open, its lock taken). `from_seed`: only trials of that seed or later wait.
+    `die`: once released, a held trial kills its own process (a crash: the worker is replaced).
+    `in_warm_up`: hold the harness's warm-up solve (on its 4x4 map) instead of the trials."""
 
     release: str = ""
     from_seed: int = 0
+    die: bool = False
+    in_warm_up: bool = False
 
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
-        if self.release and problem.map.name != "warm-up" and seed >= self.from_seed:
+        warm_up = problem.map.name == "warm-up"
+        if self.release and warm_up == self.in_warm_up and seed >= self.from_seed:
             with open(self.release + ".started", "a"):
                 pass
             waited = time.monotonic() + RELEASE_WAIT_S
             while not os.path.exists(self.release) and time.monotonic() < waited:
                 time.sleep(0.02)
+            if self.die:
+                os.kill(os.getpid(), signal.SIGKILL)
         return super().solve(problem, budget, seed)
 
 
