@@ -9,6 +9,8 @@ import sqlite3
 from pathlib import Path
 from typing import Any
 
+from antbench.results.trial_layout import trials_sql
+
 # The schema version this antbench writes; `meta` stores it as text (`STORED_VERSION`), as every
 # meta value. Version 3 stores a trial's path and trace as compressed binary arrays (`path`,
 # `trace`; `antbench.results.arrays`) where version 2 held JSON text (`path_json`, `trace_json`),
@@ -16,14 +18,21 @@ from typing import Any
 # reads and writes as the version-2 table did) where version 2 repeated the 64-character trial
 # key and the metric's name in every row. Version 4 writes those arrays in layout 2 (narrower
 # integers, derived columns stored once, LZMA2; a trace's wall times to 0.1 us) where version 3
-# wrote layout 1; the tables are the same.
-SCHEMA_VERSION = 4
+# wrote layout 1; the tables are the same. Version 5 keeps what the trials of a label share
+# (parameters, provenance, budgets, counter names) and the problem keys once, each trial
+# referring to them (`trial_rows`, `antbench.results.trial_layout`); `trials` is a view of
+# version 4's columns, written through its triggers; pages of `PAGE_SIZE` bytes.
+SCHEMA_VERSION = 5
 STORED_VERSION = str(SCHEMA_VERSION)
-# The versions every reader reads (version-2 and -3 stores read as before); only the current one
-# is written into (a resume into an older file is refused: its rows would mix two layouts).
-READ_VERSIONS = ("2", "3", STORED_VERSION)
+# The versions every reader reads (version-2, -3 and -4 stores read as before); only the current
+# one is written into (a resume into an older file is refused: its rows would mix two layouts).
+READ_VERSIONS = ("2", "3", "4", STORED_VERSION)
+# A new store's page size: a colony trial's row (2-4 KB) fills most of a 4 KB page alone and
+# leaves the rest unused; larger pages pack several rows (docs/results-schema.md, "Size").
+PAGE_SIZE = 16384
 
-SCHEMA = """
+# the tables but the trials' (`antbench.results.trial_layout`), which go where `@@TRIALS@@` is
+_TABLES = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT);
 CREATE TABLE IF NOT EXISTS suite_runs (
     run_id INTEGER PRIMARY KEY,
@@ -42,25 +51,12 @@ CREATE TABLE IF NOT EXISTS problems (
     start_row INTEGER, start_col INTEGER, goal_row INTEGER, goal_col INTEGER,
     optimal_cost REAL, optimal_source TEXT, anyangle_cost REAL, anyangle_note TEXT
 );
-CREATE TABLE IF NOT EXISTS trials (
-    trial_key TEXT NOT NULL UNIQUE,
-    run_id INTEGER REFERENCES suite_runs(run_id),
-    suite_name TEXT, problem_key TEXT REFERENCES problems(problem_key),
-    map_key TEXT REFERENCES maps(map_key),
-    planner_label TEXT, planner_name TEXT, params_json TEXT, seed INTEGER,
-    budget_iterations INTEGER, budget_seconds REAL, timeout_s REAL, memory_mb REAL,
-    status TEXT, success INTEGER, valid INTEGER, invalid_reason TEXT, error TEXT,
-    path BLOB, trace BLOB, stats_json TEXT, provenance_json TEXT,
-    worker TEXT, finished_at TEXT, peak_rss_since TEXT, postprocess TEXT,
-    trial_id INTEGER PRIMARY KEY
-);
-CREATE INDEX IF NOT EXISTS trials_by_run ON trials(run_id);
-CREATE INDEX IF NOT EXISTS trials_by_problem ON trials(problem_key, planner_label);
+@@TRIALS@@
 CREATE TABLE IF NOT EXISTS metrics (
     name TEXT PRIMARY KEY, declaration_json TEXT NOT NULL
 );
 CREATE TABLE IF NOT EXISTS trial_seeds (
-    trial_key TEXT NOT NULL REFERENCES trials(trial_key),
+    trial_key TEXT NOT NULL REFERENCES trial_rows(trial_key),
     seed INTEGER NOT NULL,
     PRIMARY KEY (trial_key, seed)
 ) WITHOUT ROWID;
@@ -68,7 +64,7 @@ CREATE VIEW IF NOT EXISTS trials_by_seed AS
     SELECT s.seed AS for_seed, s.seed != t.seed AS reused, t.*
     FROM trial_seeds s JOIN trials t ON t.trial_key = s.trial_key;
 CREATE TABLE IF NOT EXISTS trial_fields (
-    trial_key TEXT NOT NULL REFERENCES trials(trial_key),
+    trial_key TEXT NOT NULL REFERENCES trial_rows(trial_key),
     name TEXT NOT NULL, dtype TEXT NOT NULL, shape_json TEXT NOT NULL, data BLOB NOT NULL,
     PRIMARY KEY (trial_key, name)
 ) WITHOUT ROWID;
@@ -87,7 +83,7 @@ CREATE TABLE IF NOT EXISTS run_labels (
 ) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS superseded_trials (
     attempt_id INTEGER PRIMARY KEY,
-    trial_key TEXT NOT NULL REFERENCES trials(trial_key),
+    trial_key TEXT NOT NULL REFERENCES trial_rows(trial_key),
     superseded_at TEXT NOT NULL,
     superseded_by_run INTEGER REFERENCES suite_runs(run_id),
     row_json TEXT NOT NULL,
@@ -98,34 +94,35 @@ CREATE TABLE IF NOT EXISTS metric_ids (
     name TEXT NOT NULL UNIQUE REFERENCES metrics(name)
 );
 CREATE TABLE IF NOT EXISTS trial_values (
-    trial_id INTEGER NOT NULL REFERENCES trials(trial_id),
+    trial_id INTEGER NOT NULL REFERENCES trial_rows(trial_id),
     metric_id INTEGER NOT NULL REFERENCES metric_ids(metric_id),
     value REAL NOT NULL,
     PRIMARY KEY (trial_id, metric_id)
 ) WITHOUT ROWID;
 CREATE VIEW IF NOT EXISTS trial_metrics AS
     SELECT t.trial_key AS trial_key, i.name AS metric, v.value AS value
-    FROM trial_values v JOIN trials t ON t.trial_id = v.trial_id
+    FROM trial_values v JOIN trial_rows t ON t.trial_id = v.trial_id
     JOIN metric_ids i ON i.metric_id = v.metric_id;
 CREATE TRIGGER IF NOT EXISTS trial_metrics_insert INSTEAD OF INSERT ON trial_metrics BEGIN
     INSERT INTO metric_ids (name) SELECT NEW.metric
     WHERE NOT EXISTS (SELECT 1 FROM metric_ids WHERE name = NEW.metric);
     INSERT INTO trial_values VALUES (
-        (SELECT trial_id FROM trials WHERE trial_key = NEW.trial_key),
+        (SELECT trial_id FROM trial_rows WHERE trial_key = NEW.trial_key),
         (SELECT metric_id FROM metric_ids WHERE name = NEW.metric), NEW.value);
 END;
 CREATE TRIGGER IF NOT EXISTS trial_metrics_delete INSTEAD OF DELETE ON trial_metrics BEGIN
     DELETE FROM trial_values
-    WHERE trial_id = (SELECT trial_id FROM trials WHERE trial_key = OLD.trial_key)
+    WHERE trial_id = (SELECT trial_id FROM trial_rows WHERE trial_key = OLD.trial_key)
     AND metric_id = (SELECT metric_id FROM metric_ids WHERE name = OLD.metric);
 END;
 CREATE TRIGGER IF NOT EXISTS trial_metrics_update INSTEAD OF UPDATE OF value ON trial_metrics
 BEGIN
     UPDATE trial_values SET value = NEW.value
-    WHERE trial_id = (SELECT trial_id FROM trials WHERE trial_key = OLD.trial_key)
+    WHERE trial_id = (SELECT trial_id FROM trial_rows WHERE trial_key = OLD.trial_key)
     AND metric_id = (SELECT metric_id FROM metric_ids WHERE name = OLD.metric);
 END;
 """
+SCHEMA = _TABLES.replace("@@TRIALS@@", trials_sql())
 
 WIDE_VIEW = "trials_wide"
 

@@ -29,6 +29,7 @@ from antbench.results.lock import StoreLock
 from antbench.results.schema import (
     ADDED_COLUMNS,
     INFRASTRUCTURE_CRASH,
+    PAGE_SIZE,
     SCHEMA,
     STORED_VERSION,
     WIDE_VIEW,
@@ -146,6 +147,8 @@ class ResultStore:
                 problem = integrity_problem(self.conn)
                 if problem is not None:
                     raise StoreError(damaged(self.path, problem))
+            else:  # before the first table: a page size is fixed once a page is written
+                self.conn.execute(f"PRAGMA page_size={PAGE_SIZE}")
             self.conn.execute("PRAGMA journal_mode=WAL")
             self.conn.execute("PRAGMA synchronous=NORMAL")
             self.conn.execute("PRAGMA foreign_keys=ON")
@@ -463,7 +466,8 @@ class ResultStore:
         """Insert the trial's row; returns its `trial_id`."""
         names = list(values)
         try:
-            cursor = self.conn.execute(
+            # through the view's trigger (antbench.results.trial_layout): no lastrowid
+            self.conn.execute(
                 f"INSERT INTO trials ({', '.join(names)}) VALUES ({', '.join('?' * len(names))})",
                 [values[n] for n in names],
             )
@@ -476,7 +480,10 @@ class ResultStore:
                 f"{self.path}: trial {self._shown(row)} is stored already; it was not written "
                 f"a second time ({error})"
             ) from None
-        return int(cursor.lastrowid)
+        found = self.conn.execute(
+            "SELECT trial_id FROM trial_rows WHERE trial_key = ?", (values["trial_key"],)
+        )
+        return int(found.fetchone()[0])
 
     @staticmethod
     def _shown(row: Mapping[str, Any]) -> str:

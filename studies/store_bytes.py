@@ -1,11 +1,15 @@
 """What a trial costs in a results store's file, by planner: the bytes its rows add.
 
     python -m studies.store_bytes RESULTS.db [...]   # from the checkout's root
+    python -m studies.store_bytes --breakdown RESULTS.db   # and where each trial's bytes are
 
 Per planner: a copy of the store that keeps only that planner's trials (their metrics, seeds and
 fields), compacted (`VACUUM`), less a copy that keeps no trial, divided by the planner's trials.
 So the figure is what the file grows by per trial, pages, indexes and all, not the length of one
-column; the maps, problems and runs are the same in both copies and cancel. The copies are made in
+column; the maps, problems, runs and (schema 5) the rows shared by a label's trials are the same in
+both copies and cancel. `--breakdown` adds, per planner, the bytes per trial of each table and
+index (SQLite's `dbstat`: pages, of them unused) and the stored bytes of each column of the
+trial's row (its record: an integer's 0-8 bytes, a real's 8, a text's or blob's length). The copies are made in
 a temporary folder; the store is only read. (benchmarks/speed/test_report_scale.py and
 docs/results-schema.md, "Size".)
 """
@@ -18,12 +22,44 @@ import sqlite3
 import tempfile
 from pathlib import Path
 
-# the tables whose rows belong to one trial (by trial_key), besides `trials`
+# the tables whose rows belong to one trial (by trial_key), besides `trials` and (by trial_id)
+# `trial_values`
 _PER_TRIAL = ("trial_metrics", "trial_seeds", "trial_fields", "superseded_trials")
 
 
-def _kept_bytes(source: Path, folder: Path, planner: str | None) -> int:
-    """The compacted size of a copy of `source` holding only `planner`'s trials (none: None)."""
+def _value_bytes(value: object) -> int:
+    """What a value takes in an SQLite record, less its type's header byte."""
+    if value is None:
+        return 0
+    if isinstance(value, bool | int):
+        if value in (0, 1):
+            return 0
+        magnitude = abs(int(value))
+        return next(n for n in (1, 2, 3, 4, 6, 8) if magnitude < 2 ** (8 * n - 1))
+    if isinstance(value, float):
+        return 8
+    return len(value.encode() if isinstance(value, str) else value)
+
+
+def _breakdown(conn: sqlite3.Connection) -> tuple[dict[str, int], dict[str, int]]:
+    """(table or index -> bytes of its pages, column of the trial's row -> its stored bytes)."""
+    pages = dict(conn.execute("SELECT name, SUM(pgsize) FROM dbstat GROUP BY name"))
+    tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+    physical = "trial_rows" if "trial_rows" in tables else "trials"
+    cursor = conn.execute(f"SELECT * FROM {physical}")
+    names = [d[0] for d in cursor.description]
+    columns = dict.fromkeys(names, 0)
+    for row in cursor:
+        for name, value in zip(names, row, strict=True):
+            columns[name] += _value_bytes(value)
+    return pages, columns
+
+
+def _kept_bytes(
+    source: Path, folder: Path, planner: str | None, parts: list | None = None
+) -> int:
+    """The compacted size of a copy of `source` holding only `planner`'s trials (none: None);
+    `parts` gets its `_breakdown`."""
     copy = folder / "copy.db"
     with sqlite3.connect(source) as conn, sqlite3.connect(copy) as target:
         conn.backup(target)
@@ -34,9 +70,17 @@ def _kept_bytes(source: Path, folder: Path, planner: str | None) -> int:
         for table in _PER_TRIAL:
             if table in tables:
                 conn.execute(f"DELETE FROM {table} WHERE trial_key IN ({dropped})", (planner,))
+        if "trial_values" in tables:  # schema 3 on: `trial_metrics` is a view of these
+            conn.execute(
+                "DELETE FROM trial_values WHERE trial_id IN "
+                "(SELECT trial_id FROM trials WHERE planner_name IS NOT ?)",
+                (planner,),
+            )
         conn.execute("DELETE FROM trials WHERE planner_name IS NOT ?", (planner,))
         conn.commit()
         conn.execute("VACUUM")
+        if parts is not None:
+            parts.extend(_breakdown(conn))
     finally:
         conn.close()
     size = copy.stat().st_size
@@ -62,14 +106,57 @@ def bytes_per_trial(db: str | Path) -> dict[str, tuple[int, float]]:
         shutil.rmtree(folder, ignore_errors=True)
 
 
+def breakdown(db: str | Path) -> dict[str, tuple[dict[str, float], dict[str, float]]]:
+    """Planner name -> (bytes per trial of each table and index, of each column of its row)."""
+    db = Path(db)
+    with sqlite3.connect(f"{db.resolve().as_uri()}?mode=ro", uri=True) as conn:
+        counts = dict(
+            conn.execute("SELECT planner_name, COUNT(*) FROM trials GROUP BY planner_name")
+        )
+    folder = Path(tempfile.mkdtemp(prefix="store-bytes-"))
+    try:
+        empty: list = []
+        _kept_bytes(db, folder, None, empty)
+        out = {}
+        for name, count in sorted(counts.items()):
+            kept: list = []
+            _kept_bytes(db, folder, name, kept)
+            pages = {
+                table: (size - empty[0].get(table, 0)) / count
+                for table, size in kept[0].items()
+                if size != empty[0].get(table, 0)
+            }
+            columns = {column: size / count for column, size in kept[1].items()}
+            out[name] = (pages, columns)
+        return out
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def _print_breakdown(db: Path) -> None:
+    for name, (pages, columns) in breakdown(db).items():
+        print(f"  {name}: pages per trial, by table or index")
+        for table, size in sorted(pages.items(), key=lambda item: -item[1]):
+            print(f"    {table:<28} {size:>8,.0f}")
+        print(f"  {name}: stored bytes per trial, by column of its row")
+        for column, size in sorted(columns.items(), key=lambda item: -item[1]):
+            if size >= 0.5:
+                print(f"    {column:<28} {size:>8,.0f}")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("stores", nargs="+", type=Path, metavar="RESULTS.db")
+    parser.add_argument(
+        "--breakdown", action="store_true", help="where each trial's bytes are, by table and column"
+    )
     args = parser.parse_args(argv)
     for store in args.stores:
         print(f"{store}: {store.stat().st_size:,} bytes")
         for name, (count, size) in bytes_per_trial(store).items():
             print(f"  {name:<14} {count:>6} trials  {size:>8,.0f} bytes per trial")
+        if args.breakdown:
+            _print_breakdown(store)
     return 0
 
 
