@@ -13,6 +13,7 @@ from __future__ import annotations
 import glob
 import itertools
 import math
+import os
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -21,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from antbench.benchmarks.errors import HarnessError
 from antbench.benchmarks.map_cache import MapCache
 from antbench.benchmarks.suite_values import SuiteChecker
 from antbench.benchmarks.trials import problem_key
@@ -66,18 +68,43 @@ class SuiteMap:
     problems: tuple[SuiteProblem, ...]
 
 
+# the environment variable that names map roots (folders separated by os.pathsep) besides
+# `--map-root`: docs/suites.md, "Maps outside the suite's folder"
+MAP_ROOT_ENV = "ANTBENCH_MAP_ROOT"
+
+
+def env_map_roots() -> tuple[Path, ...]:
+    """The folders `ANTBENCH_MAP_ROOT` names (none when it is unset or empty); a folder that does
+    not exist is an error naming the variable, not a lookup that silently finds nothing."""
+    text = os.environ.get(MAP_ROOT_ENV, "")
+    roots = tuple(Path(part).expanduser() for part in text.split(os.pathsep) if part)
+    for root in roots:
+        if not root.is_dir():
+            raise HarnessError(f"{MAP_ROOT_ENV}={text}: {root}: no such folder")
+    return roots
+
+
 class MapSources:
     """Reads the `[[maps]]` entries of one suite; remembers each problem's optimum.
 
     Files are read only from inside `roots` (the suite's folder and the folders the command line
     adds), after symlinks are resolved, so a suite cannot make antbench read any other file.
+    A relative file name is looked up in the suite's folder, then in each of `map_roots` in turn
+    (`--map-root`, `ANTBENCH_MAP_ROOT`), the first that has it winning.
     `limit` bounds the number of problems before any map is made.
     """
 
-    def __init__(self, check: SuiteChecker, base: Path, roots: list[Path] | None = None) -> None:
+    def __init__(
+        self,
+        check: SuiteChecker,
+        base: Path,
+        roots: list[Path] | None = None,
+        map_roots: tuple[Path, ...] = (),
+    ) -> None:
         self.check = check
         self.base = base  # relative paths and globs are relative to the suite file's folder
         self.roots = [r.resolve() for r in (roots if roots is not None else [base])]
+        self.map_roots = tuple(map_roots)  # where a relative name is looked up after `base`
         self.optima: dict[str, tuple[float | None, str]] = {}
         self.anyangle: dict[str, tuple[float | None, str | None]] = {}
         self.cache = MapCache.default()  # generated maps and optima kept across runs
@@ -119,11 +146,6 @@ class MapSources:
             f"{shown} is outside the suite's folder {self.roots[0]}: a suite reads map files "
             "from its own folder only (pass --map-root DIR to allow another folder)",
         )
-
-    @property
-    def _escaped_base(self) -> Path:
-        """The suite's folder with glob's special characters escaped."""
-        return Path(glob.escape(str(self.base)))
 
     def allowed(self, key: str, value: Any) -> Callable[[Path], Path]:
         """The check `antbench.maps.loading.load` calls on every file before it opens one (the
@@ -202,21 +224,55 @@ class MapSources:
         return self.check.fail(place, error.value, error.problem)
 
     def paths(self, key: str, value: Any) -> list[Path]:
-        """The files a path or glob names, relative to the suite's folder; at least one, each
-        inside the allowed roots (checked before anything is read)."""
+        """The files a path or glob names: an absolute one as it is, a relative one in the
+        suite's folder, else in the first map root that has it; at least one, each inside the
+        allowed roots (checked before anything is read)."""
         pattern = self.check.text(key, value)
         given = Path(pattern).expanduser()
-        full = given if given.is_absolute() else self.base / given
+        if given.is_absolute():
+            return self._found(key, value, pattern, given, None)
+        looked = [self.base, *self.map_roots]
+        for folder in looked:
+            found = self._found(key, value, pattern, folder / given, folder, missing_ok=True)
+            if found:
+                return found
+        if len(looked) == 1:
+            raise self.check.fail(key, value, f"no such file: {self.base / given}")
+        places = ", ".join(str(folder) for folder in looked)
+        raise self.check.fail(
+            key,
+            value,
+            f"no such file in the suite's folder or a map root (looked in {places}); add the "
+            f"folder that holds it with --map-root DIR or {MAP_ROOT_ENV}",
+        )
+
+    def _found(
+        self,
+        key: str,
+        value: Any,
+        pattern: str,
+        full: Path,
+        folder: Path | None,
+        *,
+        missing_ok: bool = False,
+    ) -> list[Path]:
+        """The files `full` names (`pattern` joined to `folder`; None: it is absolute), each
+        inside the roots; [] when none and `missing_ok`."""
         # the exact name first, then the pattern; only the suite's own text is a pattern, never
-        # the folder it lies in (a suite in `s[1]/` must find its own `m.txt`, not `s1/m.txt`)
+        # the folder it is looked up in (a suite in `s[1]/` must find its own `m.txt`, not
+        # `s1/m.txt`)
         if glob.has_magic(pattern) and not full.is_file():
-            where = str(given) if given.is_absolute() else str(self._escaped_base / given)
+            where = str(full) if folder is None else str(Path(glob.escape(str(folder))) / pattern)
             found = sorted(Path(p) for p in glob.glob(where))
-            if not found:
+            if not found and not missing_ok:
                 raise self.check.fail(key, value, f"no file matches {full}")
             return [self.inside(key, value, p) for p in found]
+        if not full.is_file() and missing_ok and not full.is_symlink():
+            return []
         self.inside(key, value, full)
         if not full.is_file():
+            if missing_ok:
+                return []
             raise self.check.fail(key, value, f"no such file: {full}")
         return [full]
 

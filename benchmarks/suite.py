@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from antbench.benchmarks.errors import SuiteError
-from antbench.benchmarks.map_sources import MapSources, SuiteMap, short_text
+from antbench.benchmarks.map_sources import MapSources, SuiteMap, env_map_roots, short_text
 from antbench.benchmarks.suite_report import (
     ReportPlan,
     check_claim_families,
@@ -232,7 +232,9 @@ class ReadOptions:
     """What a suite may do, given on the command line (never by the suite itself).
 
     `allow_module_targets`: a `module:Class` planner imports (runs) that module while the suite is
-    read. `map_roots`: folders besides the suite's own that its map files may lie in.
+    read. `map_roots`: folders besides the suite's own that its map files may lie in; a relative
+    name is looked up in them after the suite's folder, in order, and then in those that
+    `ANTBENCH_MAP_ROOT` names (`antbench.benchmarks.map_sources.env_map_roots`).
     `max_trials`: the largest suite that is expanded.
     """
 
@@ -287,10 +289,11 @@ class _Parser:
         self.options = options
         self.check = SuiteChecker(path)
         base = path.parent if path is not None else Path.cwd()
-        roots = [base, *options.map_roots]
+        map_roots = (*options.map_roots, *env_map_roots())
+        roots = [base, *map_roots]
         if path is not None and path.resolve().parent == _shipped_folder():
             roots.append(_package_root())
-        self.sources = MapSources(self.check, base, roots=roots)
+        self.sources = MapSources(self.check, base, roots=roots, map_roots=map_roots)
 
     # -- sections --------------------------------------------------------------------------------
     def suite(self, text: str) -> Suite:

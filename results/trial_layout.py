@@ -128,9 +128,7 @@ def trials_sql() -> str:
     sources = _view_sources()
     config_columns = ",\n    ".join(f"{name} {kind}" for name, kind in CONFIG_COLUMNS)
     own = ", ".join(OWN_COLUMNS)
-    updated = ", ".join(
-        f"{name} = {value}" for name, value in zip(_ROW_NAMES, values, strict=True)
-    )
+    updated = ", ".join(f"{name} = {value}" for name, value in zip(_ROW_NAMES, values, strict=True))
     return f"""
 CREATE TABLE IF NOT EXISTS trial_configs (
     config_id INTEGER PRIMARY KEY,

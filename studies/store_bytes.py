@@ -9,9 +9,9 @@ So the figure is what the file grows by per trial, pages, indexes and all, not t
 column; the maps, problems, runs and (schema 5) the rows shared by a label's trials are the same in
 both copies and cancel. `--breakdown` adds, per planner, the bytes per trial of each table and
 index (SQLite's `dbstat`: pages, of them unused) and the stored bytes of each column of the
-trial's row (its record: an integer's 0-8 bytes, a real's 8, a text's or blob's length). The copies are made in
-a temporary folder; the store is only read. (benchmarks/speed/test_report_scale.py and
-docs/results-schema.md, "Size".)
+trial's row (its record: an integer's 0-8 bytes, a real's 8, a text's or blob's length). The
+copies are made in a temporary folder; the store is only read.
+(benchmarks/speed/test_report_scale.py and docs/results-schema.md, "Size".)
 """
 
 from __future__ import annotations
@@ -55,9 +55,7 @@ def _breakdown(conn: sqlite3.Connection) -> tuple[dict[str, int], dict[str, int]
     return pages, columns
 
 
-def _kept_bytes(
-    source: Path, folder: Path, planner: str | None, parts: list | None = None
-) -> int:
+def _kept_bytes(source: Path, folder: Path, planner: str | None, parts: list | None = None) -> int:
     """The compacted size of a copy of `source` holding only `planner`'s trials (none: None);
     `parts` gets its `_breakdown`."""
     copy = folder / "copy.db"

@@ -1,6 +1,6 @@
-"""The compact store (schema 4): paths and traces as binary arrays (layout 2), exact but a trace's
-wall times (to `TICK_S`); version-2 and version-3 (layout 1) stores still read the same; a resume
-into one is refused in one line."""
+"""The compact store (schema 4 and 5): paths and traces as binary arrays (layout 2), exact but a
+trace's wall times (to `TICK_S`); version-2, -3 (layout 1) and -4 (one `trials` table) stores
+still read the same; a resume into one is refused in one line."""
 
 from __future__ import annotations
 
@@ -145,10 +145,45 @@ def test_bytes_it_did_not_write_are_a_value_error():
             decode_arrays(blob)
 
 
+# version 4's `trials` table, as that version created it
+_TRIALS_4 = """CREATE TABLE trials (
+    trial_key TEXT NOT NULL UNIQUE,
+    run_id INTEGER REFERENCES suite_runs(run_id),
+    suite_name TEXT, problem_key TEXT REFERENCES problems(problem_key),
+    map_key TEXT REFERENCES maps(map_key),
+    planner_label TEXT, planner_name TEXT, params_json TEXT, seed INTEGER,
+    budget_iterations INTEGER, budget_seconds REAL, timeout_s REAL, memory_mb REAL,
+    status TEXT, success INTEGER, valid INTEGER, invalid_reason TEXT, error TEXT,
+    path BLOB, trace BLOB, stats_json TEXT, provenance_json TEXT,
+    worker TEXT, finished_at TEXT, peak_rss_since TEXT, postprocess TEXT,
+    trial_id INTEGER PRIMARY KEY
+)"""
+
+
+def _as_version_4(source, target) -> None:
+    """`source` (written by this schema) rewritten as a version-4 store held it: one `trials`
+    table with every column in its row, `trial_metrics` a view over it."""
+    target.write_bytes(source.read_bytes())
+    with sqlite3.connect(target) as conn:
+        conn.execute("CREATE TEMP TABLE kept AS SELECT * FROM trials")
+        for view in ("trials_wide", "trials_by_seed", "trial_metrics", "trials"):
+            conn.execute(f"DROP VIEW {view}")
+        for table in ("trial_rows", "trial_configs", "problem_ids", "stats_layouts"):
+            conn.execute(f"DROP TABLE {table}")
+        conn.execute(_TRIALS_4)
+        conn.execute("INSERT INTO trials SELECT * FROM kept")
+        conn.execute(
+            "CREATE VIEW trial_metrics AS SELECT t.trial_key AS trial_key, i.name AS metric, "
+            "v.value AS value FROM trial_values v JOIN trials t ON t.trial_id = v.trial_id "
+            "JOIN metric_ids i ON i.metric_id = v.metric_id"
+        )
+        conn.execute("UPDATE meta SET value = '4' WHERE key = 'schema_version'")
+
+
 def _as_version_2(source, target) -> None:
     """`source` (written by this schema) rewritten as a version-2 store held it: the path and
     trace as JSON text (null for inf and NaN), no binary columns."""
-    target.write_bytes(source.read_bytes())
+    _as_version_4(source, target)
     with sqlite3.connect(target) as conn:
         conn.execute("ALTER TABLE trials ADD COLUMN path_json TEXT")
         conn.execute("ALTER TABLE trials ADD COLUMN trace_json TEXT")
@@ -186,7 +221,7 @@ def _layout_1(columns) -> bytes:
 def _as_version_3(source, target) -> None:
     """`source` (written by this schema) rewritten as a version-3 store held it: its path and
     trace blobs in layout 1."""
-    target.write_bytes(source.read_bytes())
+    _as_version_4(source, target)
     with sqlite3.connect(target) as conn:
         rows = conn.execute("SELECT trial_key, path, trace FROM trials").fetchall()
         for key, path, trace in rows:
@@ -207,7 +242,24 @@ def test_layout_1_blobs_read_as_written():
     assert all(_same_bits(back[n], v) for n, v in columns.items())
 
 
-def test_a_version_3_store_reads_as_the_same_store_in_version_4(tmp_path):
+def test_a_version_4_store_reads_as_the_same_store_in_version_5(tmp_path):
+    new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
+    old = tmp_path / "old.db"
+    _as_version_4(new, old)
+    with sqlite3.connect(old) as conn:
+        kinds = dict(conn.execute("SELECT name, type FROM sqlite_master"))
+    assert kinds["trials"] == "table" and "trial_rows" not in kinds
+    ours, theirs = load_results(new), load_results(old)
+    keys = [t.trial_key for t in ours.trials]
+    assert keys == [t.trial_key for t in theirs.trials]
+    assert [t.metrics for t in ours.trials] == [t.metrics for t in theirs.trials]
+    assert ours.paths(keys).keys() == theirs.paths(keys).keys()
+    assert all(ours.details(k) == theirs.details(k) for k in keys)
+    table, old_table = read_table(new), read_table(old)
+    assert table.names == old_table.names and table.rows == old_table.rows
+
+
+def test_a_version_3_store_reads_as_the_same_store_in_version_5(tmp_path):
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
     old = tmp_path / "old.db"
     _as_version_3(new, old)
@@ -230,7 +282,7 @@ def test_a_version_3_store_reads_as_the_same_store_in_version_4(tmp_path):
     assert read_table(new).rows == read_table(old).rows
 
 
-def test_a_version_2_store_reads_as_the_same_store_in_version_4(tmp_path):
+def test_a_version_2_store_reads_as_the_same_store_in_version_5(tmp_path):
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
     old = tmp_path / "old.db"
     _as_version_2(new, old)
@@ -250,18 +302,21 @@ def test_a_version_2_store_reads_as_the_same_store_in_version_4(tmp_path):
     assert "path" not in table.names and "path_json" not in old_table.names
 
 
-@pytest.mark.parametrize("version", ["2", "3"])
+_AS_VERSION = {"2": _as_version_2, "3": _as_version_3, "4": _as_version_4}
+
+
+@pytest.mark.parametrize("version", sorted(_AS_VERSION))
 def test_a_run_into_an_older_store_is_refused_in_one_line(tmp_path, version):
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=1))
     old = tmp_path / "old.db"
-    (_as_version_2 if version == "2" else _as_version_3)(new, old)
+    _AS_VERSION[version](new, old)
     before = read_table(old).rows
     with pytest.raises(StoreError) as refused:
         ResultStore(old)
     message = str(refused.value)
     assert "\n" not in message and f"version {version};" in message
-    assert "writes only version 4" in message and "-o NEW.db" in message
+    assert "writes only version 5" in message and "-o NEW.db" in message
     ResultStore.check_existing(tmp_path / "missing.db")  # a new file is fine
-    with pytest.raises(StoreError, match="writes only version 4"):
+    with pytest.raises(StoreError, match="writes only version 5"):
         ResultStore.check_existing(old)  # what `run --resume` asks before it reads its suite
     assert read_table(old).rows == before
