@@ -231,19 +231,20 @@ class MapSources:
         given = Path(pattern).expanduser()
         if given.is_absolute():
             return self._found(key, value, pattern, given, None)
-        looked = [self.base, *self.map_roots]
-        for folder in looked:
+        for folder in (self.base, *self.map_roots):
             found = self._found(key, value, pattern, folder / given, folder, missing_ok=True)
             if found:
                 return found
-        if len(looked) == 1:
-            raise self.check.fail(key, value, f"no such file: {self.base / given}")
-        places = ", ".join(str(folder) for folder in looked)
+        elsewhere = (
+            f" nor in a map root ({', '.join(str(root) for root in self.map_roots)})"
+            if self.map_roots
+            else ""
+        )
         raise self.check.fail(
             key,
             value,
-            f"no such file in the suite's folder or a map root (looked in {places}); add the "
-            f"folder that holds it with --map-root DIR or {MAP_ROOT_ENV}",
+            f"no such file: {self.base / given}{elsewhere}; a map outside the suite's folder is "
+            f"found with --map-root DIR or {MAP_ROOT_ENV}=DIR (docs/suites.md)",
         )
 
     def _found(

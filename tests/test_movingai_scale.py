@@ -14,8 +14,7 @@ from antbench.benchmarks.suite import ReadOptions, packaged_suites, parse_suite
 from antbench.maps.formats.movingai import read_scen
 
 SUITE = packaged_suites()["movingai-scale"]
-SHARED_MAPS = "/work/shared/maps/movingai"  # as the suite names its folders
-BG512 = "/work/data/movingai"
+BG512 = "/work/data/movingai"  # where this machine keeps the bg512 maps (ANTBENCH_MOVINGAI)
 TRIALS, PROBLEMS, LABELS = 10_080, 1_680, 6  # as its header and docs/running.md state
 # kept aside for independent checks: in no suite, ever (the Berlin maps all)
 KEPT_ASIDE = re.compile(r"random512-10-0|8room_000|berlin", re.IGNORECASE)
@@ -33,20 +32,30 @@ def _folders(shared: Path) -> tuple[Path, Path]:
 
 
 def _suite_text(shared: Path) -> tuple[str, tuple[Path, Path]]:
-    movingai, bg512 = _folders(shared)
-    text = SUITE.read_text(encoding="utf-8")
-    return text.replace(SHARED_MAPS, str(movingai)).replace(BG512, str(bg512)), (movingai, bg512)
+    """The suite's text (its maps named relative to a map root) and the two map roots."""
+    return SUITE.read_text(encoding="utf-8"), _folders(shared)
+
+
+def _located(name: str, roots: tuple[Path, ...]) -> Path:
+    """The file a suite's relative name stands for: in the first root that has it."""
+    return next(root / name for root in roots if (root / name).is_file())
+
+
+def test_the_suite_names_its_maps_relative_to_a_map_root():
+    data = tomllib.loads(SUITE.read_text(encoding="utf-8"))
+    assert all(not Path(entry["scenario"]).is_absolute() for entry in data["maps"])
 
 
 def test_whole_buckets_give_the_stated_trial_count(shared):
-    text, _ = _suite_text(shared)
+    text, roots = _suite_text(shared)
     data = tomllib.loads(text)
     assert len(data["maps"]) == 8 and data["seeds"] == 1 and len(data["planners"]) == LABELS
     problems = 0
     for entry in data["maps"]:
         assert set(entry) == {"scenario", "family", "buckets"}  # no sample: whole buckets
         low, high = entry["buckets"]
-        chosen = [s for s in read_scen(entry["scenario"]) if low <= s.bucket <= high]
+        scen = _located(entry["scenario"], roots)
+        chosen = [s for s in read_scen(scen) if low <= s.bucket <= high]
         assert len(chosen) == 10 * (high - low + 1)  # every problem of each bucket (10 a bucket)
         problems += len(chosen)
     assert problems == PROBLEMS and problems * LABELS == TRIALS
@@ -62,7 +71,7 @@ def test_the_suite_expands_each_bucket_whole_with_exact_optima(shared, capsys):
     assert len(suite.maps) == 8 and suite.trial_count == 8 * 10 * LABELS
     for entry, suite_map in zip(data["maps"], suite.maps, strict=True):
         first = entry["buckets"][0]
-        chosen = [s for s in read_scen(entry["scenario"]) if s.bucket == first]
+        chosen = [s for s in read_scen(_located(entry["scenario"], roots)) if s.bucket == first]
         assert [p.name for p in suite_map.problems] == [
             f"{Path(entry['scenario']).name.removesuffix('.scen')}#{s.index}" for s in chosen
         ]
