@@ -55,11 +55,6 @@ CREATE TABLE IF NOT EXISTS problems (
 CREATE TABLE IF NOT EXISTS metrics (
     name TEXT PRIMARY KEY, declaration_json TEXT NOT NULL
 );
-CREATE TABLE IF NOT EXISTS trial_seeds (
-    trial_key TEXT NOT NULL REFERENCES trial_rows(trial_key),
-    seed INTEGER NOT NULL,
-    PRIMARY KEY (trial_key, seed)
-) WITHOUT ROWID;
 CREATE VIEW IF NOT EXISTS trials_by_seed AS
     SELECT s.seed AS for_seed, s.seed != t.seed AS reused, t.*
     FROM trial_seeds s JOIN trials t ON t.trial_key = s.trial_key;

@@ -16,6 +16,10 @@ Why: at about 4 KB a trial, a colony trial's parameters, provenance and counter 
   keeps a value's text). A trial's `stats_json` is rebuilt from the two in SQL, and the compact
   form is stored only when that rebuilt text equals, character for character, the text written
   (otherwise the row keeps the whole text, `stats_layout` NULL).
+- `finished_at`: the milliseconds since 1970 as an integer when the text rebuilt from them
+  (`strftime`, "+00:00") is the text written (`now_iso`), else the text.
+- `trial_seeds` is a view too: a trial's own seed is a flag in its row (`stands_for_own`, no
+  bytes), the other seeds it stands for (a deterministic planner's) rows of `trial_seed_rows`.
 
 Every reader reads `trials` as before; the triggers make an INSERT, UPDATE or DELETE on it one
 on `trial_rows` (the harness writes through them too, so the rules live in one place).
@@ -36,11 +40,20 @@ CONFIG_COLUMNS = (
     ("memory_mb", "REAL"),
     ("postprocess", "TEXT"),
 )
-# what each trial keeps in its own row, as it was written
-OWN_COLUMNS = (
-    "seed", "status", "success", "valid", "invalid_reason", "error", "path", "trace", "worker",
-    "finished_at", "peak_rss_since",
-)  # fmt: skip
+# what each trial keeps in its own row, as it was written, with each column's type (schema 4's)
+OWN_TYPES = (
+    ("seed", "INTEGER"),
+    ("status", "TEXT"),
+    ("success", "INTEGER"),
+    ("valid", "INTEGER"),
+    ("invalid_reason", "TEXT"),
+    ("error", "TEXT"),
+    ("path", "BLOB"),
+    ("trace", "BLOB"),
+    ("worker", "TEXT"),
+    ("peak_rss_since", "TEXT"),
+)
+OWN_COLUMNS = tuple(name for name, _ in OWN_TYPES)
 # the view's columns, in schema 4's order (`SELECT *`, the exports' column order)
 TRIAL_COLUMNS = (
     "trial_key", "run_id", "suite_name", "problem_key", "map_key", "planner_label",
@@ -77,6 +90,20 @@ _COMPACT = (
 _SAME_CONFIG = " AND ".join(f"{name} IS NEW.{name}" for name in _CONFIG_NAMES)
 
 
+def _time_text(ms: str) -> str:
+    """SQL: `now_iso`'s text of the integer milliseconds since 1970 `ms`."""
+    return f"(strftime('%Y-%m-%dT%H:%M:%f', {ms} / 1000.0, 'unixepoch') || '+00:00')"
+
+
+_NEW_MS = (
+    "CAST(round((julianday(substr(NEW.finished_at, 1, 23)) - 2440587.5) * 86400000) AS INTEGER)"
+)
+_NEW_FINISHED = (
+    f"CASE WHEN typeof(NEW.finished_at) = 'text' AND {_time_text(_NEW_MS)} IS NEW.finished_at "
+    f"THEN {_NEW_MS} ELSE NEW.finished_at END"
+)
+
+
 def _new_row_parts() -> tuple[str, list[str]]:
     """(the statements that add the NEW row's shared parts, the row's column values in SQL)."""
     shared = f"""
@@ -94,6 +121,7 @@ def _new_row_parts() -> tuple[str, list[str]]:
         "CASE WHEN NEW.map_key IS NOT NULL AND NEW.map_key IS (SELECT map_key FROM problems "
         "WHERE problem_key = NEW.problem_key) THEN NULL ELSE NEW.map_key END",
         *(f"NEW.{name}" for name in OWN_COLUMNS),
+        _NEW_FINISHED,
         f"CASE WHEN {_COMPACT} THEN (SELECT layout_id FROM stats_layouts "
         f"WHERE keys = {_NEW_KEYS}) END",
         f"CASE WHEN {_COMPACT} THEN {_NEW_VALUES} ELSE NEW.stats_json END",
@@ -102,8 +130,8 @@ def _new_row_parts() -> tuple[str, list[str]]:
 
 
 _ROW_NAMES = [
-    "trial_key", "run_id", "config_id", "problem_id", "map_key", *OWN_COLUMNS, "stats_layout",
-    "stats",
+    "trial_key", "run_id", "config_id", "problem_id", "map_key", *OWN_COLUMNS, "finished_at",
+    "stats_layout", "stats",
 ]  # fmt: skip
 
 
@@ -115,6 +143,10 @@ def _view_sources() -> dict[str, str]:
     sources.update({name: f"r.{name}" for name in OWN_COLUMNS})
     sources["problem_key"] = "p.problem_key"
     sources["map_key"] = "COALESCE(r.map_key, q.map_key)"
+    sources["finished_at"] = (
+        f"CASE WHEN typeof(r.finished_at) = 'integer' THEN {_time_text('r.finished_at')} "
+        "ELSE r.finished_at END"
+    )
     sources["stats_json"] = (
         f"CASE WHEN r.stats_layout IS NULL THEN r.stats "
         f"ELSE {_rebuilt_stats('l.keys', 'r.stats')} END"
@@ -127,7 +159,7 @@ def trials_sql() -> str:
     shared, values = _new_row_parts()
     sources = _view_sources()
     config_columns = ",\n    ".join(f"{name} {kind}" for name, kind in CONFIG_COLUMNS)
-    own = ", ".join(OWN_COLUMNS)
+    own = ",\n    ".join(f"{name} {kind}" for name, kind in OWN_TYPES)
     updated = ", ".join(f"{name} = {value}" for name, value in zip(_ROW_NAMES, values, strict=True))
     return f"""
 CREATE TABLE IF NOT EXISTS trial_configs (
@@ -147,9 +179,11 @@ CREATE TABLE IF NOT EXISTS trial_rows (
     config_id INTEGER REFERENCES trial_configs(config_id),
     problem_id INTEGER REFERENCES problem_ids(problem_id),
     map_key TEXT,
-    {own.replace("path, trace", "path BLOB, trace BLOB")},
+    {own},
+    finished_at,
     stats_layout INTEGER REFERENCES stats_layouts(layout_id),
-    stats TEXT
+    stats TEXT,
+    stands_for_own INTEGER
 );
 CREATE VIEW IF NOT EXISTS trials AS SELECT
     {", ".join(f"{sources[name]} AS {name}" for name in TRIAL_COLUMNS)}
@@ -163,9 +197,38 @@ CREATE TRIGGER IF NOT EXISTS trials_insert INSTEAD OF INSERT ON trials BEGIN{sha
         VALUES (NEW.trial_id, {", ".join(values)});
 END;
 CREATE TRIGGER IF NOT EXISTS trials_update INSTEAD OF UPDATE ON trials BEGIN{shared}
-    UPDATE trial_rows SET trial_id = NEW.trial_id, {updated} WHERE trial_id = OLD.trial_id;
+    INSERT OR IGNORE INTO trial_seed_rows SELECT OLD.trial_key, OLD.seed FROM trial_rows
+        WHERE trial_id = OLD.trial_id AND stands_for_own AND OLD.seed IS NOT NEW.seed;
+    UPDATE trial_rows SET trial_id = NEW.trial_id, {updated}, stands_for_own = CASE
+        WHEN OLD.seed IS NEW.seed THEN stands_for_own ELSE EXISTS (SELECT 1 FROM
+        trial_seed_rows WHERE trial_key = OLD.trial_key AND seed IS NEW.seed) END
+        WHERE trial_id = OLD.trial_id;
+    DELETE FROM trial_seed_rows
+        WHERE trial_key = NEW.trial_key AND seed IS NEW.seed AND OLD.seed IS NOT NEW.seed;
 END;
 CREATE TRIGGER IF NOT EXISTS trials_delete INSTEAD OF DELETE ON trials BEGIN
     DELETE FROM trial_rows WHERE trial_id = OLD.trial_id;
+END;
+CREATE TABLE IF NOT EXISTS trial_seed_rows (
+    trial_key TEXT NOT NULL REFERENCES trial_rows(trial_key),
+    seed INTEGER NOT NULL,
+    PRIMARY KEY (trial_key, seed)
+) WITHOUT ROWID;
+CREATE VIEW IF NOT EXISTS trial_seeds AS
+    SELECT trial_key, seed FROM trial_rows WHERE stands_for_own
+    UNION ALL SELECT trial_key, seed FROM trial_seed_rows;
+CREATE TRIGGER IF NOT EXISTS trial_seeds_insert INSTEAD OF INSERT ON trial_seeds BEGIN
+    SELECT RAISE(ABORT, 'trial_seeds.seed may not be NULL') WHERE NEW.seed IS NULL;
+    SELECT RAISE(ABORT, 'no such trial') WHERE NOT EXISTS
+        (SELECT 1 FROM trial_rows WHERE trial_key = NEW.trial_key);
+    UPDATE trial_rows SET stands_for_own = 1
+        WHERE trial_key = NEW.trial_key AND seed IS NEW.seed;
+    INSERT INTO trial_seed_rows SELECT NEW.trial_key, NEW.seed WHERE NOT EXISTS
+        (SELECT 1 FROM trial_rows WHERE trial_key = NEW.trial_key AND seed IS NEW.seed);
+END;
+CREATE TRIGGER IF NOT EXISTS trial_seeds_delete INSTEAD OF DELETE ON trial_seeds BEGIN
+    UPDATE trial_rows SET stands_for_own = NULL
+        WHERE trial_key = OLD.trial_key AND seed IS OLD.seed;
+    DELETE FROM trial_seed_rows WHERE trial_key = OLD.trial_key AND seed = OLD.seed;
 END;
 """

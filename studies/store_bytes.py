@@ -24,7 +24,9 @@ from pathlib import Path
 
 # the tables whose rows belong to one trial (by trial_key), besides `trials` and (by trial_id)
 # `trial_values`
-_PER_TRIAL = ("trial_metrics", "trial_seeds", "trial_fields", "superseded_trials")
+_PER_TRIAL = (
+    "trial_metrics", "trial_seeds", "trial_seed_rows", "trial_fields", "superseded_trials",
+)  # fmt: skip
 
 
 def _value_bytes(value: object) -> int:

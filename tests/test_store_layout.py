@@ -79,6 +79,13 @@ def test_every_column_of_every_planner_reads_back_as_the_harness_wrote_it(tmp_pa
                 continue
             written = row.get(column)
             assert _same(back[column], written), (row["planner_name"], column)
+    conn = sqlite3.connect(db)
+    seeds: dict[str, set[int]] = {}
+    for key, seed in conn.execute("SELECT trial_key, seed FROM trial_seeds"):
+        seeds.setdefault(key, set()).add(seed)
+    conn.close()
+    assert seeds == {row["trial_key"]: set(row["seeds"]) for row in rows}
+    assert any(len(row["seeds"]) > 1 for row in rows)  # a deterministic planner's stand-ins
     results = load_results(db)
     for row in rows:
         key = row["trial_key"]
@@ -92,6 +99,10 @@ def test_every_column_of_every_planner_reads_back_as_the_harness_wrote_it(tmp_pa
     problems = conn.execute("SELECT COUNT(*) FROM problem_ids").fetchone()[0]
     assert configs == len(PLANNERS) and problems == 2
     assert conn.execute("PRAGMA page_size").fetchone()[0] == PAGE_SIZE
+    # every finish time as an integer of milliseconds, rebuilt to the text written
+    assert conn.execute(
+        "SELECT COUNT(*) FROM trial_rows WHERE typeof(finished_at) != 'integer'"
+    ).fetchone() == (0,)
     # the map key is the problem's: not kept in the row
     assert (
         conn.execute("SELECT COUNT(*) FROM trial_rows WHERE map_key IS NOT NULL").fetchone()[0] == 0
@@ -142,6 +153,9 @@ def test_counters_the_split_cannot_rebuild_are_kept_whole(tmp_path):
 def test_rows_written_and_changed_through_the_view_read_back_exactly(tmp_path):
     suite = _suite(["aco-classic"], seeds=2)
     rows = [run_trial(trial) for trial in suite.trials()]
+    odd_times = ["2026-12-24T18:15:59.492123+00:00", "yesterday", None]
+    for row, finished in zip(rows[1:], odd_times, strict=True):
+        row["finished_at"] = finished
     db = tmp_path / "r.db"
     _store(db, suite, rows)
     first, second = rows[0]["trial_key"], rows[1]["trial_key"]
@@ -155,6 +169,9 @@ def test_rows_written_and_changed_through_the_view_read_back_exactly(tmp_path):
         )
     stored = _stored(db)
     assert stored[first]["params_json"] == '{"x": 1}' and stored[first]["seed"] == 99
+    # the seeds it stands for are those written, whatever its own seed became
+    stood = conn.execute("SELECT seed FROM trial_seeds WHERE trial_key = ?", (first,)).fetchall()
+    assert stood == [(rows[0]["seed"],)]
     assert stored[first]["map_key"] == "elsewhere"
     assert stored[second]["params_json"] == rows[1]["params_json"]
     assert stored[second]["map_key"] == rows[1]["map_key"]
@@ -162,6 +179,9 @@ def test_rows_written_and_changed_through_the_view_read_back_exactly(tmp_path):
     with conn:
         conn.execute("DELETE FROM trials WHERE trial_key = ?", (second,))
     assert set(_stored(db)) == {first, *(r["trial_key"] for r in rows[2:])}
+    kept = _stored(db)
+    assert [kept[r["trial_key"]]["finished_at"] for r in rows[2:]] == odd_times[1:]
+    assert kept[first]["finished_at"] == rows[0]["finished_at"]
     # a key stored already: refused, never replaced
     with pytest.raises(sqlite3.IntegrityError), conn:
         conn.execute(
