@@ -422,7 +422,9 @@ def metric_values(conn: sqlite3.Connection) -> dict[str, dict[str, float]]:
 def _stood_for(conn: sqlite3.Connection) -> dict[str, tuple[int, ...]]:
     """trial_key -> the seeds it stands for, sorted; empty for a store written before
     `trial_seeds` existed (each trial then stands for its own seed)."""
-    tables = {r[0] for r in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+    # a view in schema 5 (antbench.results.trial_layout)
+    kinds = ("table", "view")
+    tables = {r[0] for r in conn.execute("SELECT name, type FROM sqlite_master") if r[1] in kinds}
     if "trial_seeds" not in tables:
         return {}
     out: dict[str, list[int]] = {}

@@ -219,8 +219,6 @@ CREATE VIEW IF NOT EXISTS trial_seeds AS
     UNION ALL SELECT trial_key, seed FROM trial_seed_rows;
 CREATE TRIGGER IF NOT EXISTS trial_seeds_insert INSTEAD OF INSERT ON trial_seeds BEGIN
     SELECT RAISE(ABORT, 'trial_seeds.seed may not be NULL') WHERE NEW.seed IS NULL;
-    SELECT RAISE(ABORT, 'no such trial') WHERE NOT EXISTS
-        (SELECT 1 FROM trial_rows WHERE trial_key = NEW.trial_key);
     UPDATE trial_rows SET stands_for_own = 1
         WHERE trial_key = NEW.trial_key AND seed IS NEW.seed;
     INSERT INTO trial_seed_rows SELECT NEW.trial_key, NEW.seed WHERE NOT EXISTS

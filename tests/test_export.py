@@ -201,8 +201,14 @@ def test_a_column_a_newer_writer_added_is_exported_and_described(db, tmp_path):
     copy = tmp_path / "newer.db"
     shutil.copyfile(db, copy)
     with sqlite3.connect(copy) as conn:
-        conn.execute("ALTER TABLE trials ADD COLUMN energy_j REAL")
-        conn.execute("UPDATE trials SET energy_j = 1.5")
+        # schema 5: `trials` is a view of `trial_rows`; the newer writer adds the column to both
+        (view,) = conn.execute("SELECT sql FROM sqlite_master WHERE name = 'trials'").fetchone()
+        conn.execute("ALTER TABLE trial_rows ADD COLUMN energy_j REAL")
+        conn.execute("UPDATE trial_rows SET energy_j = 1.5")
+        conn.execute("DROP VIEW trials")
+        conn.execute(
+            view.replace(" FROM trial_rows r", ", r.energy_j AS energy_j FROM trial_rows r")
+        )
     from antbench.results.table import read_table
 
     table = read_table(copy)

@@ -92,6 +92,7 @@ def test_every_column_of_every_planner_reads_back_as_the_harness_wrote_it(tmp_pa
         record = next(t for t in results.trials if t.trial_key == key)
         assert record.metrics == {k: float(v) for k, v in row["metrics"].items()}
         assert record.params_json == row["params_json"]
+        assert record.seeds == tuple(sorted(row["seeds"]))  # what pairing reads
         assert results.details(key)["stats"] == json.loads(row.get("stats_json") or "{}")
     conn = sqlite3.connect(db)
     # one configuration per label, one id per problem, few counter layouts; the page size
