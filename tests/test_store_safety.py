@@ -343,7 +343,10 @@ def test_no_output_is_written_over_its_store(store_file, tmp_path, capsys, store
     [
         ("UPDATE trials SET seed = NULL WHERE trial_id = 1", "has no seed (NULL)"),
         ("UPDATE trials SET planner_label = NULL WHERE trial_id = 1", "has no planner_label"),
-        ("UPDATE trials SET seed = 'seven' WHERE trial_id = 1", "seed = 'seven', not a whole number"),
+        (
+            "UPDATE trials SET seed = 'seven' WHERE trial_id = 1",
+            "seed = 'seven', not a whole number",
+        ),
         ("UPDATE problems SET start_row = NULL", "has no start_row (NULL)"),
     ],
 )
