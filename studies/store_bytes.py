@@ -20,6 +20,7 @@ import argparse
 import shutil
 import sqlite3
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 # the tables whose rows belong to one trial (by trial_key), besides `trials` and (by trial_id)
@@ -88,26 +89,18 @@ def _kept_bytes(source: Path, folder: Path, planner: str | None, parts: list | N
     return size
 
 
-def bytes_per_trial(db: str | Path) -> dict[str, tuple[int, float]]:
-    """Planner name -> (its trials, the bytes each adds to the file)."""
-    db = Path(db)
-    with sqlite3.connect(f"{db.resolve().as_uri()}?mode=ro", uri=True) as conn:
-        counts = dict(
-            conn.execute("SELECT planner_name, COUNT(*) FROM trials GROUP BY planner_name")
-        )
-    folder = Path(tempfile.mkdtemp(prefix="store-bytes-"))
-    try:
-        empty = _kept_bytes(db, folder, None)
-        return {
-            name: (count, (_kept_bytes(db, folder, name) - empty) / count)
-            for name, count in sorted(counts.items())
-        }
-    finally:
-        shutil.rmtree(folder, ignore_errors=True)
+@dataclass
+class PlannerBytes:
+    """What one planner's trials add to the file, per trial."""
+
+    trials: int
+    size: float  # the bytes each trial adds to the (compacted) file
+    pages: dict[str, float]  # of each table and index
+    columns: dict[str, float]  # of each column of the trial's row (stored bytes)
 
 
-def breakdown(db: str | Path) -> dict[str, tuple[dict[str, float], dict[str, float]]]:
-    """Planner name -> (bytes per trial of each table and index, of each column of its row)."""
+def measured(db: str | Path) -> dict[str, PlannerBytes]:
+    """Planner name -> what its trials add to the file, per trial, in all and by part."""
     db = Path(db)
     with sqlite3.connect(f"{db.resolve().as_uri()}?mode=ro", uri=True) as conn:
         counts = dict(
@@ -116,32 +109,36 @@ def breakdown(db: str | Path) -> dict[str, tuple[dict[str, float], dict[str, flo
     folder = Path(tempfile.mkdtemp(prefix="store-bytes-"))
     try:
         empty: list = []
-        _kept_bytes(db, folder, None, empty)
+        empty_size = _kept_bytes(db, folder, None, empty)
         out = {}
         for name, count in sorted(counts.items()):
             kept: list = []
-            _kept_bytes(db, folder, name, kept)
+            size = _kept_bytes(db, folder, name, kept)
             pages = {
-                table: (size - empty[0].get(table, 0)) / count
-                for table, size in kept[0].items()
-                if size != empty[0].get(table, 0)
+                table: (pages - empty[0].get(table, 0)) / count
+                for table, pages in kept[0].items()
+                if pages != empty[0].get(table, 0)
             }
             columns = {column: size / count for column, size in kept[1].items()}
-            out[name] = (pages, columns)
+            out[name] = PlannerBytes(count, (size - empty_size) / count, pages, columns)
         return out
     finally:
         shutil.rmtree(folder, ignore_errors=True)
 
 
-def _print_breakdown(db: Path) -> None:
-    for name, (pages, columns) in breakdown(db).items():
-        print(f"  {name}: pages per trial, by table or index")
-        for table, size in sorted(pages.items(), key=lambda item: -item[1]):
-            print(f"    {table:<28} {size:>8,.0f}")
-        print(f"  {name}: stored bytes per trial, by column of its row")
-        for column, size in sorted(columns.items(), key=lambda item: -item[1]):
-            if size >= 0.5:
-                print(f"    {column:<28} {size:>8,.0f}")
+def bytes_per_trial(db: str | Path) -> dict[str, tuple[int, float]]:
+    """Planner name -> (its trials, the bytes each adds to the file)."""
+    return {name: (m.trials, m.size) for name, m in measured(db).items()}
+
+
+def _print_breakdown(name: str, found: PlannerBytes) -> None:
+    print(f"  {name}: pages per trial, by table or index")
+    for table, size in sorted(found.pages.items(), key=lambda item: -item[1]):
+        print(f"    {table:<28} {size:>8,.0f}")
+    print(f"  {name}: stored bytes per trial, by column of its row")
+    for column, size in sorted(found.columns.items(), key=lambda item: -item[1]):
+        if size >= 0.5:
+            print(f"    {column:<28} {size:>8,.0f}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -153,10 +150,12 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     for store in args.stores:
         print(f"{store}: {store.stat().st_size:,} bytes")
-        for name, (count, size) in bytes_per_trial(store).items():
-            print(f"  {name:<14} {count:>6} trials  {size:>8,.0f} bytes per trial")
+        found = measured(store)
+        for name, planner in found.items():
+            print(f"  {name:<14} {planner.trials:>6} trials  {planner.size:>8,.0f} bytes per trial")
         if args.breakdown:
-            _print_breakdown(store)
+            for name, planner in found.items():
+                _print_breakdown(name, planner)
     return 0
 
 
