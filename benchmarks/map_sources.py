@@ -240,10 +240,11 @@ class MapSources:
             if self.map_roots
             else ""
         )
+        missing = "no file matches" if glob.has_magic(pattern) else "no such file:"
         raise self.check.fail(
             key,
             value,
-            f"no such file: {self.base / given}{elsewhere}; a map outside the suite's folder is "
+            f"{missing} {self.base / given}{elsewhere}; a map outside the suite's folder is "
             f"found with --map-root DIR or {MAP_ROOT_ENV}=DIR (docs/suites.md)",
         )
 

@@ -9,6 +9,7 @@ import sqlite3
 from pathlib import Path
 from typing import Any
 
+from antbench.results import metric_layout
 from antbench.results.trial_layout import trials_sql
 
 # The schema version this antbench writes; `meta` stores it as text (`STORED_VERSION`), as every
@@ -21,7 +22,9 @@ from antbench.results.trial_layout import trials_sql
 # wrote layout 1; the tables are the same. Version 5 keeps what the trials of a label share
 # (parameters, provenance, budgets, counter names) and the problem keys once, each trial
 # referring to them (`trial_rows`, `antbench.results.trial_layout`); `trials` is a view of
-# version 4's columns, written through its triggers; pages of `PAGE_SIZE` bytes.
+# version 4's columns, written through its triggers; a trial's metric values are one row of
+# `metric_rows` (`antbench.results.metric_layout`), `trial_values` a view of them; pages of
+# `PAGE_SIZE` bytes.
 SCHEMA_VERSION = 5
 STORED_VERSION = str(SCHEMA_VERSION)
 # The versions every reader reads (version-2, -3 and -4 stores read as before); only the current
@@ -88,12 +91,10 @@ CREATE TABLE IF NOT EXISTS metric_ids (
     metric_id INTEGER PRIMARY KEY,
     name TEXT NOT NULL UNIQUE REFERENCES metrics(name)
 );
-CREATE TABLE IF NOT EXISTS trial_values (
-    trial_id INTEGER NOT NULL REFERENCES trial_rows(trial_id),
-    metric_id INTEGER NOT NULL REFERENCES metric_ids(metric_id),
-    value REAL NOT NULL,
-    PRIMARY KEY (trial_id, metric_id)
-) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS metric_rows (
+    trial_id INTEGER PRIMARY KEY REFERENCES trial_rows(trial_id)
+);
+@@VALUES@@
 CREATE VIEW IF NOT EXISTS trial_metrics AS
     SELECT t.trial_key AS trial_key, i.name AS metric, v.value AS value
     FROM trial_values v JOIN trial_rows t ON t.trial_id = v.trial_id
@@ -117,7 +118,13 @@ BEGIN
     AND metric_id = (SELECT metric_id FROM metric_ids WHERE name = OLD.metric);
 END;
 """
-SCHEMA = _TABLES.replace("@@TRIALS@@", trials_sql())
+# `trial_values` as a store without metric columns has it (the writer makes it again with them)
+_VALUES = (
+    ";\n".join([metric_layout.OTHER_VALUES_TABLE, *metric_layout.views_sql([])[1:]])
+    .replace("CREATE VIEW trial_values", "CREATE VIEW IF NOT EXISTS trial_values")
+    .replace("CREATE TRIGGER trial_values", "CREATE TRIGGER IF NOT EXISTS trial_values")
+)
+SCHEMA = _TABLES.replace("@@TRIALS@@", trials_sql()).replace("@@VALUES@@", _VALUES + ";")
 
 WIDE_VIEW = "trials_wide"
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 import base64
 import contextlib
 import json
+import math
 import os
 import sqlite3
 from collections.abc import Iterable, Mapping
@@ -23,6 +24,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from antbench.results import metric_layout
 from antbench.results.errors import StoreError
 from antbench.results.fields import DEFAULT_POLICY
 from antbench.results.lock import StoreLock
@@ -107,6 +109,7 @@ class ResultStore:
         self.field_policy = DEFAULT_POLICY
         self._gone: str | None = None  # set once the file is found removed (check_in_place)
         self.metric_ids: dict[str, int] = {}  # metric name -> its id in `trial_values`
+        self._views_stale = False  # a metric column was added since the views were made
         self.lock = StoreLock(self.path).acquire()
         try:
             self._open()
@@ -202,27 +205,50 @@ class ResultStore:
                 (metric.name, canonical_json(metric.declaration())),
             )
             self._metric_id(metric.name)
-        self._wide_view()
+        self._metric_views()
 
     def _metric_id(self, name: str) -> int:
-        """The metric's integer id in `trial_values` (given on its first use, then kept)."""
+        """The metric's integer id in `trial_values` (given on its first use, then kept), with
+        its column of `metric_rows` (added on first use; the views follow)."""
         known = self.metric_ids.get(name)
         if known is None:
             self.conn.execute("INSERT OR IGNORE INTO metric_ids (name) VALUES (?)", (name,))
             found = self.conn.execute("SELECT metric_id FROM metric_ids WHERE name = ?", (name,))
             known = self.metric_ids[name] = int(found.fetchone()[0])
+            present = set(_columns(self.conn, metric_layout.TABLE))
+            if metric_layout.column(known) not in present:
+                self.conn.execute(
+                    f"ALTER TABLE {metric_layout.TABLE} "
+                    f"ADD COLUMN {metric_layout.column(known)} REAL"
+                )
+                self._views_stale = True  # made again before the transaction commits
         return known
+
+    def _metric_views(self) -> None:
+        """`trial_values` and its triggers for the metric columns there are, then the wide view."""
+        self._views_stale = False
+        present = set(_columns(self.conn, metric_layout.TABLE))
+        ids = [
+            r[0]
+            for r in self.conn.execute("SELECT metric_id FROM metric_ids")
+            if metric_layout.column(r[0]) in present
+        ]  # an id SQL gave (`trial_metrics`) has its values in `trial_value_rows`
+        for statement in metric_layout.views_sql(ids):
+            self.conn.execute(statement)
+        self._wide_view()
 
     def _wide_view(self) -> None:
         """The wide view: `trials` with one column per declared metric, for SQL users."""
         names = [r[0] for r in self.conn.execute("SELECT name FROM metrics ORDER BY rowid")]
         columns = "".join(
-            f", (SELECT value FROM trial_values v WHERE v.trial_id = t.trial_id "
-            f"AND v.metric_id = {self._metric_id(name)}) AS {_sql_name(name)}"
+            f", v.{metric_layout.column(self._metric_id(name))} AS {_sql_name(name)}"
             for name in names
         )
         self.conn.execute(f"DROP VIEW IF EXISTS {WIDE_VIEW}")
-        self.conn.execute(f"CREATE VIEW {WIDE_VIEW} AS SELECT t.*{columns} FROM trials t")
+        self.conn.execute(
+            f"CREATE VIEW {WIDE_VIEW} AS SELECT t.*{columns} FROM trials t "
+            f"LEFT JOIN {metric_layout.TABLE} v ON v.trial_id = t.trial_id"
+        )
 
     # -- reading -----------------------------------------------------------------------------------
     def trial_count(self) -> int:
@@ -442,10 +468,9 @@ class ResultStore:
                     (name, canonical_json({"name": name, "label": name, "better": "neither"})),
                 )
                 self.declared.add(name)
-            self.conn.executemany(
-                "INSERT INTO trial_values VALUES (?, ?, ?)",
-                [(trial_id, self._metric_id(name), float(v)) for name, v in metrics.items()],
-            )
+            self._insert_values(trial_id, metrics)
+            if self._views_stale:  # a metric no declaration named (another worker's plugin)
+                self._metric_views()
             if self.field_policy != "none":
                 self.conn.executemany(
                     "INSERT INTO trial_fields VALUES (?, ?, ?, ?, ?)",
@@ -461,6 +486,19 @@ class ResultStore:
             )
         self.check_in_place()
         return True
+
+    def _insert_values(self, trial_id: int, metrics: Mapping[str, Any]) -> None:
+        """The trial's metric values, as its row of `metric_rows`. A NaN is refused as
+        `trial_values.value` always refused it (SQLite would store it as NULL: no value)."""
+        values = {self._metric_id(name): float(v) for name, v in metrics.items()}
+        if any(math.isnan(v) for v in values.values()):
+            raise sqlite3.IntegrityError("NOT NULL constraint failed: trial_values.value")
+        names = ["trial_id", *(metric_layout.column(i) for i in values)]
+        self.conn.execute(
+            f"INSERT INTO {metric_layout.TABLE} ({', '.join(names)}) "
+            f"VALUES ({', '.join('?' * len(names))})",
+            [trial_id, *values.values()],
+        )
 
     def _insert_trial(self, values: dict[str, Any], row: Mapping[str, Any]) -> int:
         """Insert the trial's row; returns its `trial_id`."""
@@ -523,7 +561,7 @@ class ResultStore:
             (key, now_iso(), run_id, canonical_json(stored), canonical_json(metrics)),
         )
         trial_id = int(stored["trial_id"])
-        self.conn.execute("DELETE FROM trial_values WHERE trial_id = ?", (trial_id,))
+        self.conn.execute(f"DELETE FROM {metric_layout.TABLE} WHERE trial_id = ?", (trial_id,))
         self.conn.execute("DELETE FROM trial_fields WHERE trial_key = ?", (key,))
         columns = [c for c in self.trial_columns if c not in ("trial_key", "trial_id")]
         self.conn.execute(
@@ -547,9 +585,9 @@ class ResultStore:
         seed: index (n - 1) // 2, the report's representative path), else the lowest seed.
         Returns the number of trials whose fields were deleted."""
         rows = self.conn.execute(
-            "SELECT t.trial_key, t.planner_label, t.problem_key, t.seed, t.success, v.value "
-            "FROM trials t LEFT JOIN trial_values v ON v.trial_id = t.trial_id "
-            f"AND v.metric_id = {self._metric_id('length')} "
+            "SELECT t.trial_key, t.planner_label, t.problem_key, t.seed, t.success, "
+            f"v.{metric_layout.column(self._metric_id('length'))} "
+            f"FROM trials t LEFT JOIN {metric_layout.TABLE} v ON v.trial_id = t.trial_id "
             "WHERE t.trial_key IN (SELECT DISTINCT trial_key FROM trial_fields)"
         ).fetchall()
         groups: dict[tuple[str, str], list[tuple[Any, ...]]] = {}

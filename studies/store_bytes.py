@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 # the tables whose rows belong to one trial (by trial_key), besides `trials` and (by trial_id)
-# `trial_values`
+# `trial_values` or `metric_rows`
 _PER_TRIAL = (
     "trial_metrics", "trial_seeds", "trial_seed_rows", "trial_fields", "superseded_trials",
 )  # fmt: skip
@@ -71,12 +71,14 @@ def _kept_bytes(source: Path, folder: Path, planner: str | None, parts: list | N
         for table in _PER_TRIAL:
             if table in tables:
                 conn.execute(f"DELETE FROM {table} WHERE trial_key IN ({dropped})", (planner,))
-        if "trial_values" in tables:  # schema 3 on: `trial_metrics` is a view of these
-            conn.execute(
-                "DELETE FROM trial_values WHERE trial_id IN "
-                "(SELECT trial_id FROM trials WHERE planner_name IS NOT ?)",
-                (planner,),
-            )
+        # schema 3 and 4: `trial_metrics` is a view of `trial_values`; 5: of `metric_rows`
+        for values in ("trial_values", "metric_rows", "trial_value_rows"):
+            if values in tables:
+                conn.execute(
+                    f"DELETE FROM {values} WHERE trial_id IN "
+                    "(SELECT trial_id FROM trials WHERE planner_name IS NOT ?)",
+                    (planner,),
+                )
         conn.execute("DELETE FROM trials WHERE planner_name IS NOT ?", (planner,))
         conn.commit()
         conn.execute("VACUUM")

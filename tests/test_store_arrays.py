@@ -161,17 +161,36 @@ _TRIALS_4 = """CREATE TABLE trials (
 
 
 def _as_version_4(source, target) -> None:
-    """`source` (written by this schema) rewritten as a version-4 store held it: one `trials`
-    table with every column in its row, `trial_metrics` a view over it."""
+    """`source` (written by this schema) rewritten as a version-4 store held it: `trials`,
+    `trial_seeds` and `trial_values` tables with every column in their rows, `trial_metrics` a
+    view over them."""
     target.write_bytes(source.read_bytes())
     with sqlite3.connect(target) as conn:
         conn.execute("CREATE TEMP TABLE kept AS SELECT * FROM trials")
-        for view in ("trials_wide", "trials_by_seed", "trial_metrics", "trials"):
-            conn.execute(f"DROP VIEW {view}")
-        for table in ("trial_rows", "trial_configs", "problem_ids", "stats_layouts"):
+        conn.execute("CREATE TEMP TABLE kept_seeds AS SELECT * FROM trial_seeds")
+        conn.execute("CREATE TEMP TABLE kept_values AS SELECT * FROM trial_values")
+        for view in (
+            "trials_wide", "trials_by_seed", "trial_metrics", "trials", "trial_seeds",
+            "trial_values",
+        ):  # fmt: skip
+            conn.execute(f"DROP VIEW IF EXISTS {view}")
+        for table in (
+            "trial_rows", "trial_configs", "problem_ids", "stats_layouts", "trial_seed_rows",
+            "metric_rows", "trial_value_rows",
+        ):  # fmt: skip
             conn.execute(f"DROP TABLE {table}")
         conn.execute(_TRIALS_4)
         conn.execute("INSERT INTO trials SELECT * FROM kept")
+        conn.execute(
+            "CREATE TABLE trial_seeds (trial_key TEXT NOT NULL, seed INTEGER NOT NULL, "
+            "PRIMARY KEY (trial_key, seed)) WITHOUT ROWID"
+        )
+        conn.execute("INSERT INTO trial_seeds SELECT * FROM kept_seeds")
+        conn.execute(
+            "CREATE TABLE trial_values (trial_id INTEGER NOT NULL, metric_id INTEGER NOT NULL, "
+            "value REAL NOT NULL, PRIMARY KEY (trial_id, metric_id)) WITHOUT ROWID"
+        )
+        conn.execute("INSERT INTO trial_values SELECT * FROM kept_values")
         conn.execute(
             "CREATE VIEW trial_metrics AS SELECT t.trial_key AS trial_key, i.name AS metric, "
             "v.value AS value FROM trial_values v JOIN trials t ON t.trial_id = v.trial_id "
@@ -248,11 +267,13 @@ def test_a_version_4_store_reads_as_the_same_store_in_version_5(tmp_path):
     _as_version_4(new, old)
     with sqlite3.connect(old) as conn:
         kinds = dict(conn.execute("SELECT name, type FROM sqlite_master"))
-    assert kinds["trials"] == "table" and "trial_rows" not in kinds
+    assert kinds["trials"] == kinds["trial_values"] == kinds["trial_seeds"] == "table"
+    assert "trial_rows" not in kinds and "metric_rows" not in kinds
     ours, theirs = load_results(new), load_results(old)
     keys = [t.trial_key for t in ours.trials]
     assert keys == [t.trial_key for t in theirs.trials]
     assert [t.metrics for t in ours.trials] == [t.metrics for t in theirs.trials]
+    assert [t.seeds for t in ours.trials] == [t.seeds for t in theirs.trials]
     assert ours.paths(keys).keys() == theirs.paths(keys).keys()
     assert all(ours.details(k) == theirs.details(k) for k in keys)
     table, old_table = read_table(new), read_table(old)

@@ -190,3 +190,32 @@ def test_rows_written_and_changed_through_the_view_read_back_exactly(tmp_path):
         )
     assert _stored(db)[first]["seed"] == 99
     conn.close()
+
+
+def test_metric_values_written_by_sql_read_back_with_the_stored_ones(tmp_path):
+    """A trial's values are one row of `metric_rows`; `trial_metrics` still takes an INSERT,
+    UPDATE or DELETE, a metric with no column yet as a row of `trial_value_rows`."""
+    suite = _suite(["aco-classic"], seeds=1)
+    rows = [run_trial(trial) for trial in suite.trials()]
+    db = tmp_path / "r.db"
+    _store(db, suite, rows)
+    key = rows[0]["trial_key"]
+    conn = sqlite3.connect(db)
+    with conn:
+        conn.execute("INSERT INTO trial_metrics VALUES (?, 'energy_j', 1.25)", (key,))
+        conn.execute(
+            "UPDATE trial_metrics SET value = 7.5 WHERE trial_key = ? AND metric = 'turns'", (key,)
+        )
+        conn.execute("DELETE FROM trial_metrics WHERE trial_key = ? AND metric = 'length'", (key,))
+    back = dict(conn.execute("SELECT metric, value FROM trial_metrics WHERE trial_key = ?", (key,)))
+    expected = {k: float(v) for k, v in rows[0]["metrics"].items() if k != "length"}
+    assert back == {**expected, "turns": 7.5, "energy_j": 1.25}
+    assert conn.execute("SELECT COUNT(*) FROM trial_value_rows").fetchone() == (1,)
+    with pytest.raises(sqlite3.IntegrityError), conn:  # one value per trial and metric
+        conn.execute("INSERT INTO trial_metrics VALUES (?, 'turns', 1.0)", (key,))
+    conn.close()
+    # a store opened again makes the views again; the value stays where it was written
+    with ResultStore(db):
+        pass
+    other = next(t for t in load_results(db).trials if t.trial_key == key)
+    assert other.metrics == {**expected, "turns": 7.5, "energy_j": 1.25}
