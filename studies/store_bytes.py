@@ -9,8 +9,10 @@ So the figure is what the file grows by per trial, pages, indexes and all, not t
 column; the maps, problems, runs and (schema 5) the rows shared by a label's trials are the same in
 both copies and cancel. `--breakdown` adds, per planner, the bytes per trial of each table and
 index (SQLite's `dbstat`: pages, of them unused) and the stored bytes of each column of the
-trial's row (its record: an integer's 0-8 bytes, a real's 8, a text's or blob's length). The
-copies are made in a temporary folder; the store is only read.
+trial's row (its record: an integer's 0-8 bytes, a real's 8, a text's or blob's length). A file
+grows a page at a time, so the figure is exact to a page per table over the planner's trials
+(a 16 KB page over 180 trials: 91 B per table). The copies are made in a temporary folder; the
+store is only read.
 (benchmarks/speed/test_report_scale.py and docs/results-schema.md, "Size".)
 """
 
