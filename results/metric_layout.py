@@ -50,7 +50,7 @@ def views_sql(metric_ids: list[int]) -> list[str]:
         )
         return f"UPDATE {TABLE} SET {cases} WHERE trial_id = {which}.trial_id;" if ids else ""
 
-    known = ", ".join(str(i) for i in ids) or "NULL"
+    known = ", ".join(str(i) for i in ids)  # SQLite takes an empty list: IN () is false
     row = (
         f"INSERT OR IGNORE INTO {TABLE} (trial_id) SELECT NEW.trial_id "
         f"WHERE NEW.metric_id IN ({known});"
