@@ -362,7 +362,13 @@ def _real(value: Any) -> float | None:
 
 
 def _rows(conn: sqlite3.Connection, table: str, columns: Sequence[str]) -> list[dict[str, Any]]:
-    cursor = conn.execute(f"SELECT {', '.join(columns)} FROM {table} ORDER BY rowid")
+    """The table's rows in the order they were written: by rowid, or for `trials` by `trial_id`
+    where it has one (schema 3 on, its rowid; schema 5's `trials` is a view, which has none)."""
+    order = "rowid"
+    if table == "trials":
+        present = {row[1] for row in conn.execute("PRAGMA table_info(trials)")}
+        order = "trial_id" if "trial_id" in present else "rowid"
+    cursor = conn.execute(f"SELECT {', '.join(columns)} FROM {table} ORDER BY {order}")
     return [dict(zip(columns, row, strict=True)) for row in cursor]
 
 

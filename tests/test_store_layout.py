@@ -87,6 +87,7 @@ def test_every_column_of_every_planner_reads_back_as_the_harness_wrote_it(tmp_pa
     assert seeds == {row["trial_key"]: set(row["seeds"]) for row in rows}
     assert any(len(row["seeds"]) > 1 for row in rows)  # a deterministic planner's stand-ins
     results = load_results(db)
+    assert [t.trial_key for t in results.trials] == [row["trial_key"] for row in rows]  # order
     for row in rows:
         key = row["trial_key"]
         record = next(t for t in results.trials if t.trial_key == key)
