@@ -87,4 +87,6 @@ def test_bytes_per_trial(scale_store):
     for name, (count, size) in sizes.items():
         print(f"{name}: {count} trials, {size:,.0f} bytes per trial")
     assert set(sizes) == {"astar", "aco-classic", "aco-modified"}
-    assert all(size > 0 for _, size in sizes.values())
+    # the file grows a page (16 KB) at a time: a planner with a few trials may add none
+    assert all(size >= 0 for _, size in sizes.values())
+    assert sizes["aco-classic"][1] > 0 and sizes["aco-modified"][1] > 0
