@@ -239,8 +239,9 @@ def test_an_older_store_gets_the_added_columns_when_resumed(tmp_path: Path) -> N
     with ResultStore(db):
         pass
     conn = sqlite3.connect(db)
-    for table, column in (("problems", "anyangle_cost"), ("problems", "anyangle_note"),
-                          ("trials", "postprocess")):  # fmt: skip
+    # (schema 5's `trials` is a view that always has `postprocess`: only the problems' can be
+    # missing from a store this version writes into)
+    for table, column in (("problems", "anyangle_cost"), ("problems", "anyangle_note")):
         conn.execute("DROP VIEW IF EXISTS trials_wide")
         conn.execute(f"ALTER TABLE {table} DROP COLUMN {column}")
     conn.commit()
