@@ -1103,6 +1103,21 @@ def _variant_candidates(
     return count, total
 
 
+@njit(cache=True, inline="always", _nrt=False)
+def _prefetch_cell(tables: MapTables, work: Work, cell: int, bounded: bool) -> None:
+    """Ask for the lines a step at `cell` reads: its legal-move bits, the three rows of its
+    ring's tabu stamps and its weights (and eta^beta for MAX-MIN's bound). A step back's cell is
+    known a step ahead, unlike a forward step's random choice."""
+    width, n_moves = tables.width, tables.move_delta.size
+    prefetch(tables.move_bits, cell)
+    prefetch(work.closed, cell - width)
+    prefetch(work.closed, cell)
+    prefetch(work.closed, cell + width)
+    prefetch(work.weight, cell * n_moves)
+    if bounded:
+        prefetch(tables.eta_beta, cell * n_moves)
+
+
 # How a walk ended (`_walk`).
 WALK_REACHED = 0
 WALK_DIED = 1  # no feasible move and no step back left
@@ -1200,8 +1215,8 @@ def _walk(
             count, total = _variant_candidates(run, work, cur, heading, walk, floor_w)
         else:
             bits = move_bits[cur]  # the legal moves: one byte per cell, not one per move
+            open_bits = 0
             for k in range(n_moves):
-                edge = base + k
                 nxt = cur + move_delta[k] * ((bits >> k) & 1)
                 ok = closed[nxt] < walk
                 if ok:  # the lines the next step reads if it goes there: asked for now
@@ -1210,6 +1225,12 @@ def _walk(
                     if bounded:
                         prefetch(eta_beta, nxt * n_moves)
                 count += ok
+                open_bits |= int(ok) << k
+            # the weights only where a move is open: a dead end (a third of the steps on a large
+            # map) reads none of its cell's weight line (docs/aco.md, "What a step costs")
+            for k in range(n_moves if count > 0 else 0):
+                edge = base + k
+                ok = (open_bits >> k) & 1 != 0
                 w = weight[edge]
                 if bounded:
                     w = max(w, floor_w * eta_beta[edge])
@@ -1221,6 +1242,8 @@ def _walk(
                 cum[k] = total
         if count == 0:
             dead += 1
+            if backtrack and plen > 1:  # the cell a step back goes to
+                _prefetch_cell(tables, work, path[plen - 2], bounded)
             if (
                 mark
                 and cur != start
@@ -1230,6 +1253,8 @@ def _walk(
             if backtrack and plen > 1 and backs_left > 0:
                 plen -= 1
                 cur = path[plen - 1]
+                if plen > 1:  # where the next step back goes, if this cell is a dead end too
+                    _prefetch_cell(tables, work, path[plen - 2], bounded)
                 backs_left -= 1
                 back += 1
                 steps += 1
