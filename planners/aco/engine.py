@@ -18,7 +18,7 @@ from antbench.maps.turning import PAPER_TURNING_OPERATOR
 from antbench.planners.aco import arena, fields, hooks, kernel, scaling, setup_cache
 from antbench.planners.aco.counters import COUNTERS
 from antbench.planners.aco.settings import ColonySettings
-from antbench.planners.api import Budget, Problem, Result, Status, Trace
+from antbench.planners.api import Budget, Deadline, Problem, Result, Status, Trace
 
 # Trace extra series: name -> row of the kernel's series array.
 EXTRA_SERIES = {
@@ -131,6 +131,19 @@ def _branching_stats(branching: np.ndarray) -> dict[str, float]:
     }
 
 
+def _spent_in_setup(deadline: Deadline, before: str) -> Result | None:
+    """The run's result when its time budget is spent before `before` (a setup stage): no ant
+    stepped, stopped by time. None while time is left. `_run` asks between its setup stages, so
+    a solve overruns its budget by at most one stage's work (docs/aco.md, "The time budget and
+    the setup")."""
+    if deadline.remaining_seconds() > 0.0:
+        return None
+    stats: dict[str, float] = dict.fromkeys(STAT_NAMES, 0)
+    stats["stopped_by_time"] = 1
+    message = f"the time budget was spent in setup, before {before}: no ant stepped"
+    return Result(Status.EXHAUSTED, stats=stats, message=message)
+
+
 def _run(
     settings: ColonySettings,
     problem: Problem,
@@ -169,8 +182,14 @@ def _run(
     offsets = grid.motion.offsets
     n_moves = len(offsets)
 
+    spent = _spent_in_setup(deadline, "the map's move tables")
+    if spent is not None:
+        return spent, None
     # whole-map tables: built once per map (and goal) in this process, read-only (setup_cache)
     moves = setup_cache.move_tables(grid)
+    spent = _spent_in_setup(deadline, "the heuristic's table")
+    if spent is not None:
+        return spent, None
     legal, move_delta, step_len = moves.legal, moves.move_delta, moves.step_len
     tables = None if variant is None else variant(problem, iterations)
     tables = hooks.checked(name, tables, legal, n_moves, iterations)
@@ -186,6 +205,9 @@ def _run(
     if tables is not None and tables.turn_cost is not None:
         turn_cost = tables.turn_cost
     early_end, late_start = _stage_bounds(settings, iterations)
+    spent = _spent_in_setup(deadline, "the run's arrays")
+    if spent is not None:
+        return spent, None
 
     # every row is written for each iteration run, and only those are read: np.empty touches no
     # page for the iterations a time budget never reaches (np.full of a million iterations is
