@@ -64,9 +64,7 @@ def test_a_budget_spent_before_the_solve_builds_no_table(monkeypatch, name):
 
 
 @pytest.mark.parametrize("name", COLONIES)
-def test_a_clock_that_jumps_during_the_heuristic_stops_before_the_runs_arrays(
-    monkeypatch, name
-):
+def test_a_clock_that_jumps_during_the_heuristic_stops_before_the_runs_arrays(monkeypatch, name):
     planner = registry.make(name)
     problem = _problem()
     planner.solve(problem, Budget(iterations=1), 0)
