@@ -1849,16 +1849,17 @@ def incoming_field(
     for n in range(n_moves + 1):
         lookup[n] = np.float32(total)
         total += untouched
-    for cell in range(n_cells):
-        out[cell] = lookup[incoming[cell]]
-    summed = np.zeros(n_cells, dtype=np.uint8)
+    summed = np.zeros(n_cells, dtype=np.uint8)  # the targets of an initialised cell's moves
     for i in range(n_init):
         source = init_cells[i]
+        bits = tables.move_bits[source]
         for k in range(n_moves):
-            target = source + tables.move_delta[k]
-            if legal[source * n_moves + k] and not summed[target]:
-                summed[target] = 1
-                out[target] = summed_at(target)
+            if (bits >> k) & 1:
+                summed[source + tables.move_delta[k]] = 1
+    # in the cells' order, not the walks': the rows each sum reads stream through the caches
+    # (at 512x512 a tenth of a solve's time was this sum in the walks' order)
+    for cell in range(n_cells):
+        out[cell] = summed_at(cell) if summed[cell] else lookup[incoming[cell]]
     return out
 
 
