@@ -1215,27 +1215,22 @@ def _walk(
             count, total = _variant_candidates(run, work, cur, heading, walk, floor_w)
         else:
             bits = move_bits[cur]  # the legal moves: one byte per cell, not one per move
-            open_bits = 0
             for k in range(n_moves):
+                edge = base + k
                 nxt = cur + move_delta[k] * ((bits >> k) & 1)
                 ok = closed[nxt] < walk
-                if ok:  # the lines the next step reads if it goes there: asked for now
+                w = 0.0
+                if ok:  # only an open move's weight is read: a dead end reads none of its line
+                    # the lines the next step reads if it goes there: asked for now
                     prefetch(weight, nxt * n_moves)
                     prefetch(closed, nxt + move_delta[k])
                     if bounded:
                         prefetch(eta_beta, nxt * n_moves)
+                    w = weight[edge]
+                    if bounded:
+                        w = max(w, floor_w * eta_beta[edge])
+                    w = w * turn_beta[heading, k] if use_turn else w
                 count += ok
-                open_bits |= int(ok) << k
-            # the weights only where a move is open: a dead end (a third of the steps on a large
-            # map) reads none of its cell's weight line (docs/aco.md, "What a step costs")
-            for k in range(n_moves if count > 0 else 0):
-                edge = base + k
-                ok = (open_bits >> k) & 1 != 0
-                w = weight[edge]
-                if bounded:
-                    w = max(w, floor_w * eta_beta[edge])
-                w = w * turn_beta[heading, k] if use_turn else w
-                w = w if ok else 0.0
                 cand_ok[k] = ok
                 cand_w[k] = w
                 total += w
