@@ -17,7 +17,15 @@ Two measurements, each the ratio (20x20 rate / 512x512 rate) that must be at mos
   walks (setup, passes over the map, the field for the report). It isolates setup, not memory.
 
 The rate is ant steps per second of thread time of a whole `solve` after a warm-up solve on each
-map (no import, cache load or compile), the best of interleaved rounds. With
+map (no import, cache load or compile), the best of interleaved rounds. An ant step is the
+kernel's `ant_steps`: every move of an ant from one cell to a neighbour, a step back at a dead
+end included (it is work the colony does: the walk re-reads the cell it returns to); a dead end
+that ends the walk, and the choice that finds no open move before a step back, are not steps of
+their own. On the 512x512 map about a third of the steps are steps back (Ant System 34%, MAX-MIN
+35%, the modified colony 29%) against 0-14% on paper-style-20a, so the two rates compare steps
+of two mixes; `python -m studies.walk_phases` splits a step's time into its phases (docs/aco.md,
+"What a step costs"). The ratios measured: docs/aco.md, "What a step costs"
+(`measured.walk_rate_ratio_*`). With
 `--benchmark-disable` one short round of each checks that the runs work (a few seconds in all).
 Figures: docs/aco.md, "Scale".
 """
