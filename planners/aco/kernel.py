@@ -1103,6 +1103,21 @@ def _variant_candidates(
     return count, total
 
 
+@njit(cache=True, inline="always", _nrt=False)
+def _prefetch_cell(tables: MapTables, work: Work, cell: int, bounded: bool) -> None:
+    """Ask for the lines a step at `cell` reads: its legal-move bits, the three rows of its
+    ring's tabu stamps and its weights (and eta^beta for MAX-MIN's bound). A step back's cell is
+    known a step ahead, unlike a forward step's random choice."""
+    width, n_moves = tables.width, tables.move_delta.size
+    prefetch(tables.move_bits, cell)
+    prefetch(work.closed, cell - width)
+    prefetch(work.closed, cell)
+    prefetch(work.closed, cell + width)
+    prefetch(work.weight, cell * n_moves)
+    if bounded:
+        prefetch(tables.eta_beta, cell * n_moves)
+
+
 # How a walk ended (`_walk`).
 WALK_REACHED = 0
 WALK_DIED = 1  # no feasible move and no step back left
@@ -1204,23 +1219,26 @@ def _walk(
                 edge = base + k
                 nxt = cur + move_delta[k] * ((bits >> k) & 1)
                 ok = closed[nxt] < walk
-                if ok:  # the lines the next step reads if it goes there: asked for now
+                w = 0.0
+                if ok:  # only an open move's weight is read: a dead end reads none of its line
+                    # the lines the next step reads if it goes there: asked for now
                     prefetch(weight, nxt * n_moves)
                     prefetch(closed, nxt + move_delta[k])
                     if bounded:
                         prefetch(eta_beta, nxt * n_moves)
+                    w = weight[edge]
+                    if bounded:
+                        w = max(w, floor_w * eta_beta[edge])
+                    w = w * turn_beta[heading, k] if use_turn else w
                 count += ok
-                w = weight[edge]
-                if bounded:
-                    w = max(w, floor_w * eta_beta[edge])
-                w = w * turn_beta[heading, k] if use_turn else w
-                w = w if ok else 0.0
                 cand_ok[k] = ok
                 cand_w[k] = w
                 total += w
                 cum[k] = total
         if count == 0:
             dead += 1
+            if backtrack and plen > 1:  # the cell a step back goes to
+                _prefetch_cell(tables, work, path[plen - 2], bounded)
             if (
                 mark
                 and cur != start
@@ -1230,6 +1248,8 @@ def _walk(
             if backtrack and plen > 1 and backs_left > 0:
                 plen -= 1
                 cur = path[plen - 1]
+                if plen > 1:  # where the next step back goes, if this cell is a dead end too
+                    _prefetch_cell(tables, work, path[plen - 2], bounded)
                 backs_left -= 1
                 back += 1
                 steps += 1
@@ -1824,16 +1844,17 @@ def incoming_field(
     for n in range(n_moves + 1):
         lookup[n] = np.float32(total)
         total += untouched
-    for cell in range(n_cells):
-        out[cell] = lookup[incoming[cell]]
-    summed = np.zeros(n_cells, dtype=np.uint8)
+    summed = np.zeros(n_cells, dtype=np.uint8)  # the targets of an initialised cell's moves
     for i in range(n_init):
         source = init_cells[i]
+        bits = tables.move_bits[source]
         for k in range(n_moves):
-            target = source + tables.move_delta[k]
-            if legal[source * n_moves + k] and not summed[target]:
-                summed[target] = 1
-                out[target] = summed_at(target)
+            if (bits >> k) & 1:
+                summed[source + tables.move_delta[k]] = 1
+    # in the cells' order, not the walks': the rows each sum reads stream through the caches
+    # (at 512x512 a tenth of a solve's time was this sum in the walks' order)
+    for cell in range(n_cells):
+        out[cell] = summed_at(cell) if summed[cell] else lookup[incoming[cell]]
     return out
 
 
