@@ -24,7 +24,9 @@ counts (a node expansion for A*, a colony iteration for ACO, a tree iteration fo
 check gives an iteration budget and a time cap. Statistical properties of stochastic planners
 (Capabilities.stochastic) are checked over several seeds, and all of them must pass. Time-budget
 checks allow `TIME_TOLERANCE_S` on top of the budget, after an untimed warm-up run (numba compiles,
-graph caches), because the machines that run them are shared and noisy.
+graph caches), and time a solve as its wall time less the time the calling thread waited for a
+core (Linux's /proc/thread-self/schedstat), because the machines that run them are shared and
+noisy: a planner that ignores its budget, or sleeps through it, still fails.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ import pickle
 import time
 from collections.abc import Callable, Iterable, Sequence
 from functools import cache
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -248,12 +251,24 @@ def _solve(planner: Planner, problem: Problem, budget: Budget, seed: int) -> Res
     return result
 
 
+def _seconds_waiting_for_a_core() -> float:
+    """Time this thread has been ready to run but not running (Linux's schedstat), else 0.
+
+    A loaded machine stretches a solve's wall time by this much; a planner's own sleeps and
+    waits are not in it, so one that ignores its budget still takes as long as it did."""
+    try:
+        return int(Path("/proc/thread-self/schedstat").read_text().split()[1]) / 1e9
+    except (OSError, ValueError, IndexError):
+        return 0.0
+
+
 def _timed_solve(
     planner: Planner, problem: Problem, budget: Budget, seed: int
 ) -> tuple[Result, float]:
-    started = time.perf_counter()
+    """The solve and its wall time less the time the calling thread waited for a core."""
+    started, waited = time.perf_counter(), _seconds_waiting_for_a_core()
     result = _solve(planner, problem, budget, seed)
-    return result, time.perf_counter() - started
+    return result, time.perf_counter() - started - (_seconds_waiting_for_a_core() - waited)
 
 
 def _warm_up(planner: Planner) -> None:
