@@ -315,7 +315,13 @@ def test_a_signal_is_taken_between_rows_not_inside_storing_one():
         sum(len(str(i)) for i in range(2000))  # Python calls: where a KeyboardInterrupt lands
         finished.append(row["trial_key"])
 
-    with pytest.raises(KeyboardInterrupt):
-        pool.run_local(suite.trials(), on_row, workers=1)
-    assert begun and begun == finished
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # Ctrl-C's handler as a terminal's Python has it: this process may have inherited SIGINT
+    # ignored (see harness_support.INTERRUPTIBLE_ANTBENCH), and then no signal would come.
+    inherited = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            pool.run_local(suite.trials(), on_row, workers=1)
+        assert begun and begun == finished
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, inherited)

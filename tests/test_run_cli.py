@@ -13,7 +13,14 @@ from pathlib import Path
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "plugins"))
-from harness_support import OPEN_MAP, WALL_MAP, plugin_env, rows, write_suite
+from harness_support import (
+    INTERRUPTIBLE_ANTBENCH,
+    OPEN_MAP,
+    WALL_MAP,
+    plugin_env,
+    rows,
+    write_suite,
+)
 
 ANTBENCH = [sys.executable, "-m", "antbench.benchmarks.cli"]
 RESULT_COLUMNS = (
@@ -201,7 +208,16 @@ def test_interrupt_keeps_finished_trials_and_resume_completes(tmp_path, slow_sui
 
     db = tmp_path / "interrupted.db"
     proc = subprocess.Popen(
-        [*ANTBENCH, "run", "--allow-module-targets", str(suite), "-o", str(db), "--workers", "2"],
+        [
+            *INTERRUPTIBLE_ANTBENCH,
+            "run",
+            "--allow-module-targets",
+            str(suite),
+            "-o",
+            str(db),
+            "--workers",
+            "2",
+        ],
         env=plugin_env(),
         stderr=subprocess.PIPE,
         text=True,

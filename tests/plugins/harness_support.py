@@ -19,6 +19,19 @@ def plugin_env() -> dict[str, str]:
     return env
 
 
+# `antbench ...` as a child whose SIGINT is at its default whatever this process inherited: a
+# background job of a non-interactive shell (`cmd &`, as CI runners and `nohup` start the tests)
+# starts with SIGINT ignored, its children inherit that across exec, and a run that ignores
+# SIGINT rightly stays running when sent one, as a terminal's Ctrl-C never reaches it. The
+# wrapper resets SIGINT and execs the command in the same process (same pid).
+INTERRUPTIBLE_ANTBENCH = [
+    sys.executable,
+    "-c",
+    "import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); "
+    "os.execv(sys.executable, [sys.executable, '-m', 'antbench.benchmarks.cli', *sys.argv[1:]])",
+]
+
+
 def use_plugins() -> None:
     """Make `misbehaving:...` importable here and in child processes started from here."""
     if str(PLUGINS) not in sys.path:
