@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from antbench.report import attribution, strongest, tables, views
-from antbench.report.bounded import choose_problems
+from antbench.report.bounded import ProblemChoice, choose_problems
 from antbench.report.compare import COLUMNS as COMPARISON_COLUMNS
 from antbench.report.compare import (
     Comparison,
@@ -33,7 +33,7 @@ from antbench.report.figures.convergence import convergence_figure
 from antbench.report.figures.distributions import distributed_metrics, distribution_figure
 from antbench.report.figures.gallery import gallery_figure
 from antbench.report.figures.overview import overview_figure
-from antbench.report.figures.paths import path_overlay_figure
+from antbench.report.figures.paths import path_overlay_figure, paths_grid_figure
 from antbench.report.figures.scale import scale_builders
 from antbench.report.figures.style import FORMATS, Styles, figure_stem, slug
 from antbench.report.figures.turns import turn_histogram_figure
@@ -84,21 +84,7 @@ def _figure_builders(
             lambda: gallery_figure(results, drawn_maps),
         )
     ]
-    for key, record in sorted(results.maps.items(), key=lambda kv: (kv[1].family, kv[1].name)):
-        if key not in drawn_maps:
-            continue
-        builders.append(
-            (
-                "Paths per map",
-                f"map-{figure_stem(record.name)}",
-                f"Representative paths on {record.name}",
-                "Each planner's median-length successful trial on the map's main problem "
-                "(bold) and its other successful seeds (thin, faint); start (circle) and goal "
-                "(star) marked. The optimum is the shortest path on the "
-                "grid's moves; a continuous planner's path can be shorter." + choice.note(),
-                lambda key=key: path_overlay_figure(results, key, styles),
-            )
-        )
+    builders += _path_builders(results, styles, choice, drawn_maps)
     builders += pheromone_builders(results)
     builders += frame_builders(results, styles)
     for family in results.families:
@@ -145,6 +131,57 @@ def _figure_builders(
                 "Paired differences (label minus reference) on the same problems and seeds, with "
                 f"95% bootstrap intervals. Reference: {group.why_reference}.",
                 lambda group=group: ablation_figure(results, group, styles, seed=seed),
+            )
+        )
+    return builders
+
+
+# maps drawn large one by one, per map family: the others are in the family's small multiples
+LARGE_MAPS_PER_FAMILY = 1
+
+
+def _path_builders(
+    results: Results, styles: Styles, choice: ProblemChoice, drawn_maps: set[str]
+) -> list[Builder]:
+    """A family's maps with their paths as small multiples (a family of two maps or more), and a
+    bounded gallery of maps drawn large with each path's length and turns: per family, the map
+    of the problem where the planners differ most (`choose_problems`)."""
+    large = choose_problems(results, limit=LARGE_MAPS_PER_FAMILY * len(results.families))
+    large_maps = {results.problems[k].map_key for k in large.problems if k in results.problems}
+    ordered = sorted(
+        (kv for kv in results.maps.items() if kv[0] in drawn_maps),
+        key=lambda kv: (kv[1].family, kv[1].name),
+    )
+    builders: list[Builder] = []
+    for family in results.families:
+        keys = [key for key, record in ordered if record.family == family]
+        if len(keys) < 2:
+            continue
+        builders.append(
+            (
+                "Paths per family",
+                f"paths-{figure_stem(family)}",
+                f"Paths on the {family} maps",
+                "Each map of the family with each planner's median-length successful trial on "
+                "its main problem (bold) and its other successful seeds (thin, faint); start "
+                "(circle) and goal (star) marked. Lengths and turns per map are in the per-map "
+                "table; the maps drawn large below give them in their legends." + choice.note(),
+                lambda keys=keys, family=family: paths_grid_figure(results, keys, styles, family),
+            )
+        )
+    for key, record in ordered:
+        if key not in large_maps:
+            continue
+        builders.append(
+            (
+                "Paths per map",
+                f"map-{figure_stem(record.name)}",
+                f"Representative paths on {record.name}",
+                "Each planner's median-length successful trial on the map's main problem "
+                "(bold) and its other successful seeds (thin, faint); start (circle) and goal "
+                "(star) marked. The optimum is the shortest path on the "
+                "grid's moves; a continuous planner's path can be shorter." + large.note(),
+                lambda key=key: path_overlay_figure(results, key, styles),
             )
         )
     return builders

@@ -9,7 +9,12 @@ from collections.abc import Callable, Sequence
 from matplotlib.figure import Figure
 
 from antbench.report.bounded import ProblemChoice
-from antbench.report.figures.anytime import anytime_figure, budget_axis, budget_figure
+from antbench.report.figures.anytime import (
+    anytime_figure,
+    anytime_problems_figure,
+    budget_axis,
+    budget_figure,
+)
 from antbench.report.figures.frames import frame_labels, frame_strip_figure
 from antbench.report.figures.pheromone import field_labels, pheromone_figure, trail_note
 from antbench.report.figures.style import Styles, figure_stem
@@ -77,6 +82,14 @@ ANYTIME_CAPTION = (
     "Time is each planner's own clock from its start; in a budget sweep only each label's "
     "largest budget enters."
 )
+ANYTIME_PROBLEMS_CAPTION = (
+    "Each problem of the family as in the family's anytime figure: left of each pair, length of "
+    "the best path so far{relative} (median line, interquartile band over the trials that have a "
+    "path at that moment); right, the share of trials that have a path by then. Every panel shares "
+    "the time axis (each planner's own clock, log scale) and every right panel the share axis; "
+    '"more join later" marks a problem where a label\'s solved set grows after its first '
+    "solution, so a rise can be a slower trial joining."
+)
 BUDGET_CAPTION = (
     "Planner Arena style, from the budget sweep: left, the share of trials solved within each "
     "budget (95% Wilson intervals); right, the median length of the solved trials{relative} with "
@@ -128,6 +141,9 @@ def anytime_builders(results: Results, styles: Styles, choice: ProblemChoice) ->
                     lambda f=figure, c=chosen, w=f"{family} maps": f(results, c, styles, w),
                 )
             )
+        if kind == "Anytime":  # small multiples: one figure per family, a pair of panels a problem
+            builders += _anytime_per_problem(results, styles, choice, problems, by_problem)
+            continue
         for key in problems:
             chosen, where = by_problem[key], _problem_title(results, key)
             builders.append(
@@ -139,4 +155,34 @@ def anytime_builders(results: Results, styles: Styles, choice: ProblemChoice) ->
                     lambda f=figure, c=chosen, w=where: f(results, c, styles, w, small=True),
                 )
             )
+    return builders
+
+
+def _anytime_per_problem(
+    results: Results,
+    styles: Styles,
+    choice: ProblemChoice,
+    problems: Sequence[str],
+    by_problem: dict[str, list[TrialRecord]],
+) -> list[Builder]:
+    """The chosen problems' anytime panels, one small-multiples figure per map family of two
+    problems or more."""
+    by_family: dict[str, list[str]] = {}
+    for key in problems:
+        by_family.setdefault(results.family_of(by_problem[key][0]), []).append(key)
+    builders: list[Builder] = []
+    for family, keys in by_family.items():
+        if len(keys) < 2:  # the family's own anytime figure is its one problem's
+            continue
+        chosen = [(_problem_title(results, k), by_problem[k]) for k in keys]
+        every = [t for k in keys for t in by_problem[k]]
+        builders.append(
+            (
+                "Anytime per problem",
+                f"anytime-problems-{figure_stem(family)}",
+                f"Anytime per problem on {family} maps",
+                ANYTIME_PROBLEMS_CAPTION.format(relative=_relative(results, every)) + choice.note(),
+                lambda c=chosen, f=family: anytime_problems_figure(results, c, styles, f),
+            )
+        )
     return builders

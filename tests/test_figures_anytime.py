@@ -11,6 +11,7 @@ from report_fixtures import FixtureTrial, open_map, paired_trials, wall_map, wri
 from antbench.report.build import build_report
 from antbench.report.figures.anytime import (
     anytime_figure,
+    anytime_problems_figure,
     budget_axis,
     budget_figure,
     largest_budget,
@@ -101,6 +102,64 @@ def data_line(ax, label):
     return next(c.lines[0] for c in ax.containers if c.get_label() == label)
 
 
+def test_solved_quartiles_are_numpys_inverted_cdf_percentiles():
+    """Ties, unsolved moments (inf) and gaps (nan), columns with none solved: the same numbers as
+    np.quantile's "inverted_cdf" over each column's finite values."""
+    rng = np.random.default_rng(1)
+    for trial in range(500):
+        rows, columns = rng.integers(1, 15), rng.integers(1, 30)
+        curves = rng.choice([1.0, 1.5, 2.0, 2.25, 3.0], size=(rows, columns))
+        curves[rng.random((rows, columns)) < rng.random()] = np.inf
+        if trial % 3 == 0:
+            curves[rng.random((rows, columns)) < 0.3] = np.nan
+        share, low, mid, high = solved_quartiles(curves)
+        finite = np.isfinite(curves)
+        assert np.array_equal(share, finite.mean(axis=0))
+        for column in range(columns):
+            values = curves[finite[:, column], column]
+            got = [low[column], mid[column], high[column]]
+            if values.size:
+                expected = np.quantile(values, [0.25, 0.5, 0.75], method="inverted_cdf")
+                assert got == expected.tolist()
+            else:
+                assert np.isnan(got).all()
+
+
+@pytest.fixture(scope="module")
+def one_family(tmp_path_factory):
+    """Three trap maps (one family), the candidate failing its seed 2 on each."""
+    maps = [wall_map("wall-a"), wall_map("wall-b", size=14), wall_map("wall-c", size=16)]
+    trials = paired_trials(maps, range(6), length_shift=1.0, candidate_fails=[2])
+    return write_store(tmp_path_factory.mktemp("family") / "family.db", trials)
+
+
+def test_anytime_per_problem_is_one_figure_of_small_multiples_per_family(one_family, tmp_path):
+    results = load_results(one_family)
+    by_problem: dict[str, list] = {}
+    for t in results.trials:
+        by_problem.setdefault(t.problem_key, []).append(t)
+    problems = [(f"p{i}", trials) for i, trials in enumerate(by_problem.values())]
+    figure = anytime_problems_figure(results, problems, Styles(results.labels), "trap")
+    assert len(figure.axes) == 2 * len(problems) == 6  # a pair of panels per problem
+    cost_axes, share_axes = figure.axes[0::2], figure.axes[1::2]
+    first = figure.axes[0]
+    assert all(first.get_shared_x_axes().joined(first, ax) for ax in figure.axes)  # one time axis
+    assert all(share_axes[0].get_shared_y_axes().joined(share_axes[0], ax) for ax in share_axes)
+    assert [ax.get_title() for ax in share_axes] == ["solved fraction"] * 3
+    assert all(ax.get_title().startswith("best length") for ax in cost_axes)
+    (legend,) = figure.legends  # one legend for every panel, each label once
+    assert [t.get_text() for t in legend.get_texts()] == results.labels
+    texts = [t.get_text() for t in figure.texts if t is not figure._suptitle]
+    assert texts == [f"p{i} (n=6 per label)" for i in range(3)]
+    assert figure.get_suptitle() == "Anytime per problem: trap maps"
+    # only the bottom row labels its time axis (two problems to a row: the third's, the second's)
+    labelled = [bool(ax.get_xlabel()) for ax in figure.axes]
+    assert labelled == [False, False, True, True, True, True]
+    names = {p.name for p in build_report(one_family, tmp_path / "report")}
+    assert "anytime-problems-trap.png" in names
+    assert not any(n.startswith("anytime-problem-") for n in names)
+
+
 def test_budget_figure_is_the_solved_fraction_per_budget(sweep):
     results = load_results(sweep)
     assert budget_axis(results.trials) == "seconds"
@@ -122,7 +181,8 @@ def test_budget_figure_needs_a_sweep(plain):
 def test_report_draws_budget_figures_only_for_a_sweep(sweep, plain, tmp_path):
     names = {p.name for p in build_report(sweep, tmp_path / "sweep")}
     assert {"anytime-trap.png", "anytime-random.png", "budget-trap.png"} <= names
-    assert sum(n.startswith("anytime-problem-") for n in names) == 2
+    # one problem per family: the family's anytime figure is that problem's, none drawn again
+    assert not any(n.startswith("anytime-problem") for n in names)
     assert sum(n.startswith("budget-problem-") for n in names) == 2
     md = (tmp_path / "sweep" / "report.md").read_text()
     assert "### Budget" in md and "Planner Arena style" in md and "### Anytime" in md

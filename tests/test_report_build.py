@@ -17,6 +17,7 @@ from report_fixtures import (
 )
 
 from antbench.benchmarks.cli import main
+from antbench.report import build as report_build
 from antbench.report import views
 from antbench.report.build import build_report
 from antbench.report.errors import ReportError
@@ -54,13 +55,10 @@ def test_report_files_exist(built):
                 "convergence-trap", "distributions-random", "distributions-trap",
                 "turn-angles", "ablation-aco-modified", "anytime-random",
                 "anytime-trap"}  # fmt: skip
-    # one anytime figure per problem; no budget figure (no sweep), no pheromone (none stored),
-    # no frame strip (the fixture stores no colony frames)
-    per_problem = {p for p in pngs if p.startswith("anytime-problem-")}
-    assert {p.rsplit("-", 1)[0] for p in per_problem} == {
-        "anytime-problem-open-10", "anytime-problem-wall-12"
-    }  # fmt: skip
-    assert set(pngs) - per_problem == expected
+    # one problem per family: its family's anytime figure is the problem's and its map is drawn
+    # large, so no small multiples (per family, of two problems or more); no budget figure (no
+    # sweep), no pheromone (none stored), no frame strip (the fixture stores no colony frames)
+    assert set(pngs) == expected
     for name in ("by_family.csv", "by_map.csv", "comparisons.csv"):
         assert (out / "tables" / name).is_file()
 
@@ -417,13 +415,16 @@ def test_a_store_where_no_run_found_a_path_still_reports(tmp_path):
     assert (out / "figures" / "convergence-inline.png").stat().st_size > 0
 
 
-def test_maps_whose_names_look_alike_get_a_figure_each(tmp_path):
+def test_maps_whose_names_look_alike_get_a_figure_each(tmp_path, monkeypatch):
     """Maps named `w/1` and `w-1` shared one figure file, so one section showed the other map
     (issue 25, case 6); and on a case-insensitive file system so would `W-1` and `w-1`."""
     names = ["w/1", "w-1", "W-1", "w-1-" + "0" * 16]
     maps = [wall_map(name=name, size=12 + i) for i, name in enumerate(names)]
     db = write_store(tmp_path / "r.db", paired_trials(maps, range(3)))
     out = tmp_path / "out"
+    # one family: every map drawn large (by default one per family is, the others in the
+    # family's small multiples), so that each map's own file is checked
+    monkeypatch.setattr(report_build, "LARGE_MAPS_PER_FAMILY", len(names))
     build_report(db, out)
     figures = sorted(p.name for p in (out / "figures").glob("map-*.png"))
     assert len(figures) == len(names), figures

@@ -63,14 +63,19 @@ def test_the_report_of_a_large_store_has_bounded_per_problem_figures(large_store
     out = tmp_path / "report"
     build_report(large_store, out)
     figures = {p.stem for p in (out / "figures").glob("*.png")}
-    per_map = {s for s in figures if s.startswith("map-")}
-    per_problem = {s for s in figures if s.startswith("anytime-problem-")}
-    assert len(per_map) == len(per_problem) == MAX_PROBLEM_FIGURES < 32
+    # the chosen problems as small multiples, one figure per family (anytime panels, maps with
+    # their paths), and one map per family drawn large
+    assert {s for s in figures if s.startswith(("map-", "anytime-problem", "paths-"))} == {
+        "map-open-00", "map-wall-03", "anytime-problems-random", "anytime-problems-trap",
+        "paths-random", "paths-trap",
+    }  # fmt: skip
     page = (out / "index.html").read_text()
     assert page.count("data:image/png;base64,") == len(figures)  # few enough: embedded
     assert "drawn one by one: per map family" in page
+    assert f"One of the {MAX_PROBLEM_FIGURES} of the store" in page  # the small multiples'
+    assert "One of the 2 of the store" in page  # the maps drawn large
     markdown = (out / "report.md").read_text()
-    assert markdown.count("](figures/map-") == MAX_PROBLEM_FIGURES
+    assert markdown.count("](figures/map-") == 2
     # every problem is still in the per-map table
     by_map = (out / "tables" / "by_map.csv").read_text().splitlines()
     assert len(by_map) == 1 + 32 * 2

@@ -81,18 +81,28 @@ def _curves(results: Results, trials: Sequence[TrialRecord]) -> tuple[dict, dict
     return by_label, optima
 
 
+QUARTILES = (0.25, 0.5, 0.75)
+
+
 def solved_quartiles(curves: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Per column (a moment): the solved share, and the 25th, 50th and 75th percentiles of the
-    finite values (the trials that have a path then); nan where none has."""
+    finite values (the trials that have a path then); nan where none has.
+
+    The percentiles are numpy's "inverted_cdf" ones (of k values sorted, the ceil(k q)-th), taken
+    from one sort of every column at once: np.nanquantile along an axis with gaps runs a Python
+    call per column, which was a third of drawing an anytime figure."""
+    curves = np.asarray(curves, dtype=float)
     finite = np.isfinite(curves)
-    share = finite.mean(axis=0) if curves.shape[0] else np.zeros(curves.shape[1])
-    values = np.where(finite, curves, np.nan)
+    count = finite.sum(axis=0)
+    share = count / curves.shape[0] if curves.shape[0] else np.zeros(curves.shape[1])
+    ordered = np.sort(np.where(finite, curves, np.inf), axis=0)  # the unsolved sort last
     out = np.full((3, curves.shape[1]), np.nan)
-    some = finite.any(axis=0)
-    if some.any():
-        out[:, some] = np.nanquantile(
-            values[:, some], [0.25, 0.5, 0.75], axis=0, method="inverted_cdf"
-        )
+    some = count > 0
+    columns = np.flatnonzero(some)
+    for row, q in enumerate(QUARTILES):
+        # k q is exact (k an integer, q a binary fraction): ceil(k q) - 1 is numpy's index
+        index = np.clip(np.ceil(count[some] * q).astype(int) - 1, 0, None)
+        out[row, some] = ordered[index, columns]
     return share, out[0], out[1], out[2]
 
 
@@ -125,6 +135,40 @@ def _small_figure() -> Figure:
     return fixed_figure(*SMALL, left=0.62, right=0.1, bottom=0.48, top=0.5, gap=0.78, columns=2)
 
 
+def _draw_anytime(
+    cost_ax: Any,
+    share_ax: Any,
+    labels: Sequence[str],
+    by_label: dict[str, list[LengthCurve]],
+    styles: Styles,
+    grid: np.ndarray,
+) -> list[str]:
+    """One set of trials' best length (median line, interquartile band) on `cost_ax` and solved
+    share on `share_ax` over the time `grid`, in `labels` order; returns the labels whose solved
+    set grows ("label (a to b of n)")."""
+    growing: list[str] = []
+    for label in [lb for lb in labels if lb in by_label]:
+        curves = np.array([step_values(c.seconds, c.best_length, grid) for c in by_label[label]])
+        share, low, mid, high = solved_quartiles(curves)
+        n = len(curves)
+        cost_ax.plot(grid, mid, linewidth=1.8, label=f"{label} (n={n})", **styles.line(label))
+        cost_ax.fill_between(grid, low, high, color=styles.colour(label), alpha=0.18, linewidth=0)
+        share_ax.plot(grid, share, linewidth=1.8, label=label, **styles.line(label))
+        joined = solved_set_growth(share, n)
+        if joined is not None:
+            growing.append(f"{label} ({joined[0]} to {joined[1]} of {n})")
+    return growing
+
+
+def _time_grid(curves: Sequence[LengthCurve]) -> np.ndarray | None:
+    """TIME_POINTS moments, log-spaced over the curves' positive times (None: none has one)."""
+    seconds = np.concatenate([c.seconds for c in curves] or [np.zeros(0)])
+    positive = seconds[np.isfinite(seconds) & (seconds > 0)]
+    if positive.size == 0:
+        return None
+    return np.geomspace(positive.min(), positive.max() * 1.0001, TIME_POINTS)
+
+
 def anytime_figure(
     results: Results,
     trials: Sequence[TrialRecord],
@@ -137,24 +181,12 @@ def anytime_figure(
     one family); None when no trace has a positive time."""
     trials = largest_budget(trials)
     by_label, optima = _curves(results, trials)
-    seconds = np.concatenate([c.seconds for cs in by_label.values() for c in cs] or [np.zeros(0)])
-    positive = seconds[np.isfinite(seconds) & (seconds > 0)]
-    if positive.size == 0:
+    grid = _time_grid([c for cs in by_label.values() for c in cs])
+    if grid is None:
         return None
-    grid = np.geomspace(positive.min(), positive.max() * 1.0001, TIME_POINTS)
     figure = _small_figure() if small else new_figure(*LARGE)
     cost_ax, share_ax = figure.subplots(1, 2, sharex=True)
-    growing: list[str] = []
-    for label in [lb for lb in results.labels if lb in by_label]:
-        curves = np.array([step_values(c.seconds, c.best_length, grid) for c in by_label[label]])
-        share, low, mid, high = solved_quartiles(curves)
-        n = len(curves)
-        cost_ax.plot(grid, mid, linewidth=1.8, label=f"{label} (n={n})", **styles.line(label))
-        cost_ax.fill_between(grid, low, high, color=styles.colour(label), alpha=0.18, linewidth=0)
-        share_ax.plot(grid, share, linewidth=1.8, label=label, **styles.line(label))
-        joined = solved_set_growth(share, n)
-        if joined is not None:
-            growing.append(f"{label} ({joined[0]} to {joined[1]} of {n})")
+    growing = _draw_anytime(cost_ax, share_ax, results.labels, by_label, styles, grid)
     cost_ax.set_ylabel("best path length / grid optimum" if optima else "best path length")
     figure.suptitle(where, fontsize=10 if small else 12)
     title = "best length of the solved trials"
@@ -287,3 +319,92 @@ def _budget_curves(
     line = styles.line(label)["linestyle"]
     share_ax.errorbar(budgets, share, yerr=share_err, label=label, linestyle=line, **common)
     cost_ax.errorbar(budgets, mid, yerr=err, label=label, linestyle=line, **common)
+
+
+# inches: one problem's pair of panels in a family's small multiples, and the room around them
+CELL_WIDTH, CELL_HEIGHT, PANEL_GAP, CELL_GAP = 7.5, 2.25, 0.72, 0.55
+MARGIN_LEFT, MARGIN_RIGHT, MARGIN_BOTTOM, TITLE_ROOM = 0.62, 0.12, 0.2, 0.4
+PROBLEMS_PER_ROW, LEGEND_COLUMNS = 2, 4
+LEGEND_LINE = 0.22  # inches per line of the legend (its title's and each row of labels)
+
+
+def _problem_n(curves: dict[str, list[LengthCurve]]) -> str:
+    """ "n=10 per label", or the range when the labels ran different numbers of trials."""
+    counts = sorted({len(c) for c in curves.values()})
+    return f"n={counts[0]}" if len(counts) == 1 else f"n={counts[0]}-{counts[-1]}"
+
+
+def anytime_problems_figure(
+    results: Results,
+    problems: Sequence[tuple[str, Sequence[TrialRecord]]],
+    styles: Styles,
+    family: str,
+) -> Figure | None:
+    """Small multiples: one pair of panels (best length, solved share) per problem of a family,
+    PROBLEMS_PER_ROW problems to a row, on one time axis shared by every panel and one solved-share
+    axis, with one legend; in place of a figure per problem, which drew the same axes, ticks and
+    legend once per problem. None when no trace has a positive time."""
+    drawn = []
+    for where, trials in problems:
+        by_label, optima = _curves(results, largest_budget(trials))
+        drawn.append((where, by_label, optima))
+    grid = _time_grid([c for _, by_label, _ in drawn for cs in by_label.values() for c in cs])
+    if grid is None:
+        return None
+    labels = [lb for lb in results.labels if any(lb in by_label for _, by_label, _ in drawn)]
+    legend_rows = math.ceil(len(labels) / LEGEND_COLUMNS)
+    top = TITLE_ROOM + LEGEND_LINE * (legend_rows + 1) + 0.15
+    per_row = min(PROBLEMS_PER_ROW, len(drawn))
+    rows = math.ceil(len(drawn) / per_row)
+    width = MARGIN_LEFT + per_row * CELL_WIDTH + (per_row - 1) * CELL_GAP + MARGIN_RIGHT
+    height = top + rows * CELL_HEIGHT + MARGIN_BOTTOM
+    figure = Figure(figsize=(width, height))
+    panel_w = (CELL_WIDTH - MARGIN_LEFT - PANEL_GAP) / 2
+    panel_h = CELL_HEIGHT - 0.85  # below: ticks' room; above: the panels' and problem's titles
+    first_share = None
+    first_cost = None
+    for index, (where, by_label, optima) in enumerate(drawn):
+        row, column = divmod(index, per_row)
+        x0 = MARGIN_LEFT + column * (CELL_WIDTH + CELL_GAP)
+        y0 = height - top - (row + 1) * CELL_HEIGHT + 0.3
+        cost_ax = figure.add_axes(
+            (x0 / width, y0 / height, panel_w / width, panel_h / height), sharex=first_cost
+        )
+        share_ax = figure.add_axes(
+            ((x0 + panel_w + PANEL_GAP) / width, y0 / height, panel_w / width, panel_h / height),
+            sharex=cost_ax, sharey=first_share,
+        )  # fmt: skip
+        first_cost = first_cost or cost_ax
+        first_share = first_share or share_ax
+        growing = _draw_anytime(cost_ax, share_ax, results.labels, by_label, styles, grid)
+        figure.text(
+            (x0 + panel_w + PANEL_GAP / 2) / width, (y0 + panel_h + 0.3) / height,
+            f"{where} ({_problem_n(by_label)} per label)", ha="center", va="bottom", fontsize=9,
+        )  # fmt: skip
+        title = "best length" + (" (more join later)" if growing else "")
+        # a title at a given height: matplotlib places a free one by measuring the axes' ticks
+        cost_ax.set_title(title, fontsize=8.5, y=1.0, pad=3)
+        share_ax.set_title("solved fraction", fontsize=8.5, y=1.0, pad=3)
+        cost_ax.set_ylabel("length / optimum" if optima else "length", fontsize=8.5)
+        last_row = index + per_row >= len(drawn)
+        for ax in (cost_ax, share_ax):
+            ax.set_xscale("log")
+            ax.grid(True, alpha=0.3)
+            ax.tick_params(labelsize=8, labelbottom=last_row)
+            if last_row:
+                ax.set_xlabel("time, s (log scale)", fontsize=8.5)
+    first_share.set_ylim(-0.02, 1.05)
+    log_ticks(first_cost.xaxis)
+    handles = {}
+    for ax in figure.axes:
+        for handle, text in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(text.split(" (n=")[0], handle)
+    figure.suptitle(
+        f"Anytime per problem: {family} maps", fontsize=11, y=1 - 0.08 / height, va="top"
+    )
+    figure.legend(
+        list(handles.values()), list(handles), loc="upper center", fontsize="small",
+        ncols=min(LEGEND_COLUMNS, len(handles)), bbox_to_anchor=(0.5, 1 - TITLE_ROOM / height),
+        title="median (line) and interquartile band", title_fontsize="small",
+    )  # fmt: skip
+    return figure

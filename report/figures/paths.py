@@ -7,14 +7,15 @@ lucky or unlucky seed does not speak for the planner.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import math
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from antbench.report.figures.style import Styles, fixed_figure
-from antbench.report.mapplot import draw_map, side_legend, wrapped_title
+from antbench.report.mapplot import draw_map, legend_label, side_legend, wrapped_title
 from antbench.results.reader import MapRecord, ProblemRecord, Results, TrialRecord
 
 
@@ -154,3 +155,74 @@ def _draw_every_seed(
             path[:, 1], path[:, 0], color=styles.colour(trial.planner_label), alpha=0.15,
             linewidth=0.8, zorder=2, label="_every seed",
         )  # fmt: skip
+
+
+# inches: a map's panel in a family's small multiples, the room for its title above it, the
+# gap between panels and the room for the shared legend's rows; panels to a row at most
+GRID_PANEL, GRID_TITLE, GRID_GAP, GRID_LEGEND_LINE, GRID_COLUMNS = 2.7, 0.42, 0.18, 0.17, 4
+GRID_TITLE_WIDTH = 38  # characters of a panel's title per line at 8 points
+
+
+def paths_grid_figure(
+    results: Results, map_keys: Sequence[str], styles: Styles, family: str
+) -> Figure | None:
+    """Small multiples: every map of `map_keys` (one family) with each label's representative
+    path (bold) and its other successful seeds (thin, faint) on its main problem, start and goal
+    marked, GRID_COLUMNS maps to a row, one legend for all; no axis ticks (the cells' numbers
+    are in the map's own figure). Lengths and turns are the per-map table's. None when no map
+    has a main problem."""
+    drawn = []
+    for key in map_keys:
+        problem = main_problem(results, key)
+        if problem is not None:
+            drawn.append((results.maps[key], problem))
+    if not drawn:
+        return None
+    columns = min(GRID_COLUMNS, len(drawn))
+    # the legend's lines at most (every label, start and goal; a long label wraps), by columns
+    lines = sum(legend_label(t).count("\n") + 1 for t in [*results.labels, "start", "goal"])
+    top = 0.45 + GRID_LEGEND_LINE * math.ceil(lines / columns) + 0.1
+    rows = math.ceil(len(drawn) / columns)
+    cell = GRID_PANEL + GRID_TITLE
+    width = columns * GRID_PANEL + (columns + 1) * GRID_GAP
+    height = top + rows * (cell + GRID_GAP)
+    figure = Figure(figsize=(width, height))
+    handles: dict[str, object] = {}
+    for index, (record, problem) in enumerate(drawn):
+        row, column = divmod(index, columns)
+        x0 = GRID_GAP + column * (GRID_PANEL + GRID_GAP)
+        y0 = height - top - (row + 1) * (cell + GRID_GAP) + GRID_GAP
+        ax = figure.add_axes((x0 / width, y0 / height, GRID_PANEL / width, GRID_PANEL / height))
+        chosen = representative_trials(results, problem.problem_key)
+        loaded = results.paths(t.trial_key for t in chosen.values())
+        paths = {
+            label: loaded[t.trial_key]
+            for label, t in chosen.items()
+            if t.trial_key in loaded and len(loaded[t.trial_key])
+        }
+        _draw(ax, record, paths, problem, "", styles)
+        _draw_every_seed(ax, results, problem, chosen, styles)
+        optimum = "" if problem.optimal_cost is None else f", optimum {problem.optimal_cost:.2f}"
+        query = "" if problem.name == record.name else f": {problem.name}"
+        title = wrapped_title(f"{record.name}{query}{optimum}", GRID_TITLE_WIDTH)
+        ax.set_title(title, fontsize=8, y=1.0, pad=3)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_xlabel("")
+        ax.set_ylabel("")
+        for line in ax.get_lines():
+            text = str(line.get_label())
+            if text in ("start", "goal"):  # smaller start and goal on a small map
+                line.set_markersize(line.get_markersize() * 0.7)
+            if not text.startswith("_"):
+                handles.setdefault(text, line)
+    ordered = [lb for lb in results.labels if lb in handles] + [
+        t for t in ("start", "goal") if t in handles
+    ]
+    figure.suptitle(f"Paths on the {family} maps", fontsize=11, y=1 - 0.08 / height, va="top")
+    figure.legend(
+        [handles[t] for t in ordered], [legend_label(t) for t in ordered], loc="upper center",
+        fontsize="small", ncols=min(columns, len(ordered)),
+        bbox_to_anchor=(0.5, 1 - 0.36 / height),
+    )  # fmt: skip
+    return figure
