@@ -11,12 +11,14 @@ strip. Nothing here runs a planner.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from antbench.report.figures.pheromone import field_labels, pheromone_runs
-from antbench.report.figures.style import Styles, new_figure
+from antbench.report.figures.style import Styles
 from antbench.report.mapplot import draw_map
 from antbench.results.fields import FRAME_ITERATIONS, FRAMES
 from antbench.results.reader import MapRecord, Results, TrialRecord
@@ -50,14 +52,44 @@ def frames_of(results: Results, trial: TrialRecord, width: int) -> list[tuple[in
     return out
 
 
-def _best_length(results: Results, trial: TrialRecord, k: int) -> float:
-    """The stored trace's best length after iteration k (inf before a first path)."""
+def _best_lengths(results: Results, trial: TrialRecord) -> Callable[[int], float]:
+    """k -> the stored trace's best length after iteration k (inf before a first path; nan for
+    an iteration the trace does not hold), the trace read once."""
     curve = results.length_curves([trial.trial_key]).get(trial.trial_key)
     if curve is None or not len(curve.iteration):
-        return math.nan
+        return lambda k: math.nan
     at = dict(zip(curve.iteration.astype(int).tolist(), curve.best_length.tolist(), strict=True))
-    value = at.get(k, math.nan)
-    return math.inf if math.isnan(value) and k in at else value
+
+    def best(k: int) -> float:
+        value = at.get(k, math.nan)
+        return math.inf if math.isnan(value) and k in at else value
+
+    return best
+
+
+# inches: a frame's map, the room above it for its two-line title, the gaps, the room left of a
+# row for its map's name and right of the strip, and above it for the figure's title
+PANEL, TITLE, GAP, LEFT, TOP = 2.1, 0.42, 0.15, 0.5, 0.4
+
+
+def _strip_figure(columns: int, rows: int) -> tuple[Figure, list[list[Axes]]]:
+    """A figure of frames laid out by hand, and its rows of axes: its maps have no ticks, so the
+    room each needs is known, where a layout engine measured every one at each save."""
+    width = LEFT + columns * (PANEL + GAP)
+    height = TOP + rows * (PANEL + TITLE + GAP)
+    figure = Figure(figsize=(width, height))
+    axes = []
+    for row in range(rows):
+        y0 = (height - TOP - (row + 1) * (PANEL + TITLE + GAP) + GAP) / height
+        axes.append(
+            [
+                figure.add_axes(
+                    ((LEFT + c * (PANEL + GAP)) / width, y0, PANEL / width, PANEL / height)
+                )
+                for c in range(columns)
+            ]
+        )
+    return figure, axes
 
 
 def frame_strip_figure(
@@ -71,15 +103,15 @@ def frame_strip_figure(
     if not drawn:
         return None
     columns = max(len(d[2]) for d in drawn)
-    figure = new_figure(2.4 * columns, 2.7 * len(drawn))
-    axes = figure.subplots(len(drawn), columns, squeeze=False)
+    figure, axes = _strip_figure(columns, len(drawn))
     for row, (record, trial, frames) in zip(axes, drawn, strict=True):
         problem = results.problems[trial.problem_key]
+        best = _best_lengths(results, trial)
         for ax in row[len(frames) :]:
             ax.set_axis_off()
         for index, (ax, (k, path)) in enumerate(zip(row, frames, strict=False)):
             last = index == len(frames) - 1
-            length = _best_length(results, trial, k)
+            length = best(k)
             draw_map(ax, record.grid(), start=problem.start, goal=problem.goal)
             if len(path):
                 ax.plot(path[:, 1], path[:, 0], linewidth=1.6, zorder=3, **styles.line(label))
@@ -93,5 +125,8 @@ def frame_strip_figure(
                 if line.get_marker() in ("o", "*"):
                     line.set_markersize(line.get_markersize() * 0.6)
         row[0].set_ylabel(f"{record.name}\nseed {trial.seed}", fontsize=8)
-    figure.suptitle(f"{label}: best path so far over the iterations", fontsize=10)
+    figure.suptitle(
+        f"{label}: best path so far over the iterations", fontsize=10,
+        y=1 - 0.1 / figure.get_figheight(), va="top",
+    )  # fmt: skip
     return figure

@@ -24,7 +24,7 @@ from matplotlib.patheffects import withStroke
 
 from antbench.maps.grid import GridMap
 from antbench.report.figures.paths import largest_per_family, representative_trials
-from antbench.report.figures.style import log_ticks, new_figure
+from antbench.report.figures.style import log_ticks
 from antbench.report.mapplot import draw_map
 from antbench.results.fields import PHEROMONE
 from antbench.results.reader import MapRecord, Results, TrialRecord
@@ -138,11 +138,18 @@ def trail_note(results: Results, label: str, with_field: set[str]) -> str:
     )
 
 
-def colour_bar(figure: Figure, image: AxesImage, ax: Axes | list[Axes]) -> None:
-    """The field's colour bar, its scale named (log or linear; one value: that value)."""
+def colour_bar(
+    figure: Figure, image: AxesImage, ax: Axes | list[Axes], cax: Axes | None = None
+) -> None:
+    """The field's colour bar, its scale named (log or linear; one value: that value); in `cax`
+    when given (a figure laid out by hand), else beside `ax`."""
     scale = image.norm
     kind = "log" if isinstance(scale, LogNorm) else "linear"
-    bar = figure.colorbar(image, ax=ax, label=f"pheromone into the cell ({kind})", shrink=0.9)
+    label = f"pheromone into the cell ({kind})"
+    if cax is not None:
+        bar = figure.colorbar(image, cax=cax, label=label)
+    else:
+        bar = figure.colorbar(image, ax=ax, label=label, shrink=0.9)
     if isinstance(scale, LogNorm):
         log_ticks(bar.ax.yaxis)
     elif scale.vmin == 0.0:  # one value: the trail
@@ -190,15 +197,29 @@ def pheromone_figure(results: Results, label: str, with_field: set[str]) -> Figu
         return None
     columns = min(COLUMNS, len(panels))
     rows = math.ceil(len(panels) / columns)
-    figure = new_figure(4.4 * columns, 3.6 * rows)
-    axes = figure.subplots(rows, columns, squeeze=False)
-    for ax in axes.flat[len(panels) :]:
-        ax.set_axis_off()
-    for ax, (record, trial) in zip(axes.flat, panels, strict=False):
+    cell_w, cell_h = MAP_LEFT + MAP + BAR_GAP + BAR + BAR_ROOM, MAP_TOP + MAP + MAP_BOTTOM
+    width, height = columns * cell_w, rows * cell_h
+    figure = Figure(figsize=(width, height))  # laid out by hand: see below
+
+    def box(x: float, y: float, w: float, h: float) -> tuple[float, float, float, float]:
+        return (x / width, y / height, w / width, h / height)
+
+    for index, (record, trial) in enumerate(panels):
+        row, column = divmod(index, columns)
+        x0, y0 = column * cell_w + MAP_LEFT, height - (row + 1) * cell_h + MAP_BOTTOM
+        ax = figure.add_axes(box(x0, y0, MAP, MAP))
         image = _panel(ax, results, record, trial)
         if image is not None:  # each field on its own range: a colour bar per panel
-            colour_bar(figure, image, ax)
+            bar = figure.add_axes(box(x0 + MAP + BAR_GAP, y0 + 0.05 * MAP, BAR, 0.9 * MAP))
+            colour_bar(figure, image, ax, cax=bar)
     return figure
+
+
+# inches: a panel's map box and the room around it for its ticks, labels and title, its colour
+# bar and the bar's tick labels and name: a layout fixed by hand, where the layout engine
+# measured every tick label of the three maps and bars at each save
+MAP, MAP_LEFT, MAP_BOTTOM, MAP_TOP = 3.0, 0.6, 0.5, 0.5  # the title: two lines
+BAR, BAR_GAP, BAR_ROOM = 0.15, 0.12, 0.95
 
 
 def _panel(ax: Axes, results: Results, record: MapRecord, trial: TrialRecord) -> AxesImage | None:

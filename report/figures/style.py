@@ -192,6 +192,9 @@ def fixed_figure(
 
 
 FORMATS = ("png", "svg", "pdf")
+# zlib level of the PNG files: 3 instead of Pillow's 6 made encoding a third cheaper (it was a
+# sixth of drawing the default report's figures) for files about a tenth larger
+PNG_COMPRESSION = 3
 
 
 def save(
@@ -206,7 +209,8 @@ def save(
         path = folder / f"{stem}.{fmt}"
         # a fixed salt for the SVG's element ids: the same store gives byte-identical files
         with rc_context({"svg.hashsalt": stem}):
-            figure.savefig(path, format=fmt, dpi=150, metadata=_metadata(fmt))
+            extra = {"pil_kwargs": {"compress_level": PNG_COMPRESSION}} if fmt == "png" else {}
+            figure.savefig(path, format=fmt, dpi=150, metadata=_metadata(fmt), **extra)
         figure.set_layout_engine("none")
         out.append(path)
     return out
