@@ -142,9 +142,9 @@ def test_anytime_per_problem_is_one_figure_of_small_multiples_per_family(one_fam
     figure = anytime_problems_figure(results, problems, Styles(results.labels), "trap")
     assert len(figure.axes) == 2 * len(problems) == 6  # a pair of panels per problem
     cost_axes, share_axes = figure.axes[0::2], figure.axes[1::2]
-    first = figure.axes[0]
-    assert all(first.get_shared_x_axes().joined(first, ax) for ax in figure.axes)  # one time axis
-    assert all(share_axes[0].get_shared_y_axes().joined(share_axes[0], ax) for ax in share_axes)
+    assert len({ax.get_xlim() for ax in figure.axes}) == 1  # one time axis
+    assert {ax.get_xscale() for ax in figure.axes} == {"log"}
+    assert {ax.get_ylim() for ax in share_axes} == {(-0.02, 1.05)}
     assert [ax.get_title() for ax in share_axes] == ["solved fraction"] * 3
     assert all(ax.get_title().startswith("best length") for ax in cost_axes)
     (legend,) = figure.legends  # one legend for every panel, each label once

@@ -341,9 +341,9 @@ def anytime_problems_figure(
     family: str,
 ) -> Figure | None:
     """Small multiples: one pair of panels (best length, solved share) per problem of a family,
-    PROBLEMS_PER_ROW problems to a row, on one time axis shared by every panel and one solved-share
-    axis, with one legend; in place of a figure per problem, which drew the same axes, ticks and
-    legend once per problem. None when no trace has a positive time."""
+    PROBLEMS_PER_ROW problems to a row, every panel on the same time axis and every right one on
+    the same share axis, with one legend; in place of a figure per problem, which drew the same
+    axes, ticks and legend once per problem. None when no trace has a positive time."""
     drawn = []
     for where, trials in problems:
         by_label, optima = _curves(results, largest_budget(trials))
@@ -361,21 +361,14 @@ def anytime_problems_figure(
     figure = Figure(figsize=(width, height))
     panel_w = (CELL_WIDTH - MARGIN_LEFT - PANEL_GAP) / 2
     panel_h = CELL_HEIGHT - 0.85  # below: ticks' room; above: the panels' and problem's titles
-    first_share = None
-    first_cost = None
     for index, (where, by_label, optima) in enumerate(drawn):
         row, column = divmod(index, per_row)
         x0 = MARGIN_LEFT + column * (CELL_WIDTH + CELL_GAP)
         y0 = height - top - (row + 1) * CELL_HEIGHT + 0.3
-        cost_ax = figure.add_axes(
-            (x0 / width, y0 / height, panel_w / width, panel_h / height), sharex=first_cost
-        )
+        cost_ax = figure.add_axes((x0 / width, y0 / height, panel_w / width, panel_h / height))
         share_ax = figure.add_axes(
-            ((x0 + panel_w + PANEL_GAP) / width, y0 / height, panel_w / width, panel_h / height),
-            sharex=cost_ax, sharey=first_share,
-        )  # fmt: skip
-        first_cost = first_cost or cost_ax
-        first_share = first_share or share_ax
+            ((x0 + panel_w + PANEL_GAP) / width, y0 / height, panel_w / width, panel_h / height)
+        )
         growing = _draw_anytime(cost_ax, share_ax, results.labels, by_label, styles, grid)
         figure.text(
             (x0 + panel_w + PANEL_GAP / 2) / width, (y0 + panel_h + 0.3) / height,
@@ -387,14 +380,17 @@ def anytime_problems_figure(
         share_ax.set_title("solved fraction", fontsize=8.5, y=1.0, pad=3)
         cost_ax.set_ylabel("length / optimum" if optima else "length", fontsize=8.5)
         last_row = index + per_row >= len(drawn)
+        # one time range on every panel and one share range on every right panel, set on each:
+        # axes shared through matplotlib pass every change of limits to all their siblings
+        share_ax.set_ylim(-0.02, 1.05)
         for ax in (cost_ax, share_ax):
             ax.set_xscale("log")
+            ax.set_xlim(grid[0], grid[-1])
+            log_ticks(ax.xaxis)
             ax.grid(True, alpha=0.3)
             ax.tick_params(labelsize=8, labelbottom=last_row)
             if last_row:
                 ax.set_xlabel("time, s (log scale)", fontsize=8.5)
-    first_share.set_ylim(-0.02, 1.05)
-    log_ticks(first_cost.xaxis)
     handles = {}
     for ax in figure.axes:
         for handle, text in zip(*ax.get_legend_handles_labels(), strict=True):
