@@ -13,6 +13,7 @@ worker processes while the parent works out the tables) and at least the parent'
 
 from __future__ import annotations
 
+import os
 import resource
 import subprocess
 import sys
@@ -55,8 +56,11 @@ def report_in_a_process(store: Path, out: Path, every_s: float = 0.02) -> dict[s
     Returns seconds (wall, after imports), cpu_seconds (after imports, the parent's and its
     workers' user + sys), parent_cpu_seconds, whole_cpu_seconds (the whole process from its
     start, imports included, with its workers), free_two_core_seconds (see the module's
-    docstring), files, own_mb and total_mb."""
+    docstring), whole_seconds (wall of the whole process, start to exit, as `time antbench
+    report` gives it), whole_free_two_core_seconds (the bound for the whole command: the CPU
+    before the report's work, serial, plus free_two_core_seconds), files, own_mb and total_mb."""
     before = _children_cpu()
+    started = time.perf_counter()
     proc = psutil.Popen(
         [sys.executable, "-c", REPORT_IN_A_PROCESS, str(store), str(out)],
         stdout=subprocess.PIPE,
@@ -74,17 +78,41 @@ def report_in_a_process(store: Path, out: Path, every_s: float = 0.02) -> dict[s
         total_mb = max(total_mb, (own + children) / 1e6)
         time.sleep(every_s)
     stdout, _ = proc.communicate()
+    whole_seconds = time.perf_counter() - started
     assert proc.returncode == 0, stdout
     whole_cpu = _children_cpu() - before  # the report process and the workers it waited for
     seconds, parent_cpu, workers_cpu, files = stdout.split()[-4:]
     cpu = float(parent_cpu) + float(workers_cpu)
+    free_two_cores = max(cpu / 2, float(parent_cpu))
     return {
         "seconds": float(seconds),
         "cpu_seconds": cpu,
         "parent_cpu_seconds": float(parent_cpu),
         "whole_cpu_seconds": whole_cpu,
-        "free_two_core_seconds": max(cpu / 2, float(parent_cpu)),
+        "free_two_core_seconds": free_two_cores,
+        "whole_seconds": whole_seconds,
+        # the whole command on two free cores: its start and imports run in the parent alone,
+        # before the drawing workers exist
+        "whole_free_two_core_seconds": whole_cpu - cpu + free_two_cores,
         "files": int(files),
         "own_mb": own_mb,
         "total_mb": total_mb,
     }
+
+
+# the load average under which the machine counts as having two free cores for the report: its
+# own parent and two workers are not yet running when it is read
+FREE_LOAD = 0.5
+
+
+def check_on_free_cores(request, bound_s: float, target_s: float, what: str) -> str:
+    """Assert `bound_s` <= `target_s` when the run is timed and the machine is free (1-minute
+    load average under FREE_LOAD when called); otherwise say why it is only recorded. Returns the
+    sentence printed beside the figures."""
+    load = os.getloadavg()[0]
+    if request.config.getoption("benchmark_disable", False):
+        return f"{what}: smoke run, not checked"
+    if load >= FREE_LOAD:
+        return f"{what}: not checked, load average {load:.1f} (no two free cores)"
+    assert bound_s <= target_s, f"{what}: {bound_s:.1f} s on two free cores > {target_s:g} s"
+    return f"{what}: {bound_s:.1f} s <= {target_s:g} s, checked at load {load:.1f}"

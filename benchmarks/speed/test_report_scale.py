@@ -14,7 +14,9 @@ imports, wall and CPU (its drawing workers' included); the peak memory is sample
 over that process and its drawing workers (not over this test process, which holds what the
 speed suite's other benchmarks loaded). The time target is judged on two free cores: the bound
 `free_two_core_seconds` (CPU over two, at least the parent's own), printed beside the wall time
-this machine gave. Figures: docs/report.md, "Cost", and docs/results-schema.md, "Size".
+this machine gave, and checked (asserted) only in a timed run on a machine with two free cores
+(report_process.check_on_free_cores). Figures: docs/report.md, "Cost", and
+docs/results-schema.md, "Size".
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ import sqlite3
 from pathlib import Path
 
 import pytest
-from report_process import report_in_a_process
+from report_process import check_on_free_cores, report_in_a_process
 
 from antbench.benchmarks import run_suite
 from antbench.benchmarks.suite import load_suite
@@ -75,8 +77,10 @@ def test_report_of_10000_trials(benchmark, scale_store, tmp_path, request):
         f"the drawing workers {measured['total_mb']:.0f} MB (target {MAX_RSS_MB:g})"
     )
     # the page's size and the memory do not depend on the machine's load; the time does, and is
-    # recorded, not asserted. The memory asserted is the report's own process (the largest): the
-    # sum over it and its forked workers counts their shared pages once per process
+    # checked only on two free cores. The memory asserted is the report's own process (the
+    # largest): the sum over it and its forked workers counts their shared pages once per process
+    what = f"issue 23, {trials} trials within {MAX_SECONDS:g} s"
+    print(check_on_free_cores(request, measured["free_two_core_seconds"], MAX_SECONDS, what))
     assert page_mb < MAX_PAGE_MB
     assert measured["own_mb"] < MAX_RSS_MB
 

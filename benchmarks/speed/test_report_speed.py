@@ -15,8 +15,10 @@ drawn in this process (`workers=1`; by default one worker process per usable CPU
 `test_default_report_in_a_process` measures the default report as issue 22's target states it
 (within 10 s on two free cores): in a fresh process, wall and CPU time after the imports, the
 drawing workers' CPU included, and the bound on two free cores (report_process.py); recorded and
-printed against the target, not asserted (the machine is shared). Figures: docs/report.md,
-"Cost".
+printed against the target, and checked (asserted) only in a timed run on a machine with two
+free cores (report_process.check_on_free_cores: the load average before the run under 0.5), as
+the target is stated; the whole command's bound adds the CPU of Python's start and the imports,
+which run before the drawing workers exist. Figures: docs/report.md, "Cost".
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from report_process import report_in_a_process
+from report_process import check_on_free_cores, report_in_a_process
 from scipy import stats as scipy_stats
 
 from antbench.benchmarks import run_suite
@@ -142,17 +144,28 @@ def test_report_serial_baseline(benchmark, default_store, tmp_path):
     assert (tmp_path / "out" / "index.html").is_file()
 
 
-def test_default_report_in_a_process(benchmark, default_store, tmp_path):
-    """The default report as its target is stated: a fresh process, timed after its imports."""
+def test_default_report_in_a_process(benchmark, default_store, tmp_path, request):
+    """The default report as its target is stated: the whole command in a fresh process (its
+    start and imports included), and the work after its imports; the target is checked on the
+    whole command's bound on two free cores when the machine has them (check_on_free_cores)."""
     measured = benchmark.pedantic(
         report_in_a_process, (default_store, tmp_path / "out"), rounds=1, iterations=1
     )
-    benchmark.extra_info.update(measured, trials=len(load_results(default_store).trials))
+    figures = len(list((tmp_path / "out" / "figures").glob("*.png")))
+    benchmark.extra_info.update(
+        measured, trials=len(load_results(default_store).trials), figures=figures
+    )
+    checked = check_on_free_cores(
+        request, measured["whole_free_two_core_seconds"], DEFAULT_REPORT_TARGET_S,
+        "issue 22, the whole command within 10 s",
+    )  # fmt: skip
     print(
-        f"default report: {measured['seconds']:.1f} s wall here, {measured['cpu_seconds']:.1f} s "
-        f"CPU (parent {measured['parent_cpu_seconds']:.1f} s, the whole process "
-        f"{measured['whole_cpu_seconds']:.1f} s): on two free cores at least "
-        f"{measured['free_two_core_seconds']:.1f} s (target {DEFAULT_REPORT_TARGET_S:g}), peak "
-        f"RSS {measured['own_mb']:.0f} MB"
+        f"default report ({figures} figures): the whole command {measured['whole_seconds']:.1f} s "
+        f"wall here, {measured['whole_cpu_seconds']:.1f} s CPU, on two free cores at least "
+        f"{measured['whole_free_two_core_seconds']:.1f} s (target {DEFAULT_REPORT_TARGET_S:g}); "
+        f"after its imports {measured['seconds']:.1f} s wall, {measured['cpu_seconds']:.1f} s "
+        f"CPU (parent {measured['parent_cpu_seconds']:.1f} s), at least "
+        f"{measured['free_two_core_seconds']:.1f} s; peak RSS {measured['own_mb']:.0f} MB. "
+        + checked
     )
     assert (tmp_path / "out" / "index.html").is_file()
