@@ -25,10 +25,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "plugins"))
 from harness_support import (
-    INTERRUPTIBLE_ANTBENCH,
     OPEN_MAP,
     parse_trusted,
-    plugin_env,
+    start_interruptible_run,
     use_plugins,
     write_suite,
 )
@@ -148,20 +147,7 @@ def test_an_interrupt_while_a_worker_starts_ends_the_run(tmp_path, replaced, sig
     suite = _held_suite(tmp_path, release, replaced=replaced)
     db = tmp_path / "held.db"
     log = tmp_path / "stderr"  # a file: the stopped fork server holds the run's stderr open
-    run = subprocess.Popen(
-        [
-            *INTERRUPTIBLE_ANTBENCH,
-            "run",
-            "--allow-module-targets",
-            str(suite),
-            "-o",
-            str(db),
-            "--workers",
-            "1",
-        ],
-        env=plugin_env(),
-        stderr=log.open("w"),
-    )
+    run = start_interruptible_run(suite, db, 1, log.open("w"))
     server = None
     try:
         started = Path(f"{release}.started")
@@ -214,20 +200,7 @@ def test_an_interrupt_while_a_worker_warms_up_or_solves_ends_the_run(tmp_path, p
     )
     db = tmp_path / "held.db"
     log = tmp_path / "stderr"
-    run = subprocess.Popen(
-        [
-            *INTERRUPTIBLE_ANTBENCH,
-            "run",
-            "--allow-module-targets",
-            str(suite),
-            "-o",
-            str(db),
-            "--workers",
-            "2",
-        ],
-        env=plugin_env(),
-        stderr=log.open("w"),
-    )
+    run = start_interruptible_run(suite, db, 2, log.open("w"))
     try:
         started = Path(f"{release}.started")
         _until(started.exists, f"held {phase}", run)

@@ -14,11 +14,11 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent / "plugins"))
 from harness_support import (
-    INTERRUPTIBLE_ANTBENCH,
     OPEN_MAP,
     WALL_MAP,
     plugin_env,
     rows,
+    start_interruptible_run,
     write_suite,
 )
 
@@ -207,21 +207,7 @@ def test_interrupt_keeps_finished_trials_and_resume_completes(tmp_path, slow_sui
     assert not release.exists()
 
     db = tmp_path / "interrupted.db"
-    proc = subprocess.Popen(
-        [
-            *INTERRUPTIBLE_ANTBENCH,
-            "run",
-            "--allow-module-targets",
-            str(suite),
-            "-o",
-            str(db),
-            "--workers",
-            "2",
-        ],
-        env=plugin_env(),
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    proc = start_interruptible_run(suite, db, 2, subprocess.PIPE)
     held = Path(f"{release}.started")
     held.unlink(missing_ok=True)
     deadline = time.monotonic() + 300  # a bound on a hung run, not a timing assumption

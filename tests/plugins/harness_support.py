@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import os
 import sqlite3
+import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 PLUGINS = Path(__file__).resolve().parent
 REPO = PLUGINS.parents[1]
@@ -30,6 +32,18 @@ INTERRUPTIBLE_ANTBENCH = [
     "import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); "
     "os.execv(sys.executable, [sys.executable, '-m', 'antbench.benchmarks.cli', *sys.argv[1:]])",
 ]
+
+
+def start_interruptible_run(suite: Path, db: Path, workers: int, stderr: Any) -> subprocess.Popen:
+    """`antbench run` of a suite of test planners, to be interrupted by the test (its SIGINT at
+    the default, see INTERRUPTIBLE_ANTBENCH); `stderr` as subprocess.Popen takes it."""
+    command = [*INTERRUPTIBLE_ANTBENCH, "run", "--allow-module-targets", str(suite), "-o", str(db)]
+    return subprocess.Popen(
+        [*command, "--workers", str(workers)],
+        env=plugin_env(),
+        stderr=stderr,
+        text=True,
+    )
 
 
 def use_plugins() -> None:
