@@ -63,8 +63,9 @@ def _figure_builders(
     results = content.results
     choice = choose_problems(results)
     drawn_maps = {results.problems[k].map_key for k in choice.problems if k in results.problems}
-    if not choice.bounded:
-        drawn_maps |= set(results.maps)
+    if not choice.bounded:  # every map with trials (a store holds its suite's maps, and a
+        # partial run, `--only` or an interrupted one, has trials on a few of them)
+        drawn_maps |= set(results.trials_by_map)
     maps_caption = (
         "Every map of the report with the start (circle) and goal (star) of its main "
         "problem (the one with the most trials); blocked cells dark."

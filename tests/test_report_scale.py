@@ -13,6 +13,7 @@ from report_fixtures import open_map, paired_trials, wall_map, write_store
 from antbench.benchmarks.cli import main
 from antbench.report import html as report_html
 from antbench.report.bounded import MAX_PROBLEM_FIGURES, choose_problems
+from antbench.report import build as report_build
 from antbench.report.build import build_report
 from antbench.results.reader import load_results
 
@@ -113,3 +114,29 @@ def test_compare_lists_every_map_only_on_request(large_store, capsys):
     assert all(f"open-{i:02d}" in every for i in range(20))
     assert all(f"wall-{i:02d}" in every for i in range(12))
     assert "not listed" not in every
+
+
+def test_a_partial_run_draws_only_the_maps_it_has_trials_on(tmp_path, monkeypatch):
+    """A store holds its suite's maps from the start; a run with `--only` (or an interrupted one)
+    has trials on a few: the maps figure shows those, not every map of the suite (which made a
+    440-map figure of 1725x33000 pixels for the 10,000-trial suite's first 300 trials)."""
+    suite = tmp_path / "many.toml"
+    suite.write_text(
+        'name = "many"\nseeds = 1\n[budget]\nseconds = 5.0\n'
+        '[[maps]]\ngenerator = "random"\nheight = 10\nwidth = 10\nseeds = [1, 2, 3, 4, 5, 6, 7, 8]\n'
+        '[[planners]]\nplanner = "astar"\n'
+    )
+    db = tmp_path / "many.db"
+    assert main(["run", str(suite), "-o", str(db), "--only", "*s3*", "--workers", "1"]) == 0
+    results = load_results(db)
+    assert len(results.maps) == 8 and len(results.trials_by_map) == 1
+    drawn: list[set[str]] = []
+    real = report_build.gallery_figure
+
+    def recording(results, keys=None):
+        drawn.append(set(keys))
+        return real(results, keys)
+
+    monkeypatch.setattr(report_build, "gallery_figure", recording)
+    build_report(db, tmp_path / "report", workers=1)
+    assert drawn == [set(results.trials_by_map)]

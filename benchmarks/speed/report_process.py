@@ -48,10 +48,17 @@ def _children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
+def _pss(process: psutil.Process) -> int:
+    """Proportional set size: each page shared by n processes counts 1/n in each (forked drawing
+    workers share most of the parent's pages), so the sum over processes is their memory."""
+    return process.memory_full_info().pss
+
+
 def report_in_a_process(store: Path, out: Path, every_s: float = 0.02) -> dict[str, float]:
     """Build the report in a fresh Python process; sample (every `every_s`) the largest resident
     memory of that process alone and of it with its drawing workers. Summing the workers' RSS
-    counts the pages they share with it (forked) once per process: an upper bound.
+    counts the pages they share with it (forked) once per process: an upper bound; summing their
+    proportional set sizes (PSS) counts each page once: the memory the report holds.
 
     Returns seconds (wall, after imports), cpu_seconds (after imports, the parent's and its
     workers' user + sys), parent_cpu_seconds, whole_cpu_seconds (the whole process from its
@@ -66,16 +73,19 @@ def report_in_a_process(store: Path, out: Path, every_s: float = 0.02) -> dict[s
         stdout=subprocess.PIPE,
         text=True,
     )
-    own_mb = total_mb = 0.0
+    own_mb = total_mb = pss_mb = 0.0
     while proc.poll() is None:
         try:
+            workers = proc.children(recursive=True)
             own = proc.memory_info().rss
-            children = sum(c.memory_info().rss for c in proc.children(recursive=True))
+            children = sum(c.memory_info().rss for c in workers)
+            pss = _pss(proc) + sum(_pss(c) for c in workers)
         except psutil.Error:  # a worker that ended between the listing and the read
             time.sleep(every_s)
             continue
         own_mb = max(own_mb, own / 1e6)
         total_mb = max(total_mb, (own + children) / 1e6)
+        pss_mb = max(pss_mb, pss / 1e6)
         time.sleep(every_s)
     stdout, _ = proc.communicate()
     whole_seconds = time.perf_counter() - started
@@ -97,6 +107,7 @@ def report_in_a_process(store: Path, out: Path, every_s: float = 0.02) -> dict[s
         "files": int(files),
         "own_mb": own_mb,
         "total_mb": total_mb,
+        "pss_mb": pss_mb,
     }
 
 

@@ -68,21 +68,24 @@ def test_report_of_10000_trials(benchmark, scale_store, tmp_path, request):
         index_html_mb=page_mb,
         peak_rss_mb=measured["own_mb"],
         peak_rss_with_workers_mb=measured["total_mb"],
+        peak_pss_with_workers_mb=measured["pss_mb"],
     )
     print(
         f"report of {trials} trials: {seconds:.1f} s wall here, {measured['cpu_seconds']:.1f} s "
         f"CPU (parent {measured['parent_cpu_seconds']:.1f} s): on two free cores at least "
         f"{measured['free_two_core_seconds']:.1f} s (target {MAX_SECONDS:g}), index.html "
         f"{page_mb:.1f} MB (target {MAX_PAGE_MB:g}), peak RSS {measured['own_mb']:.0f} MB, with "
-        f"the drawing workers {measured['total_mb']:.0f} MB (target {MAX_RSS_MB:g})"
+        f"the drawing workers {measured['total_mb']:.0f} MB (shared pages counted per process), "
+        f"peak PSS with the workers {measured['pss_mb']:.0f} MB (target {MAX_RSS_MB:g})"
     )
     # the page's size and the memory do not depend on the machine's load; the time does, and is
-    # checked only on two free cores. The memory asserted is the report's own process (the
-    # largest): the sum over it and its forked workers counts their shared pages once per process
+    # checked only on two free cores. The memory asserted is the report's whole: the peak of the
+    # proportional set sizes of its process and its forked drawing workers summed (each shared
+    # page once); their RSS summed counts the shared pages once per process
     what = f"issue 23, {trials} trials within {MAX_SECONDS:g} s"
     print(check_on_free_cores(request, measured["free_two_core_seconds"], MAX_SECONDS, what))
     assert page_mb < MAX_PAGE_MB
-    assert measured["own_mb"] < MAX_RSS_MB
+    assert measured["pss_mb"] < MAX_RSS_MB
 
 
 def test_bytes_per_trial(scale_store):
