@@ -11,9 +11,9 @@ import pytest
 from report_fixtures import open_map, paired_trials, wall_map, write_store
 
 from antbench.benchmarks.cli import main
+from antbench.report import build as report_build
 from antbench.report import html as report_html
 from antbench.report.bounded import MAX_PROBLEM_FIGURES, choose_problems
-from antbench.report import build as report_build
 from antbench.report.build import build_report
 from antbench.results.reader import load_results
 
@@ -123,7 +123,8 @@ def test_a_partial_run_draws_only_the_maps_it_has_trials_on(tmp_path, monkeypatc
     suite = tmp_path / "many.toml"
     suite.write_text(
         'name = "many"\nseeds = 1\n[budget]\nseconds = 5.0\n'
-        '[[maps]]\ngenerator = "random"\nheight = 10\nwidth = 10\nseeds = [1, 2, 3, 4, 5, 6, 7, 8]\n'
+        '[[maps]]\ngenerator = "random"\nheight = 10\nwidth = 10\n'
+        "seeds = [1, 2, 3, 4, 5, 6, 7, 8]\n"
         '[[planners]]\nplanner = "astar"\n'
     )
     db = tmp_path / "many.db"
