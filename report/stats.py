@@ -38,7 +38,9 @@ def smallest_p(n: int) -> float:
     n differences one way (Wilcoxon signed-rank with every rank on one side; McNemar with n
     discordant pairs all one way). A test over n units with 2 / 2^n >= alpha can never be
     significant at alpha, whatever the data (docs/statistics.md, "Too few units")."""
-    return 1.0 if n < 1 else min(1.0, 2.0 / 2.0**n)
+    # 2^(1-n) with the power taken as one float: 2.0**n overflows past n = 1023 units (a suite of
+    # 1,680 problems), 2^(1-n) underflows to 0.0, which is what the bound is there
+    return 1.0 if n < 1 else min(1.0, math.ldexp(1.0, 1 - n))
 
 
 def rank_biserial(differences: Sequence[float]) -> float:

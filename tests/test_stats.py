@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ from antbench.report.stats import (
     paired_numeric,
     pooled_over_problems,
     rank_biserial,
+    smallest_p,
     wilcoxon_signed_rank,
     wilson_interval,
 )
@@ -276,3 +278,11 @@ def test_hierarchical_interval_covers_where_the_pair_level_one_does_not():
         pairwise += low <= 0.0 <= high
     assert hierarchical / sims >= 0.9
     assert pairwise / sims <= 0.85
+
+
+@pytest.mark.parametrize("n", [1, 2, 10, 1023, 1024, 1680, 100_000])
+def test_smallest_p_is_two_over_two_to_the_n_at_any_n(n):
+    """The floor of an exact sign test over n units: 2 / 2^n, also past 1,023 units (the
+    MovingAI-scale suite's 1,680 problems), where 2.0**n overflows."""
+    assert smallest_p(n) == min(1.0, float(Fraction(2, 2**n)))  # exact, rounded once
+    assert 0.0 <= smallest_p(n) <= 1.0
