@@ -18,7 +18,7 @@ from typing import Any
 from antbench.report import rounding
 from antbench.report.compare import SUCCESS, Comparison, Row
 from antbench.report.content import Finding, counted
-from antbench.report.judgement import NOT_TESTED, TOO_FEW, Judgement, judge
+from antbench.report.judgement import NOT_TESTED, SHIFT_NOTE, TOO_FEW, Judgement, judge
 from antbench.report.paper_claims import ClaimResult
 from antbench.report.views import claim_numbers, difference_text, difference_unit
 from antbench.results.catalogue import Metric
@@ -120,7 +120,9 @@ def metric_clause(judgement: Judgement, metric: Metric, name: str, iterations: s
     test = judgement.test
     assert test is not None
     numbers = _numbers(test, metric, judgement.pooled, iterations)
-    clause = f"{name} {direction} {_where(judgement)} ({numbers})"
+    if judgement.shift_only:
+        numbers += f": {SHIFT_NOTE}"
+    clause = f"{name} {judgement.direction_text} {_where(judgement)} ({numbers})"
     per_map = tally(judgement)
     if per_map and judgement.pooled:
         clause += f", {per_map}"

@@ -22,6 +22,11 @@ NO_DIFFERENCE = "no detectable difference"
 TOO_FEW = "too few problems to test"
 NOT_TESTED = "not tested"
 DIRECTIONS = (BETTER, WORSE, NO_DIFFERENCE, TOO_FEW, NOT_TESTED)
+# how a sentence says NO_DIFFERENCE when the test is significant but the difference (a median,
+# often 0 when most problems tie) is within the metric's threshold: "no detectable difference"
+# beside "Holm p < 0.001" would contradict its own numbers
+MEDIAN_ONLY = "no difference at the median"
+SHIFT_NOTE = "the test finds a shift, the median difference is within the metric's threshold"
 
 
 @dataclass(frozen=True)
@@ -68,6 +73,17 @@ class Judgement:
         if not self.testable:
             return TOO_FEW
         return WORSE if self.test.worse else BETTER if self.test.better else NO_DIFFERENCE
+
+    @property
+    def shift_only(self) -> bool:
+        """No difference counted, yet the deciding test is significant (see MEDIAN_ONLY)."""
+        test = self.test
+        return self.direction == NO_DIFFERENCE and test is not None and test.p_holm < self.alpha
+
+    @property
+    def direction_text(self) -> str:
+        """The direction as a sentence says it."""
+        return MEDIAN_ONLY if self.shift_only else self.direction
 
 
 def judge(rows: Sequence[Row], metric: str, alpha: float) -> Judgement:

@@ -45,7 +45,7 @@ from antbench.report.compare import SUCCESS, Comparison, as_dicts, compare_label
 from antbench.report.content import Cell, Finding, ReportContent, TableItem, counted
 from antbench.report.errors import ReportError
 from antbench.report.findings import comparison_sentence, tally
-from antbench.report.judgement import NOT_TESTED, TOO_FEW, judge
+from antbench.report.judgement import NOT_TESTED, SHIFT_NOTE, TOO_FEW, judge
 from antbench.report.roles import STANDARD, Roles
 from antbench.report.views import anchor, difference_text, difference_unit
 from antbench.results.catalogue import ITERATIONS, Catalogue, Metric
@@ -322,7 +322,9 @@ def verdict_text(comparison: Comparison | None, metrics: Catalogue) -> str:
         diff, interval = difference_text(judgement.test, metric)
         unit = difference_unit(metric, comparison.iteration_unit)
         detail = f"{diff}{unit}" + (f" {interval}" if metric.name != SUCCESS.name else "")
-        parts.append(f"{shown} {direction} ({detail.strip()})")
+        if judgement.shift_only:
+            detail += f", Holm p {rounding.pvalue(judgement.test.p_holm)}: {SHIFT_NOTE}"
+        parts.append(f"{shown} {judgement.direction_text} ({detail.strip()})")
     return "; ".join(parts)
 
 

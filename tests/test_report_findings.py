@@ -10,9 +10,10 @@ from report_fixtures import open_map, paired_trials, wall_map, write_store
 
 from antbench.report import rounding, tables, views
 from antbench.report.comparable import headline_metrics
-from antbench.report.compare import compare_labels, parse_metrics
+from antbench.report.compare import ALL_MAPS, Row, compare_labels, parse_metrics
 from antbench.report.content import Finding
-from antbench.report.findings import QUESTIONS, Evidence, findings
+from antbench.report.findings import QUESTIONS, Evidence, findings, metric_clause
+from antbench.report.judgement import MEDIAN_ONLY, NO_DIFFERENCE, judge
 from antbench.report.verdict import verdict_table
 from antbench.results.catalogue import HARNESS, Catalogue
 from antbench.results.reader import load_results
@@ -218,3 +219,30 @@ def test_a_planner_that_never_finds_a_path_is_not_the_fastest(tmp_path):
     assert runtime == {"aco-classic": True, "aco-modified": False}
     success = {r[1].text: r[3].best for r in table.rows}
     assert success == {"aco-classic": True, "aco-modified": False}
+
+
+def test_a_significant_test_within_the_threshold_is_not_called_undetectable():
+    """Most problems tie (median difference 0) while the signed-rank test over the rest is
+    significant: the sentence says "no difference at the median" with the test's p and why,
+    not "no detectable difference" beside "Holm p < 0.001" (the MovingAI-scale store's
+    length of aco-modified against ACS read so)."""
+
+    def row(map_name: str, p_holm: float, difference: float, worse: bool, problems: int) -> Row:
+        return Row(
+            metric="length", map=map_name, family="random", n_pairs=1676, baseline=43.0,
+            candidate=43.0, difference=difference, ci_low=0.0, ci_high=0.00052, pvalue=p_holm,
+            p_holm=p_holm, effect=0.4, worse=worse, better=False, n_problems=problems,
+        )  # fmt: skip
+
+    rows = [row(ALL_MAPS, 1e-9, 0.0, False, 1676), row("m1", 1e-5, 0.5, True, 0)]
+    judgement = judge(rows, "length", 0.05)
+    assert judgement.direction == NO_DIFFERENCE and judgement.shift_only
+    text = metric_clause(judgement, CATALOGUE["length"], "length")
+    assert text.startswith(f"length {MEDIAN_ONLY} over 1676 problems (")
+    assert "Holm p < 0.001: the test finds a shift" in text and "detectable" not in text
+    # not significant: the usual words
+    quiet = judge([row(ALL_MAPS, 0.5, 0.0, False, 1676)], "length", 0.05)
+    assert not quiet.shift_only
+    assert "length no detectable difference over 1676 problems" in metric_clause(
+        quiet, CATALOGUE["length"], "length"
+    )
