@@ -52,7 +52,8 @@ from antbench.report.verdict import verdict_table
 from antbench.results.catalogue import Metric
 from antbench.results.reader import Results, load_results
 
-# processes drawing figures at most: each holds a copy of the store and matplotlib
+# drawers at most (this process and the forked workers): each worker holds a copy of what the
+# figures touch of the store, and matplotlib
 MAX_DRAWING_WORKERS = 4
 
 
@@ -379,8 +380,9 @@ def build_report(
     `baseline` is the label the paired tables compare every other label against (default: the
     suite's, see antbench.report.roles); `planners` (labels) and `maps`
     (names, families or shell patterns) report part of the store; `formats` are the figure files
-    to write besides PNG (svg, pdf); `workers` the processes that draw the figures (default: one
-    per usable CPU, at most MAX_DRAWING_WORKERS; 1 draws them in this process). Bad options are
+    to write besides PNG (svg, pdf); `workers` the processes that draw the figures, this one
+    included (default: one per usable CPU, at most MAX_DRAWING_WORKERS; 1 draws them in this
+    process). Bad options are
     a ReportError raised before anything is written. The figures and tables the previous report
     in out_dir listed are removed first.
     """

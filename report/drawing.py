@@ -1,5 +1,9 @@
-"""Drawing the report's figures in worker processes: the figures are independent, so on two
-cores two of them are drawn and saved at a time, while the parent works out the tables.
+"""Drawing the report's figures in worker processes and in this one: the figures are
+independent, so on two cores one worker draws them while the parent works out the tables, and the
+parent, its tables done, draws the figures the worker has not begun (from the end of the queue,
+the worker takes from its front). A second worker would hold a second copy of what the figures
+touch (about 130 MB for a 10,000-trial store) and gain nothing while the parent's tables are the
+longer path; the parent drawing as well gives two drawers on a store whose tables are quick.
 
 The workers are forked (they inherit the loaded store and the figure builders, which close over
 it and cannot be pickled); each returns only the paths it wrote. The figures come back in the
@@ -56,8 +60,9 @@ def _draw_index(index: int, folder: Path, formats: Sequence[str]) -> tuple[Path,
 
 
 class Drawing:
-    """The figures of `jobs`, drawn by up to `workers` processes from construction on; `results`
-    waits for them and gives each job's saved paths in job order."""
+    """The figures of `jobs`, drawn by `workers` drawers: `workers - 1` forked processes from
+    construction on, and this process in `results` for the figures no worker has begun;
+    `results` gives each job's saved paths in job order."""
 
     def __init__(
         self, jobs: Sequence[Job], folder: Path, formats: Sequence[str], workers: int
@@ -66,25 +71,40 @@ class Drawing:
         self._jobs, self._folder, self._formats = list(jobs), folder, tuple(formats)
         self._pool: ProcessPoolExecutor | None = None
         self._futures: dict[int, Future] = {}
+        self._order: list[int] = []  # the submission order, heavy figures first
         forkable = "fork" in multiprocessing.get_all_start_methods()
         if workers < 2 or len(self._jobs) < 2 or not forkable:
             return
         _JOBS = self._jobs
         context = multiprocessing.get_context("fork")
-        self._pool = ProcessPoolExecutor(min(workers, len(self._jobs)), mp_context=context)
+        self._pool = ProcessPoolExecutor(min(workers - 1, len(self._jobs)), mp_context=context)
         heavy = [i for i, (stem, _) in enumerate(self._jobs) if stem.startswith(HEAVY_PREFIXES)]
-        for index in heavy + [i for i in range(len(self._jobs)) if i not in set(heavy)]:
+        self._order = heavy + [i for i in range(len(self._jobs)) if i not in set(heavy)]
+        for index in self._order:
             self._futures[index] = self._pool.submit(
                 _draw_index, index, self._folder, self._formats
             )
+
+    def _draw_the_rest_here(self) -> dict[int, tuple[Path, ...]]:
+        """Draw, last first, the jobs no worker has begun (a cancelled future is one no worker
+        took), until one has: the workers have begun or drawn everything before it."""
+        drawn: dict[int, tuple[Path, ...]] = {}
+        for index in reversed(self._order):
+            if not self._futures[index].cancel():
+                break
+            drawn[index] = draw_one(self._jobs[index], self._folder, self._formats)
+        return drawn
 
     def results(self, done: Callable[[str], None]) -> list[tuple[Path, ...]]:
         """Each job's paths in job order; `done(stem)` as each is collected."""
         out = []
         try:
+            drawn = self._draw_the_rest_here() if self._pool is not None else {}
             for index, job in enumerate(self._jobs):
                 if self._pool is None:
                     out.append(draw_one(job, self._folder, self._formats))
+                elif index in drawn:
+                    out.append(drawn[index])
                 else:
                     out.append(self._futures[index].result())
                 done(job[0])

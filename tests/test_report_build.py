@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import os
 import re
 from pathlib import Path
 
@@ -18,7 +19,7 @@ from report_fixtures import (
 
 from antbench.benchmarks.cli import main
 from antbench.report import build as report_build
-from antbench.report import views
+from antbench.report import drawing, views
 from antbench.report.build import build_report
 from antbench.report.errors import ReportError
 from antbench.results.errors import StoreError
@@ -380,13 +381,28 @@ def test_markdown_shows_labels_as_text(tmp_path):
         assert raw not in text.replace(escaped, ""), raw
 
 
-def test_figures_drawn_in_workers_are_the_files_drawn_serially(built, tmp_path):
-    """The worker processes change nothing a reader sees: the same files, byte for byte, and the
-    same page (so the figures in the same order)."""
+@pytest.mark.parametrize("workers", [2, 3])
+def test_figures_drawn_in_workers_are_the_files_drawn_serially(built, tmp_path, workers):
+    """The worker processes (and this one drawing what they have not begun) change nothing a
+    reader sees: the same files, byte for byte, and the same page (so the figures in the same
+    order); each figure is drawn once, by one process."""
     db, _ = built
     serial, pooled = tmp_path / "serial", tmp_path / "pooled"
     build_report(db, serial, workers=1)
-    build_report(db, pooled, workers=2)
+    log = tmp_path / "drawn.log"
+    real = drawing.draw_one
+
+    def logged(job, folder, formats):
+        with log.open("a") as f:  # one short line per write: appends do not interleave
+            f.write(f"{os.getpid()} {job[0]}\n")
+        return real(job, folder, formats)
+
+    with pytest.MonkeyPatch.context() as patch:  # the forked workers inherit it
+        patch.setattr(drawing, "draw_one", logged)
+        build_report(db, pooled, workers=workers)
+    stems = [line.split()[1] for line in log.read_text().splitlines()]
+    assert sorted(stems) == sorted(set(stems)) and stems
+    assert {p.stem for p in (pooled / "figures").glob("*.png")} <= set(stems)
     files = sorted(p.relative_to(serial) for p in serial.rglob("*") if p.is_file())
     assert files == sorted(p.relative_to(pooled) for p in pooled.rglob("*") if p.is_file())
     assert any(f.suffix == ".png" for f in files)
