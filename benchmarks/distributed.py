@@ -17,6 +17,7 @@ import contextlib
 import dataclasses
 import multiprocessing
 import threading
+import warnings
 from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING, Any
 
@@ -175,14 +176,19 @@ def run_dask(
                     grids[trial.map_key] = client.submit(
                         unpack_map, *map_task(trial.map), key=f"antbench-map-{trial.map_key}"
                     )
-            futures = client.map(
-                run_isolated_on,
-                [_fields(t) for t in items],
-                [grids[t.map_key] for t in items],
-                key=[f"antbench-{t.key}" for t in items],
-                pure=False,
-                retries=TASK_RETRIES,
-            )
+            with warnings.catch_warnings():
+                # the graph is the trials' own fields (about 1.5 KB each, 15 MB for the
+                # 10,080 trials of movingai-scale), which every task needs: dask's advice past
+                # 10 MB, to load the data inside the tasks, does not apply
+                warnings.filterwarnings("ignore", "Sending large graph", UserWarning)
+                futures = client.map(
+                    run_isolated_on,
+                    [_fields(t) for t in items],
+                    [grids[t.map_key] for t in items],
+                    key=[f"antbench-{t.key}" for t in items],
+                    pure=False,
+                    retries=TASK_RETRIES,
+                )
             del grids  # the trials hold their maps; a map is released with its last trial
         by_key = {f"antbench-{t.key}": t for t in items}
         for future in as_completed(futures):
