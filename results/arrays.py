@@ -1,16 +1,18 @@
 """A trial's path and trace as compressed binary arrays (`trials.path`, `trials.trace`).
 
 A 200-iteration colony trace is about 3,000 numbers: as JSON text it took 34 KB of a 40 KB trial;
-as coded, byte-shuffled and compressed arrays it takes about 2.5 KB, every value the report,
+as coded, byte-shuffled and compressed arrays it takes about 2 KB, every value the report,
 compare or an export computes from kept exactly (inf, NaN and -0.0 too, which JSON could not
 hold). Light on purpose: numpy and the standard library, read by the report without the harness.
 
-Layout 2 (`MAGIC`, written since schema 4; docs/results-schema.md): `MAGIC`, a byte saying how
+Layout 3 (`MAGIC`, written since schema 6; docs/results-schema.md): `MAGIC`, a byte saying how
 the rest is compressed (`L`: raw LZMA2; `Z`: zlib level 9, for a body above `LARGE`), then, so
-compressed, a 4-byte little-endian header length, the header (JSON: one `[name, dtype, shape,
-code, stored]` per column) and each column's stored bytes, shuffled, in order. Layout 1 (schema
-3: zlib of `MAGIC_1`, a 4-byte length, `[name, dtype, shape, code]` per column, the bytes) is
-still read.
+compressed, a varint header length, the binary header (per column: its name, as an index into
+`NAMES` or spelt out, dtype, shape, code, the column it derives from, and each stored part's
+dtype and length) and each part's bytes, shuffled, in order. Layout 2 (schema 4 and 5:
+`MAGIC_2`, the same compression of a 4-byte length, a JSON header of `[name, dtype, shape, code,
+stored]` per column and the bytes) and layout 1 (schema 3: zlib of `MAGIC_1`, a 4-byte length,
+`[name, dtype, shape, code]` per column, the bytes) are still read.
 """
 
 from __future__ import annotations
@@ -20,11 +22,13 @@ import lzma
 import struct
 import zlib
 from collections.abc import Collection, Mapping
+from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
-MAGIC = b"ABA2"  # antbench arrays, layout 2 (schema 4); never the start of a zlib stream
+MAGIC = b"ABA3"  # antbench arrays, layout 3 (schema 6); never the start of a zlib stream
+MAGIC_2 = b"ABA2"  # layout 2 (schema 4 and 5)
 MAGIC_1 = b"ABA1"  # layout 1 (schema 3), inside its zlib stream
 LEVEL_1 = 9  # the zlib level layout 1 was written with
 # LZMA2 at preset 0 with a 64 KB window (a trace is about 13 KB before compression): measured on
@@ -42,16 +46,41 @@ PATH = "path"  # the one column of a stored path: (points, 2) float64, rows then
 TIMED = ("seconds",)
 TICK_S = 1e-7
 
+# Layout 3's codebooks, append-only (a blob names its column, dtype and code by position in
+# them; a name or dtype not here is spelt out): the path's column, a trace's three required
+# columns (planners.api.Trace) and the colony's extra series (planners.aco.engine.EXTRA_SERIES,
+# checked by tests/test_store_arrays.py).
+NAMES = (
+    PATH, "iteration", "seconds", "best_cost", "best_length", "iteration_best", "mean_ant_cost",
+    "goal_share", "dead_ends", "ants_died", "backtracks", "marks_placed", "stagnation",
+    "random_moves", "roulette_moves", "greedy_moves", "branching",
+)  # fmt: skip
+DTYPES = ("<f8", "<i8", "|b1", "|u1", "|i1", "<i2", "<u2", "<i4", "<u4", "<u8", "<f4", "<f2")
+_SPELT = 255  # a dtype byte for a dtype not in DTYPES, spelt out after it
+
 # How a column's values are stored (`code`), each undone exactly but "ticks":
 # "plain": the values as they are; "int": whole numbers (an integer dtype, or floats that are all
 # whole: counts) as the narrowest signed integer type, the values themselves or their differences
 # from the value before ("int-delta"), whichever compresses smaller; "xor": other float64, each
 # value's 64 bits XOR the value before's (close values share their sign, exponent and high
-# mantissa bits); "same:NAME": bit for bit the column NAME before it, stored once; "cummin:NAME":
-# the running minimum of NAME (a best-so-far series); "ticks": a timing as whole TICK_S deltas.
+# mantissa bits); "same": bit for bit an earlier column, stored once; "cummin": the running
+# minimum of an earlier column (a best-so-far series); "ticks": a timing as whole TICK_S deltas;
+# "ratio" (layout 3): float64 values that are each an integer over a small integer, exactly as
+# float division gives it (a share of ants, a mean branch count: p / q), stored as p and the
+# differences of q (q = 0 for NaN, p / 0 for an infinity); "table" (layout 3): float64 whose
+# values repeat (a best-so-far cost, the costs of the paths ants found), stored as the distinct
+# values' bits in increasing order (each XOR the one before) and each value's index into them.
+# Of the codes that apply, the one whose bytes compress smaller is kept.
 CODES_1 = ("plain", "delta", "whole", "xor")
+CODES = ("plain", "int", "int-delta", "xor", "same", "cummin", "ticks", "ratio", "table")
+_DERIVED = ("same", "cummin")  # codes that name an earlier column and store no bytes
+_PARTS = {"ratio": 2, "table": 2, "same": 0, "cummin": 0}  # stored parts (1 for the others)
 _WIDTHS = (np.dtype("<i1"), np.dtype("<i2"), np.dtype("<i4"), np.dtype("<i8"))
 _EXACT_INT = 2.0**53  # floats below this are whole numbers exactly
+# a "ratio" column's denominators at most this (a branch count over a path of up to this many
+# cells)
+RATIO_LIMIT = 1 << 16
+_NAN_BITS = np.uint64(0x7FF8000000000000)  # math.nan's bits: the NaN a ratio's q = 0 gives
 
 
 def _shuffled(data: np.ndarray) -> bytes:
@@ -93,32 +122,95 @@ def _whole(array: np.ndarray) -> np.ndarray | None:
 
 
 def _packed_size(data: bytes) -> int:
-    """A cheap estimate of what `data` compresses to, to choose between two codings."""
+    """A cheap estimate of what `data` compresses to, to choose between codings."""
     return len(zlib.compress(data, 1))
 
 
-def _smaller(*candidates: tuple[str, np.ndarray]) -> tuple[str, np.ndarray, bytes]:
-    """The candidate that compresses smaller; for a large array the last, untried."""
-    if candidates[-1][1].nbytes > LARGE // 4:
-        code, values = candidates[-1]
-        return code, values, _shuffled(values)
-    coded = [(code, values, _shuffled(values)) for code, values in candidates]
-    return min(coded, key=lambda c: _packed_size(c[2]))
+Parts = list[np.ndarray]
+
+
+def _smaller(*candidates: tuple[str, Parts]) -> tuple[str, Parts]:
+    """The candidate whose stored parts compress smaller; for a large array the last, untried."""
+    if sum(part.nbytes for part in candidates[-1][1]) > LARGE // 4:
+        return candidates[-1]
+    return min(candidates, key=lambda c: _packed_size(b"".join(_shuffled(part) for part in c[1])))
+
+
+def _ratio_values(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """p / q as float64 (the division the planner made), q = 0 read as NaN or an infinity."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = p.astype(np.float64) / q.astype(np.float64)
+    nan = (q == 0) & (p == 0)
+    out[nan] = _NAN_BITS.view(np.float64)
+    return out
+
+
+def _fraction(value: float) -> tuple[int, int] | None:
+    """(p, q), q at most RATIO_LIMIT, whose float64 quotient is `value` bit for bit, or None.
+    The fraction nearest the value with such a q is the one, if any is (two fractions with
+    denominators up to the limit lie 1 / RATIO_LIMIT**2 apart at least, far above a float's
+    spacing below RATIO_LIMIT)."""
+    near = Fraction(value).limit_denominator(RATIO_LIMIT)
+    p, q = near.numerator, near.denominator
+    return (p, q) if p / q == value else None
+
+
+def _ratios(array: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """(p, q): int64 numerators and denominators (at most RATIO_LIMIT) whose float64 quotients
+    are the array bit for bit, or None. A denominator is kept from the value before wherever it
+    also divides back, so a run of one path's branch counts shares one q."""
+    values = array.astype(np.float64)
+    finite = np.isfinite(values)
+    if not finite.any() or np.any(np.abs(values[finite]) >= RATIO_LIMIT):
+        return None
+    if any(_fraction(v) is None for v in values[finite][:4].tolist()):
+        return None  # most columns that are no ratios fail on their first values
+    distinct, inverse = np.unique(values[finite], return_inverse=True)
+    fractions = [_fraction(v) for v in distinct.tolist()]
+    if None in fractions:
+        return None
+    pairs = np.array(fractions, np.int64).reshape(-1, 2)[inverse.reshape(-1)]
+    p = np.where(np.isposinf(values), 1, np.where(np.isneginf(values), -1, 0)).astype(np.int64)
+    q = np.zeros(values.size, np.int64)
+    p[finite], q[finite] = pairs[:, 0], pairs[:, 1]
+    kept = q.tolist()  # keep the denominator before wherever it divides back too
+    for i, value in enumerate(values.tolist()):
+        before = kept[i - 1] if i else 0
+        if before and kept[i] and kept[i] != before:
+            numerator = round(value * before)
+            if numerator / before == value:
+                p[i], kept[i] = numerator, before
+    q = np.array(kept, np.int64)
+    back = _ratio_values(p, q)
+    return (p, q) if back.tobytes() == values.tobytes() else None
+
+
+def _table(array: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """(the distinct values' bits in increasing order, each XOR the one before; each value's
+    index into them) when some value repeats, else None."""
+    bits = array.view(np.uint64)
+    distinct, inverse = np.unique(bits, return_inverse=True)
+    if distinct.size == bits.size:
+        return None
+    xored = distinct.copy()
+    xored[1:] ^= distinct[:-1]
+    return xored, _narrowest(inverse.reshape(-1).astype(np.int64))
 
 
 def _encoded(
-    name: str, array: np.ndarray, before: Mapping[str, np.ndarray], timed: bool
-) -> tuple[str, np.ndarray | None, bytes]:
-    """(code, stored values, their shuffled bytes) of one column."""
+    array: np.ndarray, before: list[np.ndarray | None], timed: bool
+) -> tuple[str, int | None, Parts]:
+    """(code, the earlier column it derives from or None, stored parts) of one column."""
     if array.ndim == 1 and array.size:
-        for other, values in before.items():
-            if values.dtype == array.dtype and values.shape == array.shape:
-                if values.tobytes() == array.tobytes():
-                    return f"same:{other}", None, b""
-                if array.dtype.kind == "f" and np.minimum.accumulate(values).tobytes() == (
-                    array.tobytes()
-                ):
-                    return f"cummin:{other}", None, b""
+        for at, values in enumerate(before):
+            if values is None or values.dtype != array.dtype or values.shape != array.shape:
+                continue
+            if values.tobytes() == array.tobytes():
+                return "same", at, []
+            if array.dtype.kind == "f" and np.minimum.accumulate(values).tobytes() == (
+                array.tobytes()
+            ):
+                return "cummin", at, []
     if (
         timed
         and array.ndim == 1
@@ -128,86 +220,106 @@ def _encoded(
     ):
         ticks = np.round(array.astype(np.float64) / TICK_S)
         if np.all(np.abs(ticks) < _EXACT_INT):
-            delta = np.diff(ticks.astype(np.int64), prepend=np.int64(0))
-            stored = _narrowest(delta)
-            return "ticks", stored, _shuffled(stored)
+            return "ticks", None, [_narrowest(np.diff(ticks.astype(np.int64), prepend=0))]
     rows = array.ndim >= 1 and array.shape[0] >= 2  # differences are taken along the rows
     whole = _whole(array)
     if whole is not None:
         if not rows:
-            stored = _narrowest(whole)
-            return "int", stored, _shuffled(stored)
+            return "int", None, [_narrowest(whole)]
         delta = np.diff(whole, axis=0, prepend=np.zeros((1, *whole.shape[1:]), np.int64))
-        return _smaller(("int", _narrowest(whole)), ("int-delta", _narrowest(delta)))
+        code, parts = _smaller(("int", [_narrowest(whole)]), ("int-delta", [_narrowest(delta)]))
+        return code, None, parts
     if array.dtype == np.float64 and rows:
+        candidates: list[tuple[str, Parts]] = [("plain", [array])]
+        if array.ndim == 1 and array.nbytes <= LARGE // 4:
+            ratios = _ratios(array)
+            if ratios is not None:
+                p, q = ratios
+                candidates.append(("ratio", [_narrowest(p), _narrowest(np.diff(q, prepend=0))]))
+            table = _table(array)
+            if table is not None:
+                candidates.append(("table", list(table)))
         bits = array.view(np.uint64)
         xored = bits.copy()
         xored[1:] ^= bits[:-1]
-        return _smaller(("plain", array), ("xor", xored))
-    return "plain", array, _shuffled(array)
+        candidates.append(("xor", [xored]))
+        code, parts = _smaller(*candidates)
+        return code, None, parts
+    return "plain", None, [array]
 
 
-def _decoded(
-    code: str, stored: np.ndarray | None, dtype: np.dtype, shape: tuple, out: Mapping
-) -> np.ndarray:
-    if code.startswith("same:"):
-        return out[code[5:]].copy()
-    if code.startswith("cummin:"):
-        return np.minimum.accumulate(out[code[7:]])
-    assert stored is not None
-    if code == "ticks":
-        return (np.cumsum(stored.astype(np.int64)) * TICK_S).astype(dtype).reshape(shape)
-    if code == "int":
-        return stored.astype(dtype).reshape(shape)
-    if code == "int-delta":
-        return np.cumsum(stored.astype(np.int64), axis=0).astype(dtype).reshape(shape)
-    if code == "xor":
-        bits = np.bitwise_xor.accumulate(stored.view(np.uint64), axis=0)
-        return bits.view(dtype).reshape(shape)
-    return stored.reshape(shape)
+def _put(out: bytearray, n: int) -> None:
+    """A non-negative integer as a varint (7 bits a byte, low first)."""
+    while n >= 0x80:
+        out.append(n & 0x7F | 0x80)
+        n >>= 7
+    out.append(n)
 
 
-def _stored_dtype(code: str, stored: str | None, dtype: np.dtype) -> np.dtype | None:
-    if code.startswith(("same:", "cummin:")):
-        return None
-    if code == "xor":
-        return np.dtype("<u8")
-    return np.dtype(stored) if stored else dtype
+def _put_text(out: bytearray, text: str) -> None:
+    raw = text.encode()
+    _put(out, len(raw))
+    out += raw
+
+
+def _put_dtype(out: bytearray, dtype: np.dtype) -> None:
+    if dtype.str in DTYPES:
+        out.append(DTYPES.index(dtype.str))
+    else:
+        out.append(_SPELT)
+        _put_text(out, dtype.str)
 
 
 def encode_arrays(columns: Mapping[str, Any], timed: Collection[str] = ()) -> bytes:
     """One blob holding every named numeric array, dtype, shape and values kept exactly (but
     the columns named in `timed`: measured timings, kept to TICK_S)."""
-    header = []
-    parts = []
-    before: dict[str, np.ndarray] = {}
+    head = bytearray()
+    _put(head, len(columns))
+    parts: list[bytes] = []
+    before: list[np.ndarray | None] = []
     for name, values in columns.items():
         array = np.asarray(values)
         if array.dtype.kind not in "biuf":
             raise TypeError(f"stored array {name!r} must be numeric, not {array.dtype}")
         array = np.ascontiguousarray(array, dtype=array.dtype.newbyteorder("<"))
-        code, stored, data = _encoded(name, array, before, name in timed)
-        kept = None if stored is None or stored.dtype == array.dtype else stored.dtype.str
-        header.append([str(name), array.dtype.str, list(array.shape), code, kept])
-        parts.append(data)
-        if not code.startswith("ticks"):  # a lossy column is never the source of another
-            before[str(name)] = array
-    head = json.dumps(header, separators=(",", ":")).encode()
-    body = struct.pack("<I", len(head)) + head + b"".join(parts)
+        code, source, stored = _encoded(array, before, name in timed)
+        name = str(name)
+        if name in NAMES:
+            _put(head, NAMES.index(name) + 1)
+        else:
+            _put(head, 0)
+            _put_text(head, name)
+        _put_dtype(head, array.dtype)
+        _put(head, array.ndim)
+        for size in array.shape:
+            _put(head, size)
+        head.append(CODES.index(code))
+        if source is not None:
+            _put(head, source)
+        for part in stored:
+            _put_dtype(head, part.dtype)
+            _put(head, part.size)
+            parts.append(_shuffled(part))
+        before.append(None if code == "ticks" else array)  # a lossy column is never a source
+    prefix = bytearray()
+    _put(prefix, len(head))
+    body = bytes(prefix + head) + b"".join(parts)
     if len(body) > LARGE:
         return MAGIC + ZLIB + zlib.compress(body, LEVEL_1)
     return MAGIC + LZMA + lzma.compress(body, format=lzma.FORMAT_RAW, filters=FILTERS)
 
 
 def _opened(blob: bytes) -> tuple[bytes, int]:
-    """The blob's uncompressed bytes and its layout (1 or 2)."""
+    """The blob's uncompressed bytes and its layout (1, 2 or 3)."""
     try:
-        if bytes(blob[: len(MAGIC)]) == MAGIC:
+        start = bytes(blob[: len(MAGIC)])
+        if start in (MAGIC, MAGIC_2):
             codec, rest = bytes(blob[len(MAGIC) : len(MAGIC) + 1]), blob[len(MAGIC) + 1 :]
+            layout = 3 if start == MAGIC else 2
             if codec == LZMA:
-                return lzma.decompress(rest, format=lzma.FORMAT_RAW, filters=FILTERS), 2
+                return lzma.decompress(rest, format=lzma.FORMAT_RAW, filters=FILTERS), layout
             if codec == ZLIB:
-                return zlib.decompress(rest), 2
+                return zlib.decompress(rest), layout
             raise ValueError(f"not a stored array blob (unknown compression {codec!r})")
         data = zlib.decompress(blob)
     except (lzma.LZMAError, zlib.error, TypeError) as error:
@@ -222,6 +334,132 @@ def decode_arrays(blob: bytes, names: Collection[str] | None = None) -> dict[str
     skipped, not decoded, unless another column is derived from them); ValueError for bytes it
     did not write."""
     data, layout = _opened(blob)
+    if layout == 3:
+        return _read_3(data, names)
+    return _read_json(data, layout, names)
+
+
+class _Reader:
+    """Layout 3's header, read front to back."""
+
+    def __init__(self, data: bytes) -> None:
+        self.data, self.at = data, 0
+
+    def byte(self) -> int:
+        self.at += 1
+        return self.data[self.at - 1]
+
+    def number(self) -> int:
+        n, shift = 0, 0
+        while True:
+            byte = self.byte()
+            n |= (byte & 0x7F) << shift
+            if byte < 0x80:
+                return n
+            shift += 7
+
+    def text(self) -> str:
+        size = self.number()
+        self.at += size
+        if self.at > len(self.data):
+            raise ValueError
+        return self.data[self.at - size : self.at].decode()
+
+    def dtype(self) -> np.dtype:
+        index = self.byte()
+        return np.dtype(self.text() if index == _SPELT else DTYPES[index])
+
+
+def _read_3(data: bytes, names: Collection[str] | None) -> dict[str, np.ndarray]:
+    name = "?"
+    try:
+        reader = _Reader(data)
+        size = reader.number()
+        offset = reader.at + size
+        head = _Reader(data[: reader.at + size])
+        head.at = reader.at
+        decoded: list[np.ndarray] = []
+        out = {}
+        for _ in range(head.number()):
+            index = head.number()
+            name = head.text() if index == 0 else NAMES[index - 1]
+            dtype = head.dtype()
+            shape = tuple(head.number() for _ in range(head.number()))
+            code = CODES[head.byte()]
+            source = decoded[head.number()] if code in _DERIVED else None
+            parts = []
+            for _ in range(_PARTS.get(code, 1)):
+                part_dtype, count = head.dtype(), head.number()
+                nbytes = part_dtype.itemsize * count
+                if offset + nbytes > len(data):
+                    raise ValueError
+                parts.append(_unshuffled(data[offset : offset + nbytes], part_dtype, (count,)))
+                offset += nbytes
+            values = _decoded_3(code, source, parts, dtype, shape)
+            decoded.append(values)
+            if names is None or name in names:
+                out[name] = values
+    except (ValueError, KeyError, IndexError, TypeError, AssertionError, UnicodeDecodeError):
+        raise ValueError(f"stored array blob cut short or unknown in column {name!r}") from None
+    return out
+
+
+def _decoded_3(
+    code: str, source: np.ndarray | None, parts: Parts, dtype: np.dtype, shape: tuple
+) -> np.ndarray:
+    """Layout 3's codes undone."""
+    if code == "same":
+        assert source is not None
+        return source.copy()
+    if code == "cummin":
+        assert source is not None
+        return np.minimum.accumulate(source)
+    if code == "ratio":
+        p, q = parts
+        return _ratio_values(p, np.cumsum(q.astype(np.int64))).astype(dtype).reshape(shape)
+    if code == "table":
+        kept, index = parts
+        bits = np.bitwise_xor.accumulate(kept.astype(np.uint64))
+        return bits[index.astype(np.int64)].view(dtype).reshape(shape)
+    return _decoded(code, parts[0].reshape(shape), dtype, shape)
+
+
+def _decoded(code: str, stored: np.ndarray, dtype: np.dtype, shape: tuple) -> np.ndarray:
+    """The codes of one stored array (layouts 2 and 3) undone."""
+    if code == "ticks":
+        return (np.cumsum(stored.astype(np.int64)) * TICK_S).astype(dtype).reshape(shape)
+    if code == "int":
+        return stored.astype(dtype).reshape(shape)
+    if code == "int-delta":
+        return np.cumsum(stored.astype(np.int64), axis=0).astype(dtype).reshape(shape)
+    if code == "xor":
+        bits = np.bitwise_xor.accumulate(stored.view(np.uint64), axis=0)
+        return bits.view(dtype).reshape(shape)
+    if code != "plain":
+        raise ValueError(f"unknown code {code!r}")
+    return stored.reshape(shape)
+
+
+def _decoded_2(code: str, stored: np.ndarray | None, dtype: np.dtype, shape: tuple, out: Mapping):
+    """Layout 2's codes undone ("same:NAME" and "cummin:NAME" name an earlier column)."""
+    if code.startswith("same:"):
+        return out[code[5:]].copy()
+    if code.startswith("cummin:"):
+        return np.minimum.accumulate(out[code[7:]])
+    assert stored is not None
+    return _decoded(code, stored, dtype, shape)
+
+
+def _stored_dtype(code: str, stored: str | None, dtype: np.dtype) -> np.dtype | None:
+    if code.startswith(("same:", "cummin:")):
+        return None
+    if code == "xor":
+        return np.dtype("<u8")
+    return np.dtype(stored) if stored else dtype
+
+
+def _read_json(data: bytes, layout: int, names: Collection[str] | None) -> dict[str, np.ndarray]:
+    """Layouts 1 and 2 (a JSON header)."""
     if len(data) < 4:
         raise ValueError("not a stored array blob (cut short)")
     (size,) = struct.unpack_from("<I", data, 0)
@@ -232,6 +470,7 @@ def decode_arrays(blob: bytes, names: Collection[str] | None = None) -> dict[str
     offset = 4 + size
     decoded: dict[str, np.ndarray] = {}
     out = {}
+    name = "?"
     try:
         for entry in header:
             name, dtype_text, shape_list = entry[0], entry[1], entry[2]
@@ -254,7 +493,7 @@ def decode_arrays(blob: bytes, names: Collection[str] | None = None) -> dict[str
             if layout == 1:
                 values = _decoded_1(stored, code, dtype)
             else:
-                values = _decoded(code, stored, dtype, shape, decoded)
+                values = _decoded_2(code, stored, dtype, shape, decoded)
             decoded[str(name)] = values
             if names is None or name in names:
                 out[str(name)] = values

@@ -1,22 +1,30 @@
-"""The compact store (schema 4 and 5): paths and traces as binary arrays (layout 2), exact but a
-trace's wall times (to `TICK_S`); version-2, -3 (layout 1) and -4 (one `trials` table) stores
-still read the same; a resume into one is refused in one line."""
+"""The compact store (schema 6): paths and traces as binary arrays (layout 3), exact but a
+trace's wall times (to `TICK_S`); version-2, -3 (layout 1), -4 (one `trials` table) and -5
+(layout 2) stores still read the same; a resume into one is refused in one line."""
 
 from __future__ import annotations
 
+import hashlib
 import json
+import lzma
 import sqlite3
 import zlib
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from antbench.maps.grid import MotionModel
 from antbench.planners import registry
-from antbench.planners.api import Budget, Problem
+from antbench.planners.aco.engine import EXTRA_SERIES
+from antbench.planners.api import Budget, Problem, Trace
 from antbench.planners.testing import random_map
 from antbench.results.arrays import (
+    FILTERS,
     MAGIC_1,
+    MAGIC_2,
+    NAMES,
+    RATIO_LIMIT,
     TICK_S,
     TIMED,
     decode_arrays,
@@ -87,7 +95,7 @@ def test_a_large_blob_is_zlib_and_reads_back_the_same():
         "counts": np.round(rng.random(n) * 9),
     }
     blob = encode_arrays(columns)
-    assert blob[:5] == b"ABA2Z"
+    assert blob[:5] == b"ABA3Z"
     back = decode_arrays(blob)
     assert all(_same_bits(back[name], values) for name, values in columns.items())
 
@@ -101,6 +109,70 @@ def test_derived_columns_are_stored_once_and_come_back_bit_for_bit():
     back = decode_arrays(blob)
     assert all(_same_bits(back[n], v) for n, v in columns.items())
     assert list(decode_arrays(blob, {"best"})) == ["best"]
+
+
+def test_ratios_come_back_bit_for_bit_and_take_few_bytes():
+    rng = np.random.default_rng(11)
+    cells = np.repeat(rng.integers(20, 400, size=8), 25)  # a path's length, kept for a while
+    counts = cells * 2 + rng.integers(0, 3 * 20, size=200)
+    branching = counts / cells
+    branching[:3] = np.nan  # no path yet
+    share = rng.integers(0, 26, size=200) / 25
+    odd = np.array([np.inf, -np.inf, np.nan, -2.5, 1 / 3, 65535 / 65536, 0.0])
+    columns = {"branching": branching, "share": share, "odd": odd}
+    blob = encode_arrays(columns)
+    back = decode_arrays(blob)
+    assert all(_same_bits(back[n], v) for n, v in columns.items())
+    # stored as integers: far below the bytes of 200 values with full mantissas
+    noise = len(encode_arrays({"noise": rng.random(200)}))
+    assert all(len(encode_arrays({n: columns[n]})) < noise / 3 for n in ("branching", "share"))
+    # what no small fraction gives back is kept as it is: -0.0, a NaN of another payload, a
+    # denominator above the limit, a value past it
+    other_nan = np.array([0x7FF8000000000001], np.uint64).view(np.float64)
+    for values in (
+        np.array([0.5, -0.0, 0.25]),
+        np.concatenate([share[:5], other_nan]),
+        np.array([1.0, 1 / (RATIO_LIMIT + 1), 0.5]),
+        np.array([RATIO_LIMIT + 0.5, 0.5, 0.25]),
+    ):
+        assert _same_bits(decode_arrays(encode_arrays({"v": values}))["v"], values)
+
+
+def test_repeated_values_come_back_bit_for_bit():
+    rng = np.random.default_rng(12)
+    costs = 30 + rng.integers(0, 20, size=40) + rng.integers(0, 20, size=40) * np.sqrt(2)
+    columns = {
+        "best": np.minimum.accumulate(rng.choice(costs, size=300))[::-1].copy(),
+        "found": rng.choice(np.append(costs, [np.inf, -0.0, 0.0, np.nan]), size=300),
+    }
+    blob = encode_arrays(columns)
+    back = decode_arrays(blob)
+    assert all(_same_bits(back[n], v) for n, v in columns.items())
+    assert len(blob) < 2 * 8 * 44 + 300
+
+
+def test_every_colony_series_has_a_short_name_in_layout_3():
+    """A column's name is an index into `NAMES` when it is there; one not there is spelt out."""
+    assert {"iteration", "seconds", "best_cost", *EXTRA_SERIES} <= set(NAMES)
+    assert set(Trace().columns()) <= set(NAMES)
+    values = np.arange(50.0)
+    short, spelt = (len(encode_arrays({name: values})) for name in ("branching", "a_new_series"))
+    assert spelt >= short + len("a_new_series")
+    assert list(decode_arrays(encode_arrays({"a_new_series": values}))) == ["a_new_series"]
+
+
+def test_a_layout_2_blob_reads_as_that_version_read_it():
+    """A colony trace a schema-5 store held (codes ticks, int, int-delta, xor, plain, same and
+    cummin) reads as the version that wrote it (main at 13542e5) read it."""
+    golden = json.loads((Path(__file__).parent / "golden" / "layout-2-trace.json").read_text())
+    blob = bytes.fromhex(golden["blob"])
+    assert blob.startswith(MAGIC_2)
+    back = decode_trace(blob)
+    assert list(back) == list(golden["columns"])
+    for name, (dtype, shape, digest) in golden["columns"].items():
+        values = back[name]
+        assert (values.dtype.str, list(values.shape)) == (dtype, shape), name
+        assert hashlib.sha256(values.tobytes()).hexdigest() == digest, name
 
 
 def _problem(seed: int) -> Problem:
@@ -138,11 +210,24 @@ def test_paths_and_traces_round_trip():
 
 
 def test_bytes_it_did_not_write_are_a_value_error():
-    blobs = (b"junk", zlib.compress(b"no header"), zlib.compress(b"ABA1\x00"), b"ABA2junk")
+    blobs = (
+        b"junk", zlib.compress(b"no header"), zlib.compress(b"ABA1\x00"), b"ABA2junk", b"ABA3junk",
+    )  # fmt: skip
     cut = encode_arrays({"a": np.arange(100.0) ** 1.5})
-    for blob in (*blobs, cut[:-8], b"ABA2X" + cut[5:]):
+    for blob in (*blobs, cut[:-8], b"ABA3X" + cut[5:]):
         with pytest.raises(ValueError, match="not a stored array blob"):
             decode_arrays(blob)
+    # layout 3 headers that promise more than they hold: a name, a code, a part past the end
+    for body in (b"\x05\x01\x00\x10", b"\x06\x01\x02\x00\x01\x03\x63", _body_cut_short()):
+        blob = b"ABA3L" + lzma.compress(body, format=lzma.FORMAT_RAW, filters=FILTERS)
+        with pytest.raises(ValueError, match="stored array blob cut short or unknown in column"):
+            decode_arrays(blob)
+
+
+def _body_cut_short() -> bytes:
+    """The uncompressed body of a one-column layout-3 blob, less its last stored byte."""
+    blob = encode_arrays({"iteration": np.arange(1, 40)})
+    return lzma.decompress(blob[5:], format=lzma.FORMAT_RAW, filters=FILTERS)[:-1]
 
 
 # version 4's `trials` table, as that version created it
@@ -237,6 +322,37 @@ def _layout_1(columns) -> bytes:
     return zlib.compress(MAGIC_1 + len(head).to_bytes(4, "little") + head + b"".join(parts))
 
 
+def _layout_2(columns) -> bytes:
+    """A blob as schema 4 and 5 wrote it (layout 2: a JSON header, LZMA2; every column
+    "plain")."""
+    header, parts = [], []
+    for name, values in columns.items():
+        array = np.ascontiguousarray(values)
+        header.append([name, array.dtype.str, list(array.shape), "plain", None])
+        parts.append(array.view(np.uint8).reshape(-1, array.dtype.itemsize).T.tobytes())
+    head = json.dumps(header).encode()
+    body = len(head).to_bytes(4, "little") + head + b"".join(parts)
+    return MAGIC_2 + b"L" + lzma.compress(body, format=lzma.FORMAT_RAW, filters=FILTERS)
+
+
+def _as_version_5(source, target) -> None:
+    """`source` (written by this schema) rewritten as a version-5 store held it: the same
+    tables, its path and trace blobs in layout 2."""
+    target.write_bytes(source.read_bytes())
+    with sqlite3.connect(target) as conn:
+        rows = conn.execute("SELECT trial_key, path, trace FROM trials").fetchall()
+        for key, path, trace in rows:
+            conn.execute(
+                "UPDATE trials SET path = ?, trace = ? WHERE trial_key = ?",
+                (
+                    _layout_2(decode_arrays(path)) if path else path,
+                    _layout_2(decode_trace(trace)) if trace else trace,
+                    key,
+                ),
+            )
+        conn.execute("UPDATE meta SET value = '5' WHERE key = 'schema_version'")
+
+
 def _as_version_3(source, target) -> None:
     """`source` (written by this schema) rewritten as a version-3 store held it: its path and
     trace blobs in layout 1."""
@@ -261,7 +377,29 @@ def test_layout_1_blobs_read_as_written():
     assert all(_same_bits(back[n], v) for n, v in columns.items())
 
 
-def test_a_version_4_store_reads_as_the_same_store_in_version_5(tmp_path):
+def test_a_version_5_store_reads_as_the_same_store_in_version_6(tmp_path):
+    new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
+    old = tmp_path / "old.db"
+    _as_version_5(new, old)
+    with sqlite3.connect(old) as conn:
+        traces = [blob for (blob,) in conn.execute("SELECT trace FROM trials") if blob]
+    assert traces and all(blob.startswith(MAGIC_2) for blob in traces)
+    ours, theirs = load_results(new), load_results(old)
+    keys = [t.trial_key for t in ours.trials]
+    assert keys == [t.trial_key for t in theirs.trials]
+    for key, path in ours.paths(keys).items():
+        assert _same_bits(theirs.paths([key])[key], path)
+    curves, old_curves = ours.length_curves(keys), theirs.length_curves(keys)
+    for key, curve in curves.items():
+        other = old_curves[key]
+        assert _same_bits(curve.iteration, other.iteration)
+        assert _same_bits(curve.best_length, other.best_length)
+        assert _same_bits(curve.seconds, other.seconds)
+    assert all(ours.details(k) == theirs.details(k) for k in keys)
+    assert read_table(new).rows == read_table(old).rows
+
+
+def test_a_version_4_store_reads_as_the_same_store_in_version_6(tmp_path):
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
     old = tmp_path / "old.db"
     _as_version_4(new, old)
@@ -280,7 +418,7 @@ def test_a_version_4_store_reads_as_the_same_store_in_version_5(tmp_path):
     assert table.names == old_table.names and table.rows == old_table.rows
 
 
-def test_a_version_3_store_reads_as_the_same_store_in_version_5(tmp_path):
+def test_a_version_3_store_reads_as_the_same_store_in_version_6(tmp_path):
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
     old = tmp_path / "old.db"
     _as_version_3(new, old)
@@ -303,7 +441,7 @@ def test_a_version_3_store_reads_as_the_same_store_in_version_5(tmp_path):
     assert read_table(new).rows == read_table(old).rows
 
 
-def test_a_version_2_store_reads_as_the_same_store_in_version_5(tmp_path):
+def test_a_version_2_store_reads_as_the_same_store_in_version_6(tmp_path):
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
     old = tmp_path / "old.db"
     _as_version_2(new, old)
@@ -323,7 +461,7 @@ def test_a_version_2_store_reads_as_the_same_store_in_version_5(tmp_path):
     assert "path" not in table.names and "path_json" not in old_table.names
 
 
-_AS_VERSION = {"2": _as_version_2, "3": _as_version_3, "4": _as_version_4}
+_AS_VERSION = {"2": _as_version_2, "3": _as_version_3, "4": _as_version_4, "5": _as_version_5}
 
 
 @pytest.mark.parametrize("version", sorted(_AS_VERSION))
@@ -336,8 +474,8 @@ def test_a_run_into_an_older_store_is_refused_in_one_line(tmp_path, version):
         ResultStore(old)
     message = str(refused.value)
     assert "\n" not in message and f"version {version};" in message
-    assert "writes only version 5" in message and "-o NEW.db" in message
+    assert "writes only version 6" in message and "-o NEW.db" in message
     ResultStore.check_existing(tmp_path / "missing.db")  # a new file is fine
-    with pytest.raises(StoreError, match="writes only version 5"):
+    with pytest.raises(StoreError, match="writes only version 6"):
         ResultStore.check_existing(old)  # what `run --resume` asks before it reads its suite
     assert read_table(old).rows == before
