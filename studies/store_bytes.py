@@ -13,14 +13,26 @@ trial's row (its record: an integer's 0-8 bytes, a real's 8, a text's or blob's 
 grows a page at a time, so the figure is exact to a page per table over the planner's trials
 (a 16 KB page over 180 trials: 91 B per table). The copies are made in a temporary folder; the
 store is only read.
+
+    python -m studies.store_bytes --against ../main RESULTS.db [...]   # this checkout and another
+
+`--against CHECKOUT` compares what two versions write for the same trials: each checkout (its
+own `.venv`, in a process of its own) copies the store with every path and trace blob decoded and
+written again by its own `antbench.results.arrays` (the values are the same, the seconds to the
+same ticks; the store must be of a schema both read), and the figures above are printed for both
+copies; then, in `--rounds` rounds alternating the two, each checkout's CPU per trial to write
+its blobs (`encode_trace`, `encode_path`) and to read its copy (`load_results`, then the paths
+and length curves of every trial, as the report does).
 (benchmarks/speed/test_report_scale.py and docs/results-schema.md, "Size".)
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import shutil
 import sqlite3
+import subprocess
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -145,12 +157,104 @@ def _print_breakdown(name: str, found: PlannerBytes) -> None:
             print(f"    {column:<28} {size:>8,.0f}")
 
 
+# Run by each checkout's own python in its own root: `argv` [source, target or "", trials or ""];
+# a copy of source with its blobs written again (when target), then the CPU of writing and reading
+_IN_CHECKOUT = r"""
+import json, shutil, sqlite3, sys, time
+from antbench.results import arrays, reader, schema
+
+source, target = sys.argv[1], sys.argv[2]
+out = {"encode_s": {}, "trials": {}}
+with sqlite3.connect(source) as conn:
+    rows = conn.execute("SELECT trial_key, planner_name, path, trace FROM trials").fetchall()
+blobs = []
+for key, planner, path, trace in rows:
+    points = arrays.decode_path(path) if path else None
+    columns = arrays.decode_trace(trace) if trace else None
+    started = time.process_time()
+    path = arrays.encode_path(points) if points is not None else None
+    trace = arrays.encode_trace(columns) if columns is not None else None
+    spent = time.process_time() - started
+    out["encode_s"][planner] = out["encode_s"].get(planner, 0.0) + spent
+    out["trials"][planner] = out["trials"].get(planner, 0) + 1
+    blobs.append((path, trace, key))
+if target:
+    shutil.copyfile(source, target)
+    with sqlite3.connect(target) as conn:
+        conn.executemany("UPDATE trials SET path = ?, trace = ? WHERE trial_key = ?", blobs)
+        conn.execute(
+            "UPDATE meta SET value = ? WHERE key = 'schema_version'", (schema.STORED_VERSION,)
+        )
+    with sqlite3.connect(target) as conn:
+        conn.execute("VACUUM")
+    read = target
+else:
+    read = sys.argv[3]
+started = time.process_time()
+results = reader.load_results(read)
+out["load_s"] = time.process_time() - started
+keys = [t.trial_key for t in results.trials]
+started = time.process_time()
+results.paths(keys)
+results.length_curves(keys)
+out["paths_curves_s"] = time.process_time() - started
+print(json.dumps(out))
+"""
+
+
+def _in_checkout(checkout: Path, *argv: str) -> dict:
+    """What `_IN_CHECKOUT` measured, run by `checkout`'s own python."""
+    python = checkout / ".venv" / "bin" / "python"
+    done = subprocess.run(
+        [str(python), "-c", _IN_CHECKOUT, *argv],
+        cwd=checkout, capture_output=True, text=True, check=False,
+    )  # fmt: skip
+    if done.returncode:
+        raise SystemExit(f"{checkout}: the measurement failed:\n{done.stderr.strip()}")
+    return json.loads(done.stdout.splitlines()[-1])
+
+
+def _against(store: Path, other: Path, rounds: int, folder: Path) -> None:
+    """`store`'s trials as this checkout and `other` write them: bytes per trial, then CPU."""
+    checkouts = {"this": Path.cwd(), "other": other.resolve()}
+    copies = {name: folder / f"{name}.db" for name in checkouts}
+    for name, checkout in checkouts.items():
+        _in_checkout(checkout, str(store.resolve()), str(copies[name]))
+    sizes = {name: measured(copy) for name, copy in copies.items()}
+    print(f"{store}: written again by this checkout ({Path.cwd()}) and by {other}")
+    for planner in sizes["this"]:
+        mine, theirs = sizes["this"][planner], sizes["other"][planner]
+        print(
+            f"  {planner:<14} {mine.trials:>6} trials  {theirs.size:>8,.0f} -> {mine.size:>8,.0f} "
+            "bytes per trial (other -> this)"
+        )
+    whole = {name: copy.stat().st_size for name, copy in copies.items()}
+    print(f"  whole copy, compacted: {whole['other']:,} -> {whole['this']:,} bytes")
+    for round_ in range(rounds):
+        for name, checkout in (("other", checkouts["other"]), ("this", checkouts["this"])):
+            cpu = _in_checkout(checkout, str(copies[name]), "", str(copies[name]))
+            encode = ", ".join(
+                f"{planner} {1e3 * spent / cpu['trials'][planner]:.2f}"
+                for planner, spent in sorted(cpu["encode_s"].items())
+            )
+            print(
+                f"  round {round_ + 1} {name:<5}: writing the blobs, ms of CPU per trial: "
+                f"{encode}; load_results {cpu['load_s']:.3f} s, paths and curves "
+                f"{cpu['paths_curves_s']:.3f} s"
+            )
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("stores", nargs="+", type=Path, metavar="RESULTS.db")
     parser.add_argument(
         "--breakdown", action="store_true", help="where each trial's bytes are, by table and column"
     )
+    parser.add_argument(
+        "--against", type=Path, metavar="CHECKOUT",
+        help="also the same trials as another checkout writes them (its own .venv), and the CPU",
+    )  # fmt: skip
+    parser.add_argument("--rounds", type=int, default=2, help="CPU rounds with --against")
     args = parser.parse_args(argv)
     for store in args.stores:
         print(f"{store}: {store.stat().st_size:,} bytes")
@@ -160,6 +264,12 @@ def main(argv: list[str] | None = None) -> int:
         if args.breakdown:
             for name, planner in found.items():
                 _print_breakdown(name, planner)
+        if args.against:
+            folder = Path(tempfile.mkdtemp(prefix="store-bytes-"))
+            try:
+                _against(store, args.against, args.rounds, folder)
+            finally:
+                shutil.rmtree(folder, ignore_errors=True)
     return 0
 
 
