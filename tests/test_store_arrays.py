@@ -335,68 +335,41 @@ def _layout_2(columns) -> bytes:
     return MAGIC_2 + b"L" + lzma.compress(body, format=lzma.FORMAT_RAW, filters=FILTERS)
 
 
-def _as_version_5(source, target) -> None:
-    """`source` (written by this schema) rewritten as a version-5 store held it: the same
-    tables, its path and trace blobs in layout 2."""
-    target.write_bytes(source.read_bytes())
+def _with_blobs_as(target, layout, version: str) -> None:
+    """Every path and trace blob of the store `target` written again by `layout` (a function
+    of the columns), and its schema version set to `version`."""
     with sqlite3.connect(target) as conn:
         rows = conn.execute("SELECT trial_key, path, trace FROM trials").fetchall()
         for key, path, trace in rows:
             conn.execute(
                 "UPDATE trials SET path = ?, trace = ? WHERE trial_key = ?",
                 (
-                    _layout_2(decode_arrays(path)) if path else path,
-                    _layout_2(decode_trace(trace)) if trace else trace,
+                    layout(decode_arrays(path)) if path else path,
+                    layout(decode_trace(trace)) if trace else trace,
                     key,
                 ),
             )
-        conn.execute("UPDATE meta SET value = '5' WHERE key = 'schema_version'")
+        conn.execute("UPDATE meta SET value = ? WHERE key = 'schema_version'", (version,))
+
+
+def _as_version_5(source, target) -> None:
+    """`source` (written by this schema) rewritten as a version-5 store held it: the same
+    tables, its path and trace blobs in layout 2."""
+    target.write_bytes(source.read_bytes())
+    _with_blobs_as(target, _layout_2, "5")
 
 
 def _as_version_3(source, target) -> None:
     """`source` (written by this schema) rewritten as a version-3 store held it: its path and
     trace blobs in layout 1."""
     _as_version_4(source, target)
-    with sqlite3.connect(target) as conn:
-        rows = conn.execute("SELECT trial_key, path, trace FROM trials").fetchall()
-        for key, path, trace in rows:
-            conn.execute(
-                "UPDATE trials SET path = ?, trace = ? WHERE trial_key = ?",
-                (
-                    _layout_1(decode_arrays(path)) if path else path,
-                    _layout_1(decode_trace(trace)) if trace else trace,
-                    key,
-                ),
-            )
-        conn.execute("UPDATE meta SET value = '3' WHERE key = 'schema_version'")
+    _with_blobs_as(target, _layout_1, "3")
 
 
 def test_layout_1_blobs_read_as_written():
     columns = {"iteration": np.arange(1, 5), "seconds": np.array([0.1, 0.2, np.inf, -0.0])}
     back = decode_arrays(_layout_1(columns))
     assert all(_same_bits(back[n], v) for n, v in columns.items())
-
-
-def test_a_version_5_store_reads_as_the_same_store_in_version_6(tmp_path):
-    new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
-    old = tmp_path / "old.db"
-    _as_version_5(new, old)
-    with sqlite3.connect(old) as conn:
-        traces = [blob for (blob,) in conn.execute("SELECT trace FROM trials") if blob]
-    assert traces and all(blob.startswith(MAGIC_2) for blob in traces)
-    ours, theirs = load_results(new), load_results(old)
-    keys = [t.trial_key for t in ours.trials]
-    assert keys == [t.trial_key for t in theirs.trials]
-    for key, path in ours.paths(keys).items():
-        assert _same_bits(theirs.paths([key])[key], path)
-    curves, old_curves = ours.length_curves(keys), theirs.length_curves(keys)
-    for key, curve in curves.items():
-        other = old_curves[key]
-        assert _same_bits(curve.iteration, other.iteration)
-        assert _same_bits(curve.best_length, other.best_length)
-        assert _same_bits(curve.seconds, other.seconds)
-    assert all(ours.details(k) == theirs.details(k) for k in keys)
-    assert read_table(new).rows == read_table(old).rows
 
 
 def test_a_version_4_store_reads_as_the_same_store_in_version_6(tmp_path):
@@ -418,15 +391,22 @@ def test_a_version_4_store_reads_as_the_same_store_in_version_6(tmp_path):
     assert table.names == old_table.names and table.rows == old_table.rows
 
 
-def test_a_version_3_store_reads_as_the_same_store_in_version_6(tmp_path):
+def _is_layout_1(blob: bytes) -> bool:
+    return zlib.decompress(blob).startswith(MAGIC_1)
+
+
+@pytest.mark.parametrize(
+    ("convert", "layout_of"),
+    [(_as_version_3, _is_layout_1), (_as_version_5, lambda blob: blob.startswith(MAGIC_2))],
+)
+def test_a_version_3_or_5_store_reads_as_the_same_store_in_version_6(tmp_path, convert, layout_of):
+    """Versions 3 and 5 hold the blobs in layouts 1 and 2."""
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
     old = tmp_path / "old.db"
-    _as_version_3(new, old)
+    convert(new, old)
     with sqlite3.connect(old) as conn:
-        assert all(
-            zlib.decompress(blob).startswith(MAGIC_1)
-            for (blob,) in conn.execute("SELECT trace FROM trials WHERE trace IS NOT NULL")
-        )
+        traces = [blob for (blob,) in conn.execute("SELECT trace FROM trials") if blob]
+    assert traces and all(layout_of(blob) for blob in traces)
     ours, theirs = load_results(new), load_results(old)
     keys = [t.trial_key for t in ours.trials]
     assert keys == [t.trial_key for t in theirs.trials]
@@ -438,6 +418,7 @@ def test_a_version_3_store_reads_as_the_same_store_in_version_6(tmp_path):
         assert _same_bits(curve.iteration, other.iteration)
         assert _same_bits(curve.best_length, other.best_length)
         assert _same_bits(curve.seconds, other.seconds)
+    assert all(ours.details(k) == theirs.details(k) for k in keys)
     assert read_table(new).rows == read_table(old).rows
 
 
