@@ -14,7 +14,12 @@ grows a page at a time, so the figure is exact to a page per table over the plan
 (a 16 KB page over 180 trials: 91 B per table). The copies are made in a temporary folder; the
 store is only read.
 
+    python -m studies.store_bytes --columns RESULTS.db   # and what each trace column costs
     python -m studies.store_bytes --against ../main RESULTS.db [...]   # this checkout and another
+
+`--columns` prints, per planner, the mean bytes of its trace blobs as this checkout writes them and
+what each column costs in them: the blob's bytes less those of the blob written without it (with
+its code: how `antbench.results.arrays` stored it, most often).
 
 `--against CHECKOUT` compares what two versions write for the same trials: each checkout (its
 own `.venv`, in a process of its own) copies the store with every path and trace blob decoded and
@@ -34,8 +39,11 @@ import shutil
 import sqlite3
 import subprocess
 import tempfile
+from collections import Counter, defaultdict
 from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 # the tables whose rows belong to one trial (by trial_key), besides `trials` and (by trial_id)
 # `trial_values` or `metric_rows`
@@ -244,11 +252,45 @@ def _against(store: Path, other: Path, rounds: int, folder: Path) -> None:
             )
 
 
+def _print_columns(db: Path) -> None:
+    """Per planner: its traces' mean bytes as written now, and what each column costs in them."""
+    from antbench.results import arrays
+
+    with sqlite3.connect(f"{db.resolve().as_uri()}?mode=ro", uri=True) as conn:
+        rows = conn.execute(
+            "SELECT planner_name, trace FROM trials WHERE trace IS NOT NULL ORDER BY planner_name"
+        ).fetchall()
+    by_planner: dict[str, list[dict]] = {}
+    for planner, blob in rows:
+        by_planner.setdefault(planner, []).append(arrays.decode_trace(blob))
+    for planner, traces in by_planner.items():
+        total, costs, codes = 0, Counter(), defaultdict(Counter)
+        for columns in traces:
+            size = len(arrays.encode_trace(columns))
+            total += size
+            before: list = []
+            for name, values in columns.items():
+                code, _, _ = arrays._encoded(
+                    np.ascontiguousarray(values), before, name in arrays.TIMED
+                )
+                before.append(None if code == "ticks" else values)
+                codes[name][code] += 1
+                rest = {other: v for other, v in columns.items() if other != name}
+                costs[name] += size - len(arrays.encode_trace(rest))
+        print(f"  {planner}: trace {total / len(traces):,.0f} bytes on average; each column's cost")
+        for name, cost in costs.most_common():
+            code = codes[name].most_common(1)[0][0]
+            print(f"    {name:<28} {cost / len(traces):>8,.0f}  {code}")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("stores", nargs="+", type=Path, metavar="RESULTS.db")
     parser.add_argument(
         "--breakdown", action="store_true", help="where each trial's bytes are, by table and column"
+    )
+    parser.add_argument(
+        "--columns", action="store_true", help="what each trace column costs in its blob"
     )
     parser.add_argument(
         "--against", type=Path, metavar="CHECKOUT",
@@ -264,6 +306,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.breakdown:
             for name, planner in found.items():
                 _print_breakdown(name, planner)
+        if args.columns:
+            _print_columns(store)
         if args.against:
             folder = Path(tempfile.mkdtemp(prefix="store-bytes-"))
             try:
