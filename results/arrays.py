@@ -163,8 +163,8 @@ def _ratios(array: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     finite = np.isfinite(values)
     if not finite.any() or np.any(np.abs(values[finite]) >= RATIO_LIMIT):
         return None
-    if any(_fraction(v) is None for v in values[finite][:4].tolist()):
-        return None  # most columns that are no ratios fail on their first values
+    if _fraction(float(values[finite][0])) is None:
+        return None  # a column that is no ratio fails on its first value (almost surely)
     distinct, inverse = np.unique(values[finite], return_inverse=True)
     fractions = [_fraction(v) for v in distinct.tolist()]
     if None in fractions:
