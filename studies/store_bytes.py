@@ -16,6 +16,12 @@ store is only read.
 
     python -m studies.store_bytes --columns RESULTS.db   # and what each trace column costs
     python -m studies.store_bytes --against ../main RESULTS.db [...]   # this checkout and another
+    python -m studies.store_bytes --colonies 50   # every installed colony's trace, no store
+
+`--colonies SIZE` runs every installed colony (`aco-*`) on a random SIZE x SIZE map (density 0.2,
+corner to corner, 8-connected, `antbench.planners.testing.random_map`) for 200 iterations (a 5 s
+budget), three seeds, and prints the mean bytes of its trace blob as this checkout writes it: for
+colonies no suite's store holds.
 
 `--columns` prints, per planner, the mean bytes of its trace blobs as this checkout writes them and
 what each column costs in them: the blob's bytes less those of the blob written without it (with
@@ -283,11 +289,37 @@ def _print_columns(db: Path) -> None:
             print(f"    {name:<28} {cost / len(traces):>8,.0f}  {code}")
 
 
+def _print_colonies(size: int) -> None:
+    """Each installed colony's trace blob, mean bytes over three seeds on a random map."""
+    from antbench.maps.grid import MotionModel
+    from antbench.planners import registry
+    from antbench.planners.api import Budget, Problem
+    from antbench.planners.testing import random_map
+    from antbench.results import arrays
+
+    grid = random_map(MotionModel(connectivity=8, corner_cutting=False), 0.2, size)
+    problem = Problem(grid, (0, 0), (size - 1, size - 1))
+    for name in sorted(n for n in registry.available() if n.startswith("aco-")):
+        planner = registry.make(name)
+        sizes, lengths = [], []
+        for seed in range(3):
+            trace = planner.solve(problem, Budget(iterations=200, seconds=5.0), seed).trace
+            sizes.append(len(arrays.encode_trace(trace.columns())))
+            lengths.append(len(trace))
+        print(
+            f"  {name:<16} {size}x{size}: trace {np.mean(sizes):>7,.0f} bytes "
+            f"({min(lengths)}-{max(lengths)} iterations)"
+        )
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("stores", nargs="+", type=Path, metavar="RESULTS.db")
+    parser.add_argument("stores", nargs="*", type=Path, metavar="RESULTS.db")
     parser.add_argument(
         "--breakdown", action="store_true", help="where each trial's bytes are, by table and column"
+    )
+    parser.add_argument(
+        "--colonies", type=int, metavar="SIZE", help="every installed colony's trace on a map"
     )
     parser.add_argument(
         "--columns", action="store_true", help="what each trace column costs in its blob"
@@ -298,6 +330,8 @@ def main(argv: list[str] | None = None) -> int:
     )  # fmt: skip
     parser.add_argument("--rounds", type=int, default=2, help="CPU rounds with --against")
     args = parser.parse_args(argv)
+    if args.colonies:
+        _print_colonies(args.colonies)
     for store in args.stores:
         print(f"{store}: {store.stat().st_size:,} bytes")
         found = measured(store)
