@@ -635,6 +635,7 @@ class Work(NamedTuple):
     ring_cell: np.ndarray  # int64 (9): the pocket rule's scratch over a cell's 3x3 ring
     ring_via: np.ndarray  # float64 (9)
     ring_dist: np.ndarray  # float64 (9, 9)
+    ring_nodes: np.ndarray  # int64 (9): the ring slots that hold a cell
 
 
 # Slots of Work.counts: the iteration's counters (reset each iteration) and the run's ints.
@@ -835,6 +836,7 @@ def _work_in(
         ring_cell=np.empty(9, dtype=np.int64),
         ring_via=np.empty(9, dtype=np.float64),
         ring_dist=np.empty((9, 9), dtype=np.float64),
+        ring_nodes=np.empty(9, dtype=np.int64),
     )
 
 
@@ -929,7 +931,7 @@ def _pocket_mark_ok(cur: int, walk: int, tables: MapTables, work: Work) -> bool:
     """
     move_bits, move_delta, move_rc = tables.move_bits, tables.move_delta, tables.move_rc
     step_len, reverse_move, closed = tables.step_len, tables.reverse_move, work.closed
-    ring_cell, via, dist = work.ring_cell, work.ring_via, work.ring_dist
+    ring_cell, via, dist, nodes = work.ring_cell, work.ring_via, work.ring_dist, work.ring_nodes
     n_moves = move_delta.size
     bits = move_bits[cur]  # the legal moves, a bit each (fewer cache lines than `legal`)
     # quick reject: two open neighbours on opposite sides have no detour as short inside the
@@ -985,11 +987,26 @@ def _pocket_mark_ok(cur: int, walk: int, tables: MapTables, work: Work) -> bool:
                     ring_cell[t] = target
                     grown = True
                 dist[slot, t] = min(dist[slot, t], step_len[k])
-    for m in range(9):
-        for i in range(9):
-            for j in range(9):
-                if dist[i, m] + dist[m, j] < dist[i, j]:
-                    dist[i, j] = dist[i, m] + dist[m, j]
+    # Floyd-Warshall over the ring slots that hold a cell, in slot order: an empty slot has no
+    # edge, its row and column stay inf, so the others come out bit for bit as over all 9 slots
+    # (n^3 steps for n cells against 729); a path's lengths are positive, so dist[i, m] holds
+    # through the inner loop
+    n_nodes = 0
+    for slot in range(9):
+        if ring_cell[slot] >= 0:
+            nodes[n_nodes] = slot
+            n_nodes += 1
+    for a in range(n_nodes):
+        m = nodes[a]
+        for b in range(n_nodes):
+            i = nodes[b]
+            through = dist[i, m]
+            if through == math.inf:
+                continue
+            for c in range(n_nodes):
+                j = nodes[c]
+                if through + dist[m, j] < dist[i, j]:
+                    dist[i, j] = through + dist[m, j]
     for i in range(9):
         if via[i] == math.inf:
             continue
