@@ -109,6 +109,9 @@ FOREVER = (1 << 31) - 1
 TAU_FLOOR = 1e-250
 # How many ant steps between clock reads inside an iteration (when a time limit is set).
 STEPS_PER_CLOCK_READ = 16384
+# Loops over edges spread over the map (deposits along a path, the update of the touched edges)
+# ask for the lines of the edge this many ahead (`prefetch`): at 512x512 those arrays are 16 MB.
+AHEAD = 16
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _MIX1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -174,6 +177,9 @@ def _evaporate_and_deposit(
     `_fold_scale`)."""
     scale *= keep
     for i in range(n_touched):
+        if i + AHEAD < n_touched:  # the lines of an edge a few ahead (they are spread wide)
+            prefetch(tau_stored, touched[i + AHEAD])
+            prefetch(delta, touched[i + AHEAD])
         edge = touched[i]
         tau_stored[edge] += delta[edge] / scale
         delta[edge] = 0.0
@@ -199,6 +205,11 @@ def refresh_weights(
 ) -> None:
     """weight = tau^alpha * eta^beta (eq. 1's numerator up to the common scale) on `edges`."""
     for i in range(n_edges):
+        if i + AHEAD < n_edges:
+            ahead = edges[i + AHEAD]
+            prefetch(weight, ahead)
+            prefetch(tau_stored, ahead)
+            prefetch(eta_beta, ahead)
         edge = edges[i]
         tau = tau_stored[edge]
         weight[edge] = (tau if alpha == 1.0 else tau**alpha) * eta_beta[edge]
@@ -339,6 +350,10 @@ def _deposit_path(
     """Eq. 3: `amount` on every move of a path (and on its reverse when symmetric); returns the
     new count of touched edges."""
     for i in range(1, plen):
+        if i + AHEAD < plen:
+            prefetch(delta, path[i + AHEAD - 1] * n_moves)
+            if symmetric:
+                prefetch(delta, path[i + AHEAD] * n_moves)
         edge = path[i - 1] * n_moves + path_dir[i]
         if delta[edge] == 0.0:
             touched[n_touched] = edge
@@ -1166,6 +1181,7 @@ def _walk(
     turn_beta, reverse_move = tables.turn_beta, tables.reverse_move
     closed, path, path_dir = work.closed, work.path, work.path_dir
     weight, cum, cand_w = work.weight, work.cum, work.cand_w
+    tau_stored = query.tau_stored
     use_turn, bounded, backtrack = settings.use_turn, settings.bounded, settings.backtrack
     mark, stage_per_ant = settings.mark, settings.stage_per_ant
     early_random, late_greedy, q0 = settings.early_random, settings.late_greedy, settings.q0
@@ -1241,8 +1257,10 @@ def _walk(
                     # the lines the next step reads if it goes there: asked for now
                     prefetch(weight, nxt * n_moves)
                     prefetch(closed, nxt + move_delta[k])
-                    if bounded:
+                    if bounded or closed[nxt] < walk_base:  # MAX-MIN's bound, or `_init_cell`
                         prefetch(eta_beta, nxt * n_moves)
+                    if closed[nxt] < walk_base:  # not yet set up: `_init_cell` writes its tau
+                        prefetch(tau_stored, nxt * n_moves)
                     w = weight[edge]
                     if bounded:
                         w = max(w, floor_w * eta_beta[edge])
