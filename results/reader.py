@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import math
 import sqlite3
+import sys
 import zlib
 from collections.abc import Iterable, Mapping, Sequence
 from contextlib import closing
@@ -392,24 +393,30 @@ def _map_record(row: dict[str, Any], db: Path) -> MapRecord:
     )
 
 
+def _shared(text: str | None) -> str | None:
+    return None if text is None else sys.intern(text)
+
+
 def _trial_record(
     row: dict[str, Any], metrics: dict[str, float], seeds: tuple[int, ...] = ()
 ) -> TrialRecord:
+    # the strings a label's or a problem's trials repeat, one object each (SQLite returns a new
+    # one per row: thousands of copies in a large store, and in every forked drawing worker)
     return TrialRecord(
         trial_key=row["trial_key"],
         run_id=int(row["run_id"] or 0),
-        suite_name=row["suite_name"] or "",
-        problem_key=row["problem_key"],
-        map_key=row["map_key"],
-        planner_label=row["planner_label"],
-        planner_name=row["planner_name"] or row["planner_label"],
+        suite_name=_shared(row["suite_name"] or ""),
+        problem_key=_shared(row["problem_key"]),
+        map_key=_shared(row["map_key"]),
+        planner_label=_shared(row["planner_label"]),
+        planner_name=_shared(row["planner_name"] or row["planner_label"]),
         seed=int(row["seed"]),
-        status=row["status"] or "",
+        status=_shared(row["status"] or ""),
         success=bool(row["success"]),
         valid=None if row["valid"] is None else bool(row["valid"]),
         invalid_reason=row["invalid_reason"],
         finished_at=row["finished_at"],
-        params_json=row["params_json"],
+        params_json=_shared(row["params_json"]),
         budget_iterations=_float(row["budget_iterations"]),
         budget_seconds=_float(row["budget_seconds"]),
         metrics=metrics,
@@ -421,7 +428,7 @@ def metric_values(conn: sqlite3.Connection) -> dict[str, dict[str, float]]:
     """trial_key -> {metric: value}, from the long `trial_metrics` table in one pass."""
     out: dict[str, dict[str, float]] = {}
     for key, metric, value in conn.execute("SELECT trial_key, metric, value FROM trial_metrics"):
-        out.setdefault(key, {})[metric] = float(value)
+        out.setdefault(key, {})[sys.intern(metric)] = float(value)
     return out
 
 
