@@ -382,9 +382,8 @@ def build_report(
     (names, families or shell patterns) report part of the store; `formats` are the figure files
     to write besides PNG (svg, pdf); `workers` the processes that draw the figures, this one
     included (default: one per usable CPU, at most MAX_DRAWING_WORKERS; 1 draws them in this
-    process). Bad options are
-    a ReportError raised before anything is written. The figures and tables the previous report
-    in out_dir listed are removed first.
+    process). Bad options are a ReportError raised before anything is written. The figures and
+    tables the previous report in out_dir listed are removed first.
     """
     progress = progress or quiet()
     chosen_formats = check_formats(formats)

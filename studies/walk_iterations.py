@@ -12,11 +12,15 @@ each iteration count at 512x512, after a warm-up solve (docs/aco.md, "What a ste
 from __future__ import annotations
 
 import sys
-import time
 
 from antbench.planners.api import Budget
 from antbench.planners.registry import make
-from benchmarks.speed.test_colony_scaling import STEPPING_BACK, _paper_20x20, _random_512
+from benchmarks.speed.test_colony_scaling import (
+    STEPPING_BACK,
+    _paper_20x20,
+    _random_512,
+    _timed_solve,
+)
 
 ITERATIONS = (4, 16, 48)
 
@@ -24,9 +28,7 @@ ITERATIONS = (4, 16, 48)
 def _best_rate(planner, problem, rounds: int) -> tuple[float, int]:
     best, steps = 0.0, 0
     for _ in range(rounds):
-        began = time.thread_time()
-        result = planner.solve(problem, Budget(), 0)
-        seconds = time.thread_time() - began
+        seconds, result = _timed_solve(planner, problem)
         steps = int(result.stats["ant_steps"])
         best = max(best, steps / seconds)
     return best, steps
