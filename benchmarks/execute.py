@@ -23,6 +23,7 @@ import numpy as np
 from antbench.benchmarks.sequence import (
     HAND_OVER,
     JUDGE,
+    PREPARE,
     SOLVE,
     TAKE_BACK,
     WARM_UP,
@@ -139,7 +140,9 @@ def failure_row(
 # parent, which bounds each phase on its own: the warm-up and `solve` by the trial's timeout,
 # everything from `solve`'s return on by MEASURE_S; antbench.benchmarks.pool). RETURNED: `solve`
 # returned (its times; the answer not read yet); MEASURING: the answer was read, the judge is next.
-WARMING, SOLVING, RETURNED, MEASURING = "warming", "solving", "returned", "measuring"
+# PREPARING: the planner's `prepare` (only for one that overrides it; bounded like the warm-up).
+WARMING, PREPARING, SOLVING = "warming", "preparing", "solving"
+RETURNED, MEASURING = "returned", "measuring"
 
 
 def answered(result: Any, wall: float, cpu: float, peak: float | None) -> dict[str, Any]:
@@ -212,6 +215,9 @@ class _WorkerObserver(Observer):
     def warming(self, planner: Any) -> None:
         self.notify(WARMING, type(planner).__name__)
 
+    def preparing(self, planner: Any) -> None:
+        self.notify(PREPARING, type(planner).__name__)
+
     def solving(self) -> None:
         self.notify(SOLVING, None)
         self.peak_reset = _reset_peak_rss()
@@ -235,7 +241,8 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
 
     The planner arrives built (and checked) with the trial; the worker imports nothing of its own.
     The keys are read from the trial's own copy before `solve`. `on_phase(phase, info)` is called
-    as each phase begins: WARMING (only for a class this process has not run), SOLVING (just
+    as each phase begins: WARMING (only for a class this process has not run), PREPARING (only
+    for a planner with its own `prepare`), SOLVING (just
     before `solve`; the isolated worker starts the trial's timeout there), RETURNED (as `solve`
     returned: the timeout stops; info is `answered(...)` with its times), MEASURING (the answer
     was read; info is `answered(...)` with its status and points).
@@ -296,6 +303,7 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
 _MEMORY_PHASES = {
     HAND_OVER: "building the problem",
     WARM_UP: "building the problem",
+    PREPARE: "the planner's prepare()",
     SOLVE: "solve",
     TAKE_BACK: "reading the result",
     JUDGE: "measuring the result",
@@ -312,6 +320,8 @@ def _failed_row(trial: Trial, outcome: Outcome) -> dict[str, Any]:
     error, step = outcome.error, outcome.failed_at
     assert step is not None
     paid = (_wall(outcome), outcome.setup_s) if outcome.timing is not None else (None, None)
+    if step == PREPARE:  # the warm-up and the prepare it paid, no solve
+        paid = (None, outcome.setup_s)
     if isinstance(error, MemoryError):
         return failure_row(
             trial, MEMORY, _memory_text(trial, _MEMORY_PHASES[step], outcome.error_text), *paid
@@ -323,6 +333,8 @@ def _failed_row(trial: Trial, outcome: Outcome) -> dict[str, Any]:
         text = str(error)
     elif step == JUDGE:
         text = "measuring the result failed:\n" + text
+    elif step == PREPARE:
+        text = f"the planner's prepare() (before the timed solve) raised:\n{text}"
     return failure_row(trial, ERROR, text, *paid)
 
 

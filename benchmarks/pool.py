@@ -42,6 +42,7 @@ from antbench.benchmarks.execute import (
     ERROR,
     MEASURING,
     MEMORY,
+    PREPARING,
     RETURNED,
     SOLVING,
     TIMEOUT,
@@ -463,8 +464,9 @@ class IsolatedRunner:
         """Run one trial in its label's worker and return its row; never raises for the trial's
         faults.
 
-        Each phase has its own bound: reaching the warm-up or `solve` (SETUP_S: unpickling
-        imports the planner), the warm-up and `solve` (each the trial's timeout), measuring the
+        Each phase has its own bound: reaching the warm-up, prepare or `solve` (SETUP_S:
+        unpickling imports the planner), the warm-up, the planner's prepare and `solve` (each the
+        trial's timeout), measuring the
         answer (MEASURE_S, the harness's own; a slow measurement is never the planner's timeout).
         """
         worker = self._worker_for(trial.planner_label)
@@ -531,7 +533,7 @@ class IsolatedRunner:
             if isinstance(message, tuple) and message and message[0] == _PHASE:
                 phase = message[1]
                 now = time.perf_counter()
-                if phase == WARMING:
+                if phase in (WARMING, PREPARING) and warm_started is None:
                     warm_started = now
                 elif warm_started is not None and phase == SOLVING:
                     setup_s = now - warm_started
@@ -577,11 +579,13 @@ class IsolatedRunner:
                 WARMING: f"timeout: the planner's warm-up (one solve on a 4x4 open map, before "
                 f"the timed trial) did not finish within {trial.timeout_s:g} s (the trial's "
                 "timeout)",
+                PREPARING: f"timeout: the planner's prepare() (its per-map tables, before the "
+                f"timed trial) did not finish within {trial.timeout_s:g} s (the trial's timeout)",
                 SOLVING: f"timeout: killed after {trial.timeout_s:g} s (the trial's timeout)",
             }[phase]
             wall = elapsed if phase == SOLVING else None
-            if phase == WARMING:
-                setup_s = elapsed
+            if phase in (WARMING, PREPARING):
+                setup_s = elapsed + (started - warm_started if warm_started is not None else 0.0)
             return _with_worker(failure_row(trial, TIMEOUT, text, wall, setup_s), name)
         proc.join(timeout=5)
         reason = _death_reason(proc.exitcode)
@@ -591,7 +595,11 @@ class IsolatedRunner:
         self._discard(worker)
         if phase == MEASURING:
             return _with_worker(_died_after_solve_row(trial, answer, reason, tail, setup_s), name)
-        during = {WARMING: " during the planner's warm-up", _SETUP: " before solve"}.get(phase, "")
+        during = {
+            WARMING: " during the planner's warm-up",
+            PREPARING: " during the planner's prepare()",
+            _SETUP: " before solve",
+        }.get(phase, "")
         text = reason + during + (f"\n--- worker stderr ---\n{tail}" if tail else "")
         wall = elapsed if phase == SOLVING else None
         return _with_worker(failure_row(trial, CRASHED, text, wall, setup_s), name)

@@ -1,6 +1,6 @@
 """One trial's sequence, the same in a worker of `antbench run` and in `antbench plan`:
 
-    hand over -> warm up -> timed solve -> take back -> judge
+    hand over -> warm up -> prepare -> timed solve -> take back -> judge
 
 `run_sequence` runs these steps in this order and returns an `Outcome`: the answer read once, the
 harness's verdict and the costs, or the step that failed with its error. The steps:
@@ -9,6 +9,10 @@ harness's verdict and the costs, or the step that failed with its error. The ste
   the harness keeps its copy (`Query`) and fingerprints both.
 - **warm up** (`antbench.benchmarks.warmup`): the planner's class solves a tiny map once per
   process, so that imports and compiles are not timed (`setup_s`).
+- **prepare**: the planner's `prepare(problem)` builds what its solves of this map share (A*'s
+  graph, the colonies' tables) into its process's cache, untimed and added to `setup_s`, so
+  `runtime_s` is the same search whichever trials the worker ran before (docs/contract.md,
+  "Preparation"). Skipped for a planner that does not override `Planner.prepare`.
 - **timed solve**: `solve` with the budget's clock started as it begins, its wall and CPU seconds
   measured here.
 - **take back**: the answer read once into a plain `Result` (what is judged is what is stored).
@@ -35,9 +39,10 @@ if TYPE_CHECKING:
     from antbench.planners.api import Budget, Result
 
 # The steps, as an Outcome names the one that failed.
-HAND_OVER, WARM_UP, SOLVE, TAKE_BACK, JUDGE = (
+HAND_OVER, WARM_UP, PREPARE, SOLVE, TAKE_BACK, JUDGE = (
     "hand over",
     "warm up",
+    "prepare",
     "solve",
     "take back",
     "judge",
@@ -80,6 +85,9 @@ class Observer:
 
     def warming(self, planner: Any) -> None:
         """The warm-up begins (only for a planner class this process has not run)."""
+
+    def preparing(self, planner: Any) -> None:
+        """The planner's `prepare` begins (only for a planner that overrides it)."""
 
     def solving(self) -> None:
         """`solve` is about to be called (a worker starts the trial's timeout here)."""
@@ -126,6 +134,20 @@ def warm_up(planner: Any, query: Query, observer: Observer) -> float:
     from antbench.benchmarks.warmup import ensure_warm
 
     return ensure_warm(planner, query.map.motion, on_start=lambda: observer.warming(planner))
+
+
+def prepare(planner: Any, problem: Any, observer: Observer) -> float:
+    """The planner's `prepare(problem)` on its own copy of the query; the seconds it took (0.0,
+    and nothing called, for a planner that keeps `Planner.prepare`, which does nothing)."""
+    from antbench.planners.api import Planner
+
+    method = getattr(type(planner), "prepare", Planner.prepare)
+    if method is Planner.prepare:
+        return 0.0
+    observer.preparing(planner)
+    started = time.perf_counter()
+    planner.prepare(problem)
+    return time.perf_counter() - started
 
 
 def timed_solve(
@@ -221,6 +243,10 @@ def run_sequence(
         setup_s = warm_up(planner, query, watch)
     except Exception as error:
         return Outcome(_costs_only(), failed_at=WARM_UP, **_caught(error))
+    try:
+        setup_s += prepare(planner, handover.problem, watch)
+    except (Exception, SystemExit) as error:
+        return Outcome(_costs_only(setup_s=setup_s), setup_s, failed_at=PREPARE, **_caught(error))
 
     watch.solving()
     answer, raised, text, timing = timed_solve(planner, handover.problem, budget, seed)

@@ -377,6 +377,16 @@ class Planner(ABC):
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
         """Plan one query within the budget, drawing every random choice from `seed`."""
 
+    def prepare(self, problem: Problem) -> None:  # noqa: B027 (optional, not abstract)
+        """Build what solves of this query's map (and goal) share and a process keeps in a cache
+        keyed by content (A*'s graph, the colonies' move and heuristic tables), untimed.
+
+        The harness calls it before every timed `solve` (docs/contract.md, "Preparation"), so a
+        trial's `runtime_s` is the same search whichever trials its worker ran before; its
+        seconds go to the trial's `setup_s`. It must not change any answer, and `solve` still
+        works without it. Here: nothing to prepare.
+        """
+
     def params(self) -> dict[str, Any]:
         """Hyperparameters as plain values (dataclass fields), for provenance and reports."""
         from dataclasses import asdict, is_dataclass

@@ -221,6 +221,14 @@ class AStar(Planner):
         minimum=1.0,
     )
 
+    def prepare(self, problem: Problem) -> None:
+        """Build (or find) the map's graph in this process's cache, so that the timed `solve`
+        is the search alone (none for start == goal, which needs no graph)."""
+        if not isinstance(problem, Problem):
+            raise InvalidProblemError(f"problem must be a Problem, got {type(problem).__name__}")
+        if problem.start != problem.goal:
+            cached_graph(problem.map)
+
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
         """Shortest (or, weighted, bounded) cell-centre path; `seed` is unused (deterministic)."""
         if not isinstance(problem, Problem):

@@ -531,6 +531,22 @@ def check_no_state_between_runs(planner: Any) -> None:
     )
 
 
+def check_prepare_changes_nothing(planner: Any) -> None:
+    """`prepare` (which the harness calls before every timed solve) changes no answer: a solve
+    after it equals one before it, and it accepts a query whose start is its goal."""
+    instance = _instance(planner)
+    failures = []
+    for problem, seed in ((wall_gap_problem(), 5), (diagonal_problem(), 7)):
+        before = _solve(instance, problem, REPEAT_BUDGET, seed)
+        instance.prepare(_problem(problem.map, problem.start, problem.goal))
+        difference = _difference(before, _solve(instance, problem, REPEAT_BUDGET, seed))
+        if difference is not None:
+            failures.append(f"{_where(instance, problem, seed)}: {difference}")
+    same = open_problem()
+    instance.prepare(_problem(same.map, same.start, same.start))
+    _fail(failures, f"prepare() changed the result (budget {_budget_text(REPEAT_BUDGET)})")
+
+
 def _trace_problems(trace: Trace, solved: bool) -> list[str]:
     out = []
     columns = {"iteration": trace.iteration, "seconds": trace.seconds, "best_cost": trace.best_cost}
@@ -691,6 +707,7 @@ _CHECKS: dict[str, Check] = {
     "same_seed_same_result": check_same_seed_same_result,
     "seed_ignored_when_deterministic": check_seed_ignored_when_deterministic,
     "no_state_between_runs": check_no_state_between_runs,
+    "prepare_changes_nothing": check_prepare_changes_nothing,
     "trace_well_formed": check_trace_well_formed,
     "stats_are_numbers": check_stats_are_numbers,
     "declared_metrics": check_declared_metrics,

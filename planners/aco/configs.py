@@ -411,6 +411,13 @@ class ColonyPlanner(Planner):
         kernel runs. docs/plugins.md, "Adding an ACO variant"."""
         return None
 
+    def prepare(self, problem: Problem) -> None:
+        """The map's move and turning tables and the goal's eta^beta, into the setup cache."""
+        from antbench.planners.aco.engine import prepare_colony
+
+        variant = type(self).colony_tables is not ColonyPlanner.colony_tables
+        prepare_colony(self.settings, problem, variant)
+
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
         from antbench.planners.aco.engine import solve_colony
         from antbench.planners.aco.hooks import cached_tables

@@ -82,6 +82,25 @@ def solve_colony(
     return _run(settings, problem, budget, seed, variant, name, want_tau=False)[0]
 
 
+def prepare_colony(settings: ColonySettings, problem: Problem, variant: bool = False) -> None:
+    """Build the whole-map tables a solve of this query reads into the process's setup cache
+    (the map's moves, the turning tables, and unless a variant's hook supplies its own
+    heuristic, eta^beta towards the goal), so that they are not built inside a timed solve.
+    A variant's own tables depend on the run's iterations and stay in its solve."""
+    grid = problem.map
+    setup_cache.move_tables(grid)
+    setup_cache.turn_tables(
+        grid.motion.offsets, settings.turning_operator, settings.beta, PAPER_TURNING_OPERATOR
+    )
+    if not variant and problem.start != problem.goal:
+        setup_cache.heuristic_weight(
+            grid, problem.goal, settings.heuristic, settings.beta, settings.goal_distance
+        )
+        setup_cache.heuristic_positive(
+            grid, problem.goal, settings.heuristic, settings.beta, settings.goal_distance
+        )
+
+
 def pheromone_after(
     settings: ColonySettings,
     problem: Problem,
@@ -276,7 +295,9 @@ def _run(
     field = kernel.incoming_field(
         work.tau, scratch.closed, walk_base, scratch.init_cells, int(scratch.walks[2]), run.tables,
         moves.incoming, scratch.bases,
-        setup_cache.heuristic_positive(grid, problem.goal, settings.heuristic, settings.beta),
+        setup_cache.heuristic_positive(
+            grid, problem.goal, settings.heuristic, settings.beta, settings.goal_distance
+        ),
     )  # fmt: skip
     tau = None
     if want_tau:

@@ -110,13 +110,17 @@ def heuristic_weight(
     return eta  # type: ignore[return-value]
 
 
-def heuristic_positive(grid: GridMap, goal: tuple[int, int], kind: str, beta: float) -> bool:
+def heuristic_positive(
+    grid: GridMap, goal: tuple[int, int], kind: str, beta: float, goal_distance: float = 0.5
+) -> bool:
     """Whether eta^beta is above 0 on every legal move (it underflows to 0 only for a huge beta):
-    then MAX-MIN's final floor holds on every untouched legal edge (`kernel.incoming_field`)."""
+    then MAX-MIN's final floor holds on every untouched legal edge (`kernel.incoming_field`).
+    Of the same table the solve reads (its `goal_distance` too, not a second table's)."""
     key = ("eta>0", grid.key, None if kind == "step" else tuple(goal), kind, float(beta))
+    key += (float(goal_distance),) if kind == "goal" else ()
 
     def build() -> bool:
-        eta = heuristic_weight(grid, goal, kind, beta)
+        eta = heuristic_weight(grid, goal, kind, beta, goal_distance)
         return bool((eta[move_tables(grid).legal != 0] > 0.0).all())
 
     found, _cached = _cache.get_or_build(key, build, lambda _flag: 0)

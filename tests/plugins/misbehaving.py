@@ -232,3 +232,49 @@ class Chatty(Planner):
         if self.raises and problem.map.name != "warm-up":
             raise RuntimeError(text)
         return Result(Status.FAILED, message=text)
+
+
+_prepared: list[str] = []  # the maps `Preparing.prepare` saw in this process, in order
+
+
+@dataclass(frozen=True)
+class Preparing(Good):
+    """Good, with a `prepare` that sleeps `prepare_s` and is counted: `solve` reports how many
+    prepares of its own map this process has seen (the harness calls one before each solve)."""
+
+    name: ClassVar[str] = "test-preparing"
+    prepare_s: float = 0.2
+
+    def prepare(self, problem: Problem) -> None:
+        time.sleep(self.prepare_s)
+        _prepared.append(problem.map.key)
+
+    def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
+        result = super().solve(problem, budget, seed)
+        prepared = sum(key == problem.map.key for key in _prepared)
+        return Result(result.status, result.path, result.trace, stats={"prepared": prepared})
+
+
+@dataclass(frozen=True)
+class PrepareRaiser(Good):
+    name: ClassVar[str] = "test-prepare-raiser"
+
+    def prepare(self, problem: Problem) -> None:
+        raise RuntimeError("deliberate failure inside prepare")
+
+
+@dataclass(frozen=True)
+class PrepareHanger(Good):
+    name: ClassVar[str] = "test-prepare-hanger"
+
+    def prepare(self, problem: Problem) -> None:
+        while True:
+            time.sleep(1.0)
+
+
+@dataclass(frozen=True)
+class PrepareSuicide(Good):
+    name: ClassVar[str] = "test-prepare-suicide"
+
+    def prepare(self, problem: Problem) -> None:
+        os.kill(os.getpid(), signal.SIGKILL)
