@@ -26,7 +26,7 @@ from antbench.report.figures.convergence import (
 )
 from antbench.report.figures.distributions import distribution_figure
 from antbench.report.figures.paths import path_overlay_figure, representative_trials
-from antbench.report.figures.style import Styles
+from antbench.report.figures.style import Styles, tick_text
 from antbench.report.figures.turns import turn_histogram_figure
 from antbench.report.roles import report_roles
 from antbench.results.reader import LengthCurve, load_results
@@ -237,7 +237,8 @@ def test_distributions_have_one_box_per_planner_in_each_panel(results, styles):
         "length / optimum", "turns", "runtime, s (log scale)",
     ]  # fmt: skip
     for ax in axes:
-        assert [t.get_text() for t in ax.get_xticklabels()] == LABELS
+        # each label as a tick shows it (wrapped: "aco-modified[turn_weight=0]" is two lines)
+        assert [t.get_text() for t in ax.get_xticklabels()] == [tick_text(x) for x in LABELS]
         assert len(ax.patches) == len(LABELS)  # the boxes (patch_artist)
         assert "random" in ax.get_title()
     assert axes[2].get_yscale() == "log"
@@ -322,3 +323,37 @@ def test_has_iteration_axis_on_what_the_built_in_planners_record(planner, iterat
     assert has_iteration_axis(trace) is expected
     if expected:
         assert len(trace.iteration) > 2
+
+
+def test_a_long_label_is_wrapped_under_the_axis_and_the_layout_holds(tmp_path):
+    """A suite's label can be any text: one written on one line under a rotated axis pushed the
+    axes out until matplotlib drew them collapsed (with a warning)."""
+    import warnings
+
+    from antbench.report.figures.style import TICK_LINES, TICK_WIDTH, save, tick_text
+
+    long = "aco-modified stepping back without the turning operator and with a staged rule " * 2
+    trials = paired_trials([open_map()], range(6), candidate=long)
+    results = load_results(write_store(tmp_path / "results.db", trials))
+    figure = distribution_figure(results, "random", Styles(results.labels))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # "constrained_layout not applied ..." fails the test
+        save(figure, tmp_path, "distributions", ("png",))
+    ticks = [t.get_text() for t in figure.axes[0].get_xticklabels()]
+    assert tick_text(long) in ticks and "aco-classic" in ticks
+    lines = tick_text(long).split("\n")
+    assert len(lines) == TICK_LINES and lines[-1].endswith("…")
+    assert all(len(line) <= TICK_WIDTH for line in lines)
+    assert tick_text("short") == "short"
+
+
+@pytest.mark.parametrize(
+    "low, high", [(0.005, 0.025), (0.2, 0.9), (1.0023, 1.0132), (0.01, 100.0), (3e-4, 0.02)]
+)
+def test_a_log_axis_always_has_numbers_inside_its_span(low, high):
+    """Decade ticks alone left an axis whose values lie within a decade with no number on it."""
+    from antbench.report.figures.style import SpanLogLocator
+
+    ticks = [t for t in SpanLogLocator().tick_values(low, high) if low <= t <= high]
+    assert len(ticks) >= 2, ticks
+    assert all(t > 0 for t in ticks)

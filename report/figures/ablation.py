@@ -18,7 +18,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from antbench.report.comparable import SUCCESS
-from antbench.report.figures.style import Styles, new_figure
+from antbench.report.figures.style import TICK_WIDTH, Styles, new_figure, tick_text
 from antbench.report.roles import Roles, headline_path_metrics
 from antbench.report.stats import median_difference_ci
 from antbench.report.suite_labels import params_key
@@ -92,7 +92,8 @@ def ablation_figure(
             if k in ref
         ]
         changed = changed_params(pairs[0][0], pairs[0][1]) if pairs else ""
-        ticks.append(f"{label}\n({changed})" if changed else label)
+        shown = tick_text(label, width=2 * TICK_WIDTH)  # beside the axis: wider than under it
+        ticks.append(f"{shown}\n({changed})" if changed else shown)
         for ax, metric in zip(axes, metrics, strict=True):
             if metric is SUCCESS:
                 diffs = np.array([float(c.success) - float(b.success) for b, c in pairs])

@@ -13,7 +13,7 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
-from antbench.report.figures.style import Styles, log_ticks, new_figure
+from antbench.report.figures.style import Styles, log_ticks, new_figure, tick_text
 from antbench.results.catalogue import Catalogue, Metric
 from antbench.results.reader import Results
 
@@ -72,7 +72,7 @@ def distribution_figure(
         boxes = ax.boxplot(
             shown, patch_artist=True, widths=0.6, medianprops={"color": "black", "linewidth": 1.5}
         )
-        ax.set_xticks(range(1, len(labels) + 1), labels)
+        ax.set_xticks(range(1, len(labels) + 1), [tick_text(label) for label in labels])
         for box, label in zip(boxes["boxes"], labels, strict=True):
             box.set(facecolor=styles.colour(label), alpha=0.45, hatch=styles.hatch(label))
         ax.set_ylabel(axis_name(metric))

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from antbench.report.figures.style import Styles, new_figure
+from antbench.report.figures.style import Styles, new_figure, tick_text
 from antbench.report.stats import wilson_interval
 from antbench.results.reader import Results, TrialRecord
 
@@ -62,7 +62,7 @@ def overview_figure(results: Results, styles: Styles, labels: list[str]) -> Figu
         success_ax.errorbar(offset, rates, yerr=rate_err, capsize=3, label=label, **look)
         length_ax.errorbar(offset, medians, yerr=median_err, capsize=3, **look)
     for ax in (success_ax, length_ax):
-        ax.set_xticks(x, families)
+        ax.set_xticks(x, [tick_text(family) for family in families])
         ax.set_xlabel("map family")
         ax.grid(True, axis="y", alpha=0.3)
     success_ax.set_ylim(-0.03, 1.05)

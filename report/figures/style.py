@@ -5,14 +5,16 @@ from __future__ import annotations
 import colorsys
 import hashlib
 import re
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+import numpy as np
 from matplotlib import rc_context
 from matplotlib.axis import Axis
 from matplotlib.colors import to_hex, to_rgb
 from matplotlib.figure import Figure
-from matplotlib.ticker import FuncFormatter, NullLocator
+from matplotlib.ticker import FuncFormatter, Locator, LogLocator, MaxNLocator, NullLocator
 
 # Okabe-Ito: distinguishable for colour-blind readers and in greyscale together with the styles.
 COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442")
@@ -152,12 +154,47 @@ def _plain(value: float, _position: object = None) -> str:
     return f"{value:g}"
 
 
+class SpanLogLocator(Locator):
+    """Ticks of a log axis that always label its span: decades over two decades or more, 1-2-5
+    within one to two, and evenly spaced values within less than one (decade ticks alone left an
+    axis whose values all lie within a decade, 5-25 ms say, with no number on it)."""
+
+    def __call__(self) -> Sequence[float]:
+        low, high = self.axis.get_view_interval()
+        return self.tick_values(low, high)
+
+    def tick_values(self, vmin: float, vmax: float) -> Sequence[float]:
+        low, high = sorted((vmin, vmax))
+        if not (low > 0 and np.isfinite(high)) or high / low >= 100:
+            return LogLocator(base=10).tick_values(vmin, vmax)
+        if high / low >= 10:
+            return LogLocator(base=10, subs=(1.0, 2.0, 5.0)).tick_values(vmin, vmax)
+        ticks = MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]).tick_values(low, high)
+        return [t for t in ticks if t > 0]
+
+
 def log_ticks(axis: Axis) -> None:
-    """Decade ticks on a log axis labelled as plain numbers (0.01, 1, 100) and no minor ticks:
-    matplotlib's default labels are mathtext (10 to a power), whose parsing and the minor
-    ticks' layout were most of the cost of drawing a log axis."""
+    """Ticks on a log axis that label its span (`SpanLogLocator`) as plain numbers (0.01, 1,
+    100) and no minor ticks: matplotlib's default labels are mathtext (10 to a power), whose
+    parsing and the minor ticks' layout were most of the cost of drawing a log axis."""
+    axis.set_major_locator(SpanLogLocator())
     axis.set_minor_locator(NullLocator())
     axis.set_major_formatter(FuncFormatter(_plain))
+
+
+TICK_WIDTH = 18  # characters per line of a label under an axis
+TICK_LINES = 3  # lines of it; a longer label ends in an ellipsis (the legend and tables hold it)
+
+
+def tick_text(label: str, width: int = TICK_WIDTH, lines: int = TICK_LINES) -> str:
+    """A label as a tick shows it: wrapped at `width` characters, at most `lines` lines. A long
+    label written on one line (a suite's label can be any text) pushed the axes out of the
+    figure until matplotlib's layout gave up and drew it collapsed."""
+    wrapped = textwrap.wrap(label, width, break_on_hyphens=True) or [label]
+    if len(wrapped) > lines:
+        wrapped = wrapped[:lines]
+        wrapped[-1] = wrapped[-1][: width - 1] + "…"
+    return "\n".join(wrapped)
 
 
 def new_figure(width: float = 7.0, height: float = 4.0) -> Figure:
