@@ -32,6 +32,7 @@ from antbench.benchmarks.sequence import (
     Timing,
     run_sequence,
 )
+from antbench.benchmarks.trace_rows import REPORTED_ROWS, thinned
 from antbench.benchmarks.trials import Trial
 from antbench.planners.api import Result, Status
 from antbench.results.arrays import encode_path, encode_trace
@@ -268,12 +269,18 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
     assert result is not None
     row = {**identity, "finished_at": now_iso()}
     try:
+        # the trace bounded to the suite's `trace_rows` (benchmarks.trace_rows); the judge read
+        # every row
+        trace, reported = thinned(result.trace.columns(), trial.trace_rows)
+        stats = dict(result.stats)
+        if reported is not None:
+            stats[REPORTED_ROWS] = reported
         row.update(
             status=result.status.value,
             error=result.message or None,
             peak_rss_since="trial" if observer.peak_reset else "process",
-            stats_json=json.dumps(_plain(dict(result.stats)), sort_keys=True),
-            trace=encode_trace(result.trace.columns()),
+            stats_json=json.dumps(_plain(stats), sort_keys=True),
+            trace=encode_trace(trace),
             fields=encoded_extras(result.extras),  # kept or not by the store (docs/suites.md)
             valid=None if verdict.valid is None else int(verdict.valid),
             invalid_reason=verdict.invalid_reason,

@@ -27,6 +27,7 @@ from antbench.benchmarks.suite_report import (
     read_report,
 )
 from antbench.benchmarks.suite_values import SuiteChecker
+from antbench.benchmarks.trace_rows import ALL_ROWS, DEFAULT_TRACE_ROWS, FEWEST_ROWS
 from antbench.benchmarks.trials import Trial
 from antbench.maps.checks import BadValue
 from antbench.maps.grid import MotionModel
@@ -51,6 +52,7 @@ TOP_KEYS = (
     "motion",
     "budget",
     "postprocess",
+    "trace_rows",
     "report",
     "maps",
     "planners",
@@ -118,6 +120,8 @@ class Suite:
     pheromone: str = DEFAULT_POLICY
     # the rest of `[report]`: what the report compares (stored with the run)
     report: ReportPlan = field(default_factory=ReportPlan)
+    # the most rows the harness stores of a trial's trace (0: every row; benchmarks.trace_rows)
+    trace_rows: int = DEFAULT_TRACE_ROWS
 
     @property
     def problem_count(self) -> int:
@@ -191,6 +195,7 @@ class Suite:
             postprocess=entry.postprocess,
             deterministic=entry.deterministic,
             seeds=self.seeds if entry.deterministic else (seed,),
+            trace_rows=self.trace_rows,
         )
 
     def with_budget(self, seconds: float) -> Suite:
@@ -310,6 +315,7 @@ class _Parser:
         motion = self.motion(data.get("motion", {}))
         budget = self.budget("budget", data.get("budget", {}), (None, None), sweep=True)
         postprocess = self.postprocess("postprocess", data.get("postprocess", False))
+        trace_rows = self.trace_rows(data.get("trace_rows", DEFAULT_TRACE_ROWS))
         report_table = self.check.table("report", data.get("report", {}))
         maps_value = data.get("maps")
         if not isinstance(maps_value, list) or not maps_value:
@@ -370,7 +376,18 @@ class _Parser:
             planners=tuple(planners),
             pheromone=report.pheromone,
             report=report,
+            trace_rows=trace_rows,
         )
+
+    def trace_rows(self, value: Any) -> int:
+        """The bound on a trial's stored trace: 0 (every row) or at least the first and last."""
+        rows = self.check.integer("trace_rows", value, minimum=ALL_ROWS)
+        if ALL_ROWS < rows < FEWEST_ROWS:
+            raise self.check.fail(
+                "trace_rows", value, f"must be 0 (every row) or at least {FEWEST_ROWS} (the first "
+                "row and the last)"
+            )  # fmt: skip
+        return rows
 
     def memory(self, key: str, value: Any) -> float | None:
         if value is False or value == 0:

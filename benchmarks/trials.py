@@ -15,6 +15,7 @@ import hashlib
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+from antbench.benchmarks.trace_rows import DEFAULT_TRACE_ROWS
 from antbench.maps.grid import Cell, GridMap
 from antbench.results.values import canonical_json
 
@@ -69,6 +70,9 @@ class Trial:
     # seed of the suite it stands for (paired with each of them); the key has no seed.
     deterministic: bool = False
     seeds: tuple[int, ...] = ()
+    # the most rows of the trace the harness stores (the suite's `trace_rows`; 0: every row);
+    # how the result is kept, not what ran: not part of the key
+    trace_rows: int = field(default=DEFAULT_TRACE_ROWS, compare=False)
     key: str = field(init=False)
     problem_key: str = field(init=False)
 

@@ -5,7 +5,9 @@ as coded, byte-shuffled and compressed arrays it takes about 2 KB, every value t
 compare or an export computes from kept exactly (inf, NaN and -0.0 too, which JSON could not
 hold). Light on purpose: numpy and the standard library, read by the report without the harness.
 
-Layout 3 (`MAGIC`, written since schema 6; docs/results-schema.md): `MAGIC`, a byte saying how
+Layout 4 (`MAGIC`, written since schema 7; docs/results-schema.md) is layout 3 with one more
+code ("decimal"), whose column also stores its number of decimals after its code byte.
+Layout 3 (`MAGIC_3`, schema 6; docs/results-schema.md): `MAGIC_3`, a byte saying how
 the rest is compressed (`L`: raw LZMA2; `Z`: zlib level 9, for a body above `LARGE`), then, so
 compressed, a varint header length, the binary header (per column: its name, as an index into
 `NAMES` or spelt out, dtype, shape, code, the column it derives from, and each stored part's
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import json
 import lzma
+import math
 import struct
 import zlib
 from collections.abc import Collection, Mapping
@@ -27,7 +30,8 @@ from typing import Any
 
 import numpy as np
 
-MAGIC = b"ABA3"  # antbench arrays, layout 3 (schema 6); never the start of a zlib stream
+MAGIC = b"ABA4"  # antbench arrays, layout 4 (schema 7); never the start of a zlib stream
+MAGIC_3 = b"ABA3"  # layout 3 (schema 6): layout 4 without the "decimal" code
 MAGIC_2 = b"ABA2"  # layout 2 (schema 4 and 5)
 MAGIC_1 = b"ABA1"  # layout 1 (schema 3), inside its zlib stream
 LEVEL_1 = 9  # the zlib level layout 1 was written with
@@ -69,12 +73,24 @@ _SPELT = 255  # a dtype byte for a dtype not in DTYPES, spelt out after it
 # float division gives it (a share of ants, a mean branch count: p / q), stored as p and the
 # differences of q (q = 0 for NaN, p / 0 for an infinity); "table" (layout 3): float64 whose
 # values repeat (a best-so-far cost, the costs of the paths ants found), stored as the distinct
-# values' bits in increasing order (each XOR the one before) and each value's index into them.
-# Of the codes that apply, the one whose bytes compress smaller is kept.
+# values' bits in increasing order (each XOR the one before) and each value's index into them;
+# "decimal" (layout 4): float64 of at most DECIMALS decimals (a diagnostic a planner rounds to a
+# declared resolution: planners.aco.engine.RESOLUTIONS), the smallest k for which np.round(x, k)
+# gives back every value bit for bit, stored as k, the differences of the whole numbers x * 10**k
+# and the differences of (row * 4 + kind) of the rows that are NaN (kind 1) or an infinity (2: +,
+# 3: -). Every code but "ticks" is checked to give back the column bit for bit before it is kept;
+# of those, the one whose bytes compress smaller is kept.
 CODES_1 = ("plain", "delta", "whole", "xor")
-CODES = ("plain", "int", "int-delta", "xor", "same", "cummin", "ticks", "ratio", "table")
+CODES = (
+    "plain", "int", "int-delta", "xor", "same", "cummin", "ticks", "ratio", "table", "decimal",
+)  # fmt: skip
 _DERIVED = ("same", "cummin")  # codes that name an earlier column and store no bytes
-_PARTS = {"ratio": 2, "table": 2, "same": 0, "cummin": 0}  # stored parts (1 for the others)
+_NUMBERED = ("decimal",)  # codes whose header gives a number after the code byte (its decimals)
+_PARTS = {"ratio": 2, "table": 2, "decimal": 2, "same": 0, "cummin": 0}  # stored parts (else 1)
+DECIMALS = 6  # the most decimals a "decimal" column has
+# a "decimal" column's values below this in magnitude (x * 10**DECIMALS is then an exact integer)
+_DECIMAL_LIMIT = 2.0**53 / 10**DECIMALS
+_SPECIAL_KINDS = 4  # a non-finite row's kind: 1 NaN (math.nan's bits), 2 +inf, 3 -inf
 _WIDTHS = (np.dtype("<i1"), np.dtype("<i2"), np.dtype("<i4"), np.dtype("<i8"))
 _EXACT_INT = 2.0**53  # floats below this are whole numbers exactly
 # a "ratio" column's denominators at most this (a branch count over a path of up to this many
@@ -197,10 +213,54 @@ def _table(array: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
     return xored, _narrowest(inverse.reshape(-1).astype(np.int64))
 
 
+def _decimal_values(k: int, whole: np.ndarray, special: np.ndarray, size: int) -> np.ndarray:
+    """A "decimal" column from its parts: whole / 10**k, its NaN and infinities put back."""
+    out = np.cumsum(whole.astype(np.int64)).astype(np.float64) / 10.0**k
+    marks = np.cumsum(special.astype(np.int64))
+    rows, kinds = marks // _SPECIAL_KINDS, marks % _SPECIAL_KINDS
+    if rows.size and (rows.min() < 0 or rows.max() >= size or kinds.min() < 1):
+        raise ValueError("a decimal column's special row is out of range")
+    out[rows] = np.array([0.0, math.nan, math.inf, -math.inf])[kinds]
+    return out
+
+
+def _decimals(array: np.ndarray) -> tuple[int, np.ndarray, np.ndarray] | None:
+    """(k, differences of the whole numbers x * 10**k, differences of row * 4 + kind of the
+    non-finite rows) for the smallest k <= DECIMALS with which np.round(x, k) gives back every
+    finite value bit for bit, checked by decoding; None when no k does (values not rounded)."""
+    values = array.astype(np.float64)
+    finite = np.isfinite(values)
+    found = values[finite]
+    if not found.size or np.any(np.abs(found) >= _DECIMAL_LIMIT):
+        return None
+    if np.any(np.signbit(found) & (found == 0)):  # -0.0 would come back as 0.0
+        return None
+    k = next(
+        (k for k in range(DECIMALS + 1) if np.round(found, k).tobytes() == found.tobytes()), None
+    )
+    if k is None:
+        return None
+    rows = np.flatnonzero(~finite)
+    odd = values[rows]
+    kinds = np.where(np.isnan(odd), 1, np.where(odd > 0, 2, 3)).astype(np.int64)
+    if np.any(values[rows[kinds == 1]].view(np.uint64) != _NAN_BITS):
+        return None  # a NaN of other bits would come back as math.nan's
+    whole = np.zeros(values.size, np.int64)
+    whole[finite] = np.rint(found * 10.0**k).astype(np.int64)
+    # a non-finite row repeats the whole number before it: a difference of 0
+    last = np.maximum.accumulate(np.where(finite, np.arange(values.size), 0))
+    whole = whole[last]
+    whole_delta = np.diff(whole, prepend=0)
+    special = np.diff(rows * _SPECIAL_KINDS + kinds, prepend=0)
+    back = _decimal_values(k, whole_delta, special, values.size)
+    return (k, whole_delta, special) if back.tobytes() == values.tobytes() else None
+
+
 def _encoded(
     array: np.ndarray, before: list[np.ndarray | None], timed: bool
 ) -> tuple[str, int | None, Parts]:
-    """(code, the earlier column it derives from or None, stored parts) of one column."""
+    """(code, a number for the header or None: the earlier column a derived code reads, a
+    decimal column's decimals; stored parts) of one column."""
     if array.ndim == 1 and array.size:
         for at, values in enumerate(before):
             if values is None or values.dtype != array.dtype or values.shape != array.shape:
@@ -231,7 +291,12 @@ def _encoded(
         return code, None, parts
     if array.dtype == np.float64 and rows:
         candidates: list[tuple[str, Parts]] = [("plain", [array])]
+        numbered: dict[str, int] = {}
         if array.ndim == 1 and array.nbytes <= LARGE // 4:
+            decimals = _decimals(array)
+            if decimals is not None:
+                numbered["decimal"], whole, special = decimals
+                candidates.append(("decimal", [_narrowest(whole), _narrowest(special)]))
             ratios = _ratios(array)
             if ratios is not None:
                 p, q = ratios
@@ -244,7 +309,7 @@ def _encoded(
         xored[1:] ^= bits[:-1]
         candidates.append(("xor", [xored]))
         code, parts = _smaller(*candidates)
-        return code, None, parts
+        return code, numbered.get(code), parts
     return "plain", None, [array]
 
 
@@ -282,7 +347,7 @@ def encode_arrays(columns: Mapping[str, Any], timed: Collection[str] = ()) -> by
         if array.dtype.kind not in "biuf":
             raise TypeError(f"stored array {name!r} must be numeric, not {array.dtype}")
         array = np.ascontiguousarray(array, dtype=array.dtype.newbyteorder("<"))
-        code, source, stored = _encoded(array, before, name in timed)
+        code, number, stored = _encoded(array, before, name in timed)
         name = str(name)
         if name in NAMES:
             _put(head, NAMES.index(name) + 1)
@@ -294,8 +359,8 @@ def encode_arrays(columns: Mapping[str, Any], timed: Collection[str] = ()) -> by
         for size in array.shape:
             _put(head, size)
         head.append(CODES.index(code))
-        if source is not None:
-            _put(head, source)
+        if number is not None:  # the column it derives from, or its decimals
+            _put(head, number)
         for part in stored:
             _put_dtype(head, part.dtype)
             _put(head, part.size)
@@ -309,13 +374,16 @@ def encode_arrays(columns: Mapping[str, Any], timed: Collection[str] = ()) -> by
     return MAGIC + LZMA + lzma.compress(body, format=lzma.FORMAT_RAW, filters=FILTERS)
 
 
+_LAYOUTS = {MAGIC: 4, MAGIC_3: 3, MAGIC_2: 2}  # the layouts that start with their magic
+
+
 def _opened(blob: bytes) -> tuple[bytes, int]:
-    """The blob's uncompressed bytes and its layout (1, 2 or 3)."""
+    """The blob's uncompressed bytes and its layout (1 to 4)."""
     try:
         start = bytes(blob[: len(MAGIC)])
-        if start in (MAGIC, MAGIC_2):
+        if start in _LAYOUTS:
             codec, rest = bytes(blob[len(MAGIC) : len(MAGIC) + 1]), blob[len(MAGIC) + 1 :]
-            layout = 3 if start == MAGIC else 2
+            layout = _LAYOUTS[start]
             if codec == LZMA:
                 return lzma.decompress(rest, format=lzma.FORMAT_RAW, filters=FILTERS), layout
             if codec == ZLIB:
@@ -334,13 +402,13 @@ def decode_arrays(blob: bytes, names: Collection[str] | None = None) -> dict[str
     skipped, not decoded, unless another column is derived from them); ValueError for bytes it
     did not write."""
     data, layout = _opened(blob)
-    if layout == 3:
-        return _read_3(data, names)
+    if layout >= 3:
+        return _read_3(data, names, layout)
     return _read_json(data, layout, names)
 
 
 class _Reader:
-    """Layout 3's header, read front to back."""
+    """Layout 3's and 4's header, read front to back."""
 
     def __init__(self, data: bytes) -> None:
         self.data, self.at = data, 0
@@ -370,7 +438,9 @@ class _Reader:
         return np.dtype(self.text() if index == _SPELT else DTYPES[index])
 
 
-def _read_3(data: bytes, names: Collection[str] | None) -> dict[str, np.ndarray]:
+def _read_3(data: bytes, names: Collection[str] | None, layout: int) -> dict[str, np.ndarray]:
+    """Layouts 3 and 4 (4 has the "decimal" code too)."""
+    codes = CODES if layout == 4 else CODES[: CODES.index("decimal")]
     name = "?"
     try:
         reader = _Reader(data)
@@ -385,8 +455,9 @@ def _read_3(data: bytes, names: Collection[str] | None) -> dict[str, np.ndarray]
             name = head.text() if index == 0 else NAMES[index - 1]
             dtype = head.dtype()
             shape = tuple(head.number() for _ in range(head.number()))
-            code = CODES[head.byte()]
+            code = codes[head.byte()]
             source = decoded[head.number()] if code in _DERIVED else None
+            number = head.number() if code in _NUMBERED else 0
             parts = []
             for _ in range(_PARTS.get(code, 1)):
                 part_dtype, count = head.dtype(), head.number()
@@ -395,7 +466,7 @@ def _read_3(data: bytes, names: Collection[str] | None) -> dict[str, np.ndarray]
                     raise ValueError
                 parts.append(_unshuffled(data[offset : offset + nbytes], part_dtype, (count,)))
                 offset += nbytes
-            values = _decoded_3(code, source, parts, dtype, shape)
+            values = _decoded_3(code, source, parts, dtype, shape, number)
             decoded.append(values)
             if names is None or name in names:
                 out[name] = values
@@ -405,9 +476,9 @@ def _read_3(data: bytes, names: Collection[str] | None) -> dict[str, np.ndarray]
 
 
 def _decoded_3(
-    code: str, source: np.ndarray | None, parts: Parts, dtype: np.dtype, shape: tuple
+    code: str, source: np.ndarray | None, parts: Parts, dtype: np.dtype, shape: tuple, number: int
 ) -> np.ndarray:
-    """Layout 3's codes undone."""
+    """Layout 3's and 4's codes undone (`number`: a decimal column's decimals)."""
     if code == "same":
         assert source is not None
         return source.copy()
@@ -417,6 +488,12 @@ def _decoded_3(
     if code == "ratio":
         p, q = parts
         return _ratio_values(p, np.cumsum(q.astype(np.int64))).astype(dtype).reshape(shape)
+    if code == "decimal":
+        if number > DECIMALS:
+            raise ValueError(f"a decimal column of {number} decimals")
+        whole, special = parts
+        size = int(np.prod(shape, dtype=np.int64))
+        return _decimal_values(number, whole, special, size).astype(dtype).reshape(shape)
     if code == "table":
         kept, index = parts
         bits = np.bitwise_xor.accumulate(kept.astype(np.uint64))

@@ -37,6 +37,15 @@ EXTRA_SERIES = {
     "branching": kernel.S_BRANCHING,
 }
 
+# The decimals two diagnostic series are reported to (np.round, after the run: nothing the colony
+# decided reads them). Their last bits are noise of the summation order, not information: a
+# stagnation (a mean normalised entropy in [0, 1]) to 1e-4 is below a line's width on the
+# report's figures, a mean ant cost to 1e-3 cells is below a hundredth of a diagonal step; so
+# rounded, the store keeps them in a few bits a row ("decimal", antbench.results.arrays) where
+# their full float64 took about half a long run's trace. The best cost, the lengths, the counts
+# and every metric stay exact.
+RESOLUTIONS = {"stagnation": 4, "mean_ant_cost": 3}
+
 # Stats reported from the kernel's counters: name -> index in its `stats` array (counters.py).
 STAT_NAMES = {
     c.name: getattr(kernel, c.kernel_index_name) for c in COUNTERS if not c.absent_when_zero
@@ -129,6 +138,11 @@ def _branching_stats(branching: np.ndarray) -> dict[str, float]:
         "branching_min": float(np.nanmin(branching)),
         "branching_final": float(branching[-1]),
     }
+
+
+def _reported(name: str, values: np.ndarray) -> np.ndarray:
+    """A trace series as the colony reports it: to its declared resolution (`RESOLUTIONS`)."""
+    return np.round(values, RESOLUTIONS[name]) if name in RESOLUTIONS else values
 
 
 def _spent_in_setup(deadline: Deadline, before: str) -> Result | None:
@@ -290,7 +304,7 @@ def _run(
         iteration=np.arange(1, done + 1),
         seconds=series[kernel.S_SECONDS, :done],
         best_cost=series[kernel.S_BEST_COST, :done],
-        extra={name: series[row, :done] for name, row in EXTRA_SERIES.items()},
+        extra={name: _reported(name, series[row, :done]) for name, row in EXTRA_SERIES.items()},
     )
     out_stats: dict[str, float] = {name: int(stats[i]) for name, i in STAT_NAMES.items()}
     out_stats["early_stage_end"] = int(stage_began[0]) if own["staged"] else 0
