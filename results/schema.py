@@ -26,11 +26,14 @@ from antbench.results.trial_layout import trials_sql
 # `metric_rows` (`antbench.results.metric_layout`), `trial_values` a view of them; pages of
 # `PAGE_SIZE` bytes. Version 6 has version 5's tables and writes the path and trace blobs in
 # layout 3 (a binary header, a trace's ratios and repeated values coded) where 5 wrote layout 2.
-SCHEMA_VERSION = 6
+# Version 7 has version 6's tables and writes layout 4 (layout 3 and the "decimal" code), and its
+# traces are bounded by the harness to the suite's `trace_rows` (antbench.benchmarks.trace_rows:
+# a thinned trial's stats hold the rows the planner reported); version 6 traces hold every row.
+SCHEMA_VERSION = 7
 STORED_VERSION = str(SCHEMA_VERSION)
-# The versions every reader reads (version-2 to -5 stores read as before); only the current one
+# The versions every reader reads (version-2 to -6 stores read as before); only the current one
 # is written into (a resume into an older file is refused: its rows would mix two layouts).
-READ_VERSIONS = ("2", "3", "4", "5", STORED_VERSION)
+READ_VERSIONS = ("2", "3", "4", "5", "6", STORED_VERSION)
 # A new store's page size: a colony trial's row (2-4 KB) fills most of a 4 KB page alone and
 # leaves the rest unused; larger pages pack several rows (docs/results-schema.md, "Size").
 PAGE_SIZE = 16384

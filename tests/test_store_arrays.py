@@ -1,6 +1,7 @@
-"""The compact store (schema 6): paths and traces as binary arrays (layout 3), exact but a
-trace's wall times (to `TICK_S`); version-2, -3 (layout 1), -4 (one `trials` table) and -5
-(layout 2) stores still read the same; a resume into one is refused in one line."""
+"""The compact store (schema 7): paths and traces as binary arrays (layout 4), exact but a
+trace's wall times (to `TICK_S`); version-2, -3 (layout 1), -4 (one `trials` table), -5
+(layout 2) and -6 (layout 3) stores still read the same; a resume into one is refused in one
+line."""
 
 from __future__ import annotations
 
@@ -16,13 +17,18 @@ import pytest
 
 from antbench.maps.grid import MotionModel
 from antbench.planners import registry
-from antbench.planners.aco.engine import EXTRA_SERIES
+from antbench.planners.aco.engine import EXTRA_SERIES, RESOLUTIONS
 from antbench.planners.api import Budget, Problem, Trace
 from antbench.planners.testing import random_map
+from antbench.results import arrays
 from antbench.results.arrays import (
+    DECIMALS,
+    DTYPES,
     FILTERS,
+    MAGIC,
     MAGIC_1,
     MAGIC_2,
+    MAGIC_3,
     NAMES,
     RATIO_LIMIT,
     TICK_S,
@@ -95,7 +101,7 @@ def test_a_large_blob_is_zlib_and_reads_back_the_same():
         "counts": np.round(rng.random(n) * 9),
     }
     blob = encode_arrays(columns)
-    assert blob[:5] == b"ABA3Z"
+    assert blob[:5] == b"ABA4Z"
     back = decode_arrays(blob)
     assert all(_same_bits(back[name], values) for name, values in columns.items())
 
@@ -151,6 +157,60 @@ def test_repeated_values_come_back_bit_for_bit():
     assert len(blob) < 2 * 8 * 44 + 300
 
 
+def _code_of(values: np.ndarray) -> str:
+    return arrays._encoded(np.ascontiguousarray(values), [], False)[0]
+
+
+def test_decimals_come_back_bit_for_bit_nan_and_infinities_included():
+    """A column rounded to k <= DECIMALS decimals is stored as k and whole numbers: far fewer
+    bytes than its float64, every value (NaN, +-inf) back bit for bit."""
+    rng = np.random.default_rng(21)
+    entropy = np.round(np.cumsum(rng.normal(size=600)) * 1e-3 + 0.7, 4)
+    entropy[:40] = np.nan  # no path yet
+    cost = np.round(400 + np.cumsum(rng.normal(size=600)), 3)
+    cost[[5, 9]] = np.inf, -np.inf
+    fine = np.round(rng.random(600) * 100, 5)  # five decimals: no ratio of a small denominator
+    columns = {"stagnation": entropy, "mean_ant_cost": cost, "fine": fine}
+    blob = encode_arrays(columns)
+    back = decode_arrays(blob)
+    assert all(_same_bits(back[n], v) for n, v in columns.items())
+    assert _code_of(fine) == "decimal"
+    raw = len(encode_arrays({n: np.nextafter(v, np.inf) for n, v in columns.items()}))
+    assert len(blob) < raw / 2
+    for values in (np.array([np.nan, 0.5, 0.25]), np.round(rng.random(50), DECIMALS)):
+        assert _same_bits(decode_arrays(encode_arrays({"v": values}))["v"], values)
+
+
+def test_values_that_are_not_rounded_fall_back_to_the_other_codes():
+    """No k <= DECIMALS gives them back (full mantissas, more decimals, -0.0, a NaN of other
+    bits, a magnitude whose whole number is no exact integer): another code, bit for bit."""
+    rng = np.random.default_rng(22)
+    other_nan = np.array([0x7FF8000000000001], np.uint64).view(np.float64)[0]
+    for values in (
+        rng.random(200),
+        np.round(rng.random(200), DECIMALS + 1),
+        np.array([0.5, -0.0, 0.25] * 20),
+        np.array([0.5, other_nan, 0.25] * 20),
+        np.array([2.0**53 / 10**DECIMALS + 0.5, 0.25] * 20),
+    ):
+        assert _code_of(values) != "decimal"
+        assert _same_bits(decode_arrays(encode_arrays({"v": values}))["v"], values)
+
+
+def test_the_colony_reports_its_diagnostics_to_their_declared_resolution():
+    """stagnation to 1e-4, mean_ant_cost to 1e-3 (RESOLUTIONS), stored as decimals; the best
+    cost and the lengths keep every bit (no rounding)."""
+    planner = registry.make("aco-mmas")
+    result = planner.solve(_problem(0), Budget(iterations=60, seconds=5.0), 0)
+    extra = result.trace.extra
+    for name, decimals in RESOLUTIONS.items():
+        values = extra[name]
+        assert np.isfinite(values).any()
+        assert values.tobytes() == np.round(values, decimals).tobytes(), name
+        assert _code_of(values) in ("decimal", "ratio", "table", "same"), name
+    assert not np.array_equal(np.round(extra["best_length"], 3), extra["best_length"])
+
+
 def test_every_colony_series_has_a_short_name_in_layout_3():
     """A column's name is an index into `NAMES` when it is there; one not there is spelt out."""
     assert {"iteration", "seconds", "best_cost", *EXTRA_SERIES} <= set(NAMES)
@@ -161,12 +221,15 @@ def test_every_colony_series_has_a_short_name_in_layout_3():
     assert list(decode_arrays(encode_arrays({"a_new_series": values}))) == ["a_new_series"]
 
 
-def test_a_layout_2_blob_reads_as_that_version_read_it():
+@pytest.mark.parametrize(("layout", "magic"), [(2, MAGIC_2), (3, MAGIC_3)])
+def test_a_layout_2_or_3_blob_reads_as_that_version_read_it(layout, magic):
     """A colony trace a schema-5 store held (codes ticks, int, int-delta, xor, plain, same and
-    cummin) reads as the version that wrote it (main at 13542e5) read it."""
-    golden = json.loads((Path(__file__).parent / "golden" / "layout-2-trace.json").read_text())
+    cummin) and the same columns as schema 6 wrote them (ratio and table too) read as the
+    versions that wrote them (main at 13542e5 and 0c134fc) read them."""
+    golden_file = Path(__file__).parent / "golden" / f"layout-{layout}-trace.json"
+    golden = json.loads(golden_file.read_text())
     blob = bytes.fromhex(golden["blob"])
-    assert blob.startswith(MAGIC_2)
+    assert blob.startswith(magic)
     back = decode_trace(blob)
     assert list(back) == list(golden["columns"])
     for name, (dtype, shape, digest) in golden["columns"].items():
@@ -212,16 +275,35 @@ def test_paths_and_traces_round_trip():
 def test_bytes_it_did_not_write_are_a_value_error():
     blobs = (
         b"junk", zlib.compress(b"no header"), zlib.compress(b"ABA1\x00"), b"ABA2junk", b"ABA3junk",
+        b"ABA4junk",
     )  # fmt: skip
     cut = encode_arrays({"a": np.arange(100.0) ** 1.5})
-    for blob in (*blobs, cut[:-8], b"ABA3X" + cut[5:]):
+    for blob in (*blobs, cut[:-8], b"ABA4X" + cut[5:]):
         with pytest.raises(ValueError, match="not a stored array blob"):
             decode_arrays(blob)
-    # layout 3 headers that promise more than they hold: a name, a code, a part past the end
-    for body in (b"\x05\x01\x00\x10", b"\x06\x01\x02\x00\x01\x03\x63", _body_cut_short()):
-        blob = b"ABA3L" + lzma.compress(body, format=lzma.FORMAT_RAW, filters=FILTERS)
+    # layout 3 and 4 headers that promise more than they hold: a name, a code, a part past the
+    # end; a decimal code in layout 3, which has none
+    decimal = _one_column_body(np.round(np.linspace(0, 1, 40), 2))
+    for magic, body in (
+        *((m, b) for m in (MAGIC_3, MAGIC) for b in (b"\x05\x01\x00\x10", _body_cut_short())),
+        (MAGIC_3, b"\x06\x01\x02\x00\x01\x03\x63"),
+        (MAGIC, b"\x06\x01\x02\x00\x01\x03\x63"),
+        (MAGIC_3, decimal),
+        (MAGIC, decimal.replace(b"\x09\x02", b"\x09\x07", 1)),  # more than DECIMALS decimals
+    ):
+        blob = magic + b"L" + lzma.compress(body, format=lzma.FORMAT_RAW, filters=FILTERS)
         with pytest.raises(ValueError, match="stored array blob cut short or unknown in column"):
             decode_arrays(blob)
+    assert decode_arrays(
+        MAGIC + b"L" + lzma.compress(decimal, format=lzma.FORMAT_RAW, filters=FILTERS)
+    )
+
+
+def _one_column_body(values: np.ndarray) -> bytes:
+    """The uncompressed body of a one-column blob as this version writes it."""
+    return lzma.decompress(
+        encode_arrays({"x": values})[5:], format=lzma.FORMAT_RAW, filters=FILTERS
+    )
 
 
 def _body_cut_short() -> bytes:
@@ -359,6 +441,35 @@ def _as_version_5(source, target) -> None:
     _with_blobs_as(target, _layout_2, "5")
 
 
+def _layout_3(columns) -> bytes:
+    """A blob as schema 6 wrote it (layout 3: a binary header, LZMA2; every column "plain")."""
+
+    def number(n: int) -> bytes:
+        out = bytearray()
+        while n >= 0x80:
+            out.append(n & 0x7F | 0x80)
+            n >>= 7
+        return bytes(out + bytes([n]))
+
+    head, parts = bytearray(number(len(columns))), []
+    for name, values in columns.items():
+        array = np.ascontiguousarray(values)
+        dtype = bytes([DTYPES.index(array.dtype.str)])
+        head += number(0) + number(len(name)) + name.encode() + dtype + number(array.ndim)
+        head += b"".join(number(n) for n in array.shape) + b"\x00"  # "plain"
+        head += dtype + number(array.size)
+        parts.append(array.view(np.uint8).reshape(-1, array.dtype.itemsize).T.tobytes())
+    body = number(len(head)) + bytes(head) + b"".join(parts)
+    return MAGIC_3 + b"L" + lzma.compress(body, format=lzma.FORMAT_RAW, filters=FILTERS)
+
+
+def _as_version_6(source, target) -> None:
+    """`source` (written by this schema) rewritten as a version-6 store held it: the same
+    tables, its path and trace blobs in layout 3."""
+    target.write_bytes(source.read_bytes())
+    _with_blobs_as(target, _layout_3, "6")
+
+
 def _as_version_3(source, target) -> None:
     """`source` (written by this schema) rewritten as a version-3 store held it: its path and
     trace blobs in layout 1."""
@@ -372,7 +483,7 @@ def test_layout_1_blobs_read_as_written():
     assert all(_same_bits(back[n], v) for n, v in columns.items())
 
 
-def test_a_version_4_store_reads_as_the_same_store_in_version_6(tmp_path):
+def test_a_version_4_store_reads_as_the_same_store_in_version_7(tmp_path):
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
     old = tmp_path / "old.db"
     _as_version_4(new, old)
@@ -397,10 +508,16 @@ def _is_layout_1(blob: bytes) -> bool:
 
 @pytest.mark.parametrize(
     ("convert", "layout_of"),
-    [(_as_version_3, _is_layout_1), (_as_version_5, lambda blob: blob.startswith(MAGIC_2))],
+    [
+        (_as_version_3, _is_layout_1),
+        (_as_version_5, lambda blob: blob.startswith(MAGIC_2)),
+        (_as_version_6, lambda blob: blob.startswith(MAGIC_3)),
+    ],
 )
-def test_a_version_3_or_5_store_reads_as_the_same_store_in_version_6(tmp_path, convert, layout_of):
-    """Versions 3 and 5 hold the blobs in layouts 1 and 2."""
+def test_a_version_3_5_or_6_store_reads_as_the_same_store_in_version_7(
+    tmp_path, convert, layout_of
+):
+    """Versions 3, 5 and 6 hold the blobs in layouts 1, 2 and 3."""
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
     old = tmp_path / "old.db"
     convert(new, old)
@@ -422,7 +539,7 @@ def test_a_version_3_or_5_store_reads_as_the_same_store_in_version_6(tmp_path, c
     assert read_table(new).rows == read_table(old).rows
 
 
-def test_a_version_2_store_reads_as_the_same_store_in_version_6(tmp_path):
+def test_a_version_2_store_reads_as_the_same_store_in_version_7(tmp_path):
     new = write_store(tmp_path / "new.db", default_like_trials(seeds=3))
     old = tmp_path / "old.db"
     _as_version_2(new, old)
@@ -442,7 +559,10 @@ def test_a_version_2_store_reads_as_the_same_store_in_version_6(tmp_path):
     assert "path" not in table.names and "path_json" not in old_table.names
 
 
-_AS_VERSION = {"2": _as_version_2, "3": _as_version_3, "4": _as_version_4, "5": _as_version_5}
+_AS_VERSION = {
+    "2": _as_version_2, "3": _as_version_3, "4": _as_version_4, "5": _as_version_5,
+    "6": _as_version_6,
+}  # fmt: skip
 
 
 @pytest.mark.parametrize("version", sorted(_AS_VERSION))
@@ -455,8 +575,8 @@ def test_a_run_into_an_older_store_is_refused_in_one_line(tmp_path, version):
         ResultStore(old)
     message = str(refused.value)
     assert "\n" not in message and f"version {version};" in message
-    assert "writes only version 6" in message and "-o NEW.db" in message
+    assert "writes only version 7" in message and "-o NEW.db" in message
     ResultStore.check_existing(tmp_path / "missing.db")  # a new file is fine
-    with pytest.raises(StoreError, match="writes only version 6"):
+    with pytest.raises(StoreError, match="writes only version 7"):
         ResultStore.check_existing(old)  # what `run --resume` asks before it reads its suite
     assert read_table(old).rows == before
