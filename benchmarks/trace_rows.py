@@ -65,7 +65,12 @@ def kept_rows(columns: Mapping[str, np.ndarray], limit: int) -> np.ndarray | Non
             kept |= _changed(np.asarray(columns[name]))
     free = limit - int(kept.sum())
     if free > 0:
-        kept[:: math.ceil(rows / free)] = True
+        # the smallest stride whose rows, with those kept already, are within the bound: from
+        # the one that fits without counting the rows both keep, down while it still fits
+        stride = math.ceil(rows / free)
+        while stride > 1 and np.count_nonzero(~kept[:: stride - 1]) <= free:
+            stride -= 1
+        kept[::stride] = True
     return np.flatnonzero(kept)
 
 

@@ -54,15 +54,18 @@ def frames_of(results: Results, trial: TrialRecord, width: int) -> list[tuple[in
 
 def _best_lengths(results: Results, trial: TrialRecord) -> Callable[[int], float]:
     """k -> the stored trace's best length after iteration k (inf before a first path; nan for
-    an iteration the trace does not hold), the trace read once."""
+    an iteration outside the trace's first and last rows), the trace read once. A trace the
+    harness thinned (antbench.benchmarks.trace_rows) keeps every row where the best changes, so
+    the last row at or before k holds the best after k exactly."""
     curve = results.length_curves([trial.trial_key]).get(trial.trial_key)
     if curve is None or not len(curve.iteration):
         return lambda k: math.nan
-    at = dict(zip(curve.iteration.astype(int).tolist(), curve.best_length.tolist(), strict=True))
+    iterations, lengths = curve.iteration, curve.best_length
 
     def best(k: int) -> float:
-        value = at.get(k, math.nan)
-        return math.inf if math.isnan(value) and k in at else value
+        if not iterations[0] <= k <= iterations[-1]:
+            return math.nan
+        return float(lengths[np.searchsorted(iterations, k, side="right") - 1])
 
     return best
 
