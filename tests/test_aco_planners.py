@@ -14,6 +14,7 @@ from antbench.maps.metrics import heading_changes, path_length, weighted_turn_co
 from antbench.maps.validation import invalid_reason
 from antbench.planners.aco import AntColonySystem, ClassicACO, MaxMinACO, ModifiedACO
 from antbench.planners.aco.configs import ColonyPlanner
+from antbench.planners.aco.engine import RESOLUTIONS
 from antbench.planners.api import Budget, Problem, Status
 from antbench.planners.errors import InvalidParameterError
 
@@ -129,7 +130,9 @@ def test_trace_series_agree_with_the_path_and_each_other(planner):
     assert np.all(np.diff(trace.best_cost) <= 0)
     assert trace.best_cost[-1] == pytest.approx(np.nanmin(extra["iteration_best"]))
     reached = extra["goal_share"] > 0
-    assert np.all(extra["iteration_best"][reached] <= extra["mean_ant_cost"][reached] + 1e-9)
+    # the mean is reported to its declared resolution (engine.RESOLUTIONS): half a step of it
+    half_step = 0.5 * 10.0 ** -RESOLUTIONS["mean_ant_cost"] + 1e-9
+    assert np.all(extra["iteration_best"][reached] <= extra["mean_ant_cost"][reached] + half_step)
     assert np.all((extra["goal_share"] >= 0) & (extra["goal_share"] <= 1))
     assert np.all(np.diff(extra["marks_placed"]) >= 0)
     assert extra["ants_died"].sum() == result.stats["ants_died"]

@@ -183,6 +183,7 @@ def test_every_planners_stored_trace_is_bounded_and_says_so(stores):
 def test_readers_give_the_same_answers_for_a_thinned_trace(stores, tmp_path):
     full, thin = (load_results(path) for path in stores)
     keys = [t.trial_key for t in full.trials]
+
     # the metrics (what compare, the report's tables and the gates read) were judged from
     # every row
     def judged(trial) -> dict:  # the measured times and memory differ run to run
