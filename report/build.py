@@ -98,7 +98,8 @@ def _figure_builders(
                 "Median length of the best path so far, relative to the optimum, over trials "
                 "with the interquartile band, by iteration for the planners whose traces have an "
                 "iteration axis (more than one row, iterations increasing) and by wall time for "
-                "all.",
+                "all. A trace the harness bounded to the suite's trace_rows keeps every row where "
+                "the best changes, so the curves are exact.",
                 lambda family=family: convergence_figure(results, family, styles),
             )
         )

@@ -17,6 +17,7 @@ store is only read.
     python -m studies.store_bytes --columns RESULTS.db   # and what each trace column costs
     python -m studies.store_bytes --against ../main RESULTS.db [...]   # this checkout and another
     python -m studies.store_bytes --colonies 50   # every installed colony's trace, no store
+    python -m studies.store_bytes --against ../base --thin 200 RESULTS.db   # a bounded trace
 
 `--colonies SIZE` runs every installed colony (`aco-*`) on a random SIZE x SIZE map (density 0.2,
 corner to corner, 8-connected, `antbench.planners.testing.random_map`) for 200 iterations (a 5 s
@@ -34,6 +35,13 @@ same ticks; the store must be of a schema both read), and the figures above are 
 copies; then, in `--rounds` rounds alternating the two, each checkout's CPU per trial to write
 its blobs (`encode_trace`, `encode_path`) and to read its copy (`load_results`, then the paths
 and length curves of every trial, as the report does).
+`--thin ROWS` (with `--against`): this checkout writes the traces as a run of it would store them,
+the colonies' `stagnation` and `mean_ant_cost` to their resolutions
+(`antbench.planners.aco.engine.RESOLUTIONS`: the same np.round the colony applies after its run,
+on the same values) and every trace through the harness's bound of ROWS rows
+(`antbench.benchmarks.trace_rows`, a thinned trial's stats saying so); the other checkout writes
+them as they are. Its CPU rounds time the bound and the encoding of the whole traces, as the
+worker does.
 (benchmarks/speed/test_report_scale.py and docs/results-schema.md, "Size".)
 """
 
@@ -177,35 +185,46 @@ _IN_CHECKOUT = r"""
 import json, shutil, sqlite3, sys, time
 from antbench.results import arrays, reader, schema
 
-source, target = sys.argv[1], sys.argv[2]
+source, target, read, thin = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+if thin >= 0:
+    from antbench.benchmarks.trace_rows import REPORTED_ROWS, thinned
+    from antbench.planners.aco.engine import RESOLUTIONS
 out = {"encode_s": {}, "trials": {}}
 with sqlite3.connect(source) as conn:
-    rows = conn.execute("SELECT trial_key, planner_name, path, trace FROM trials").fetchall()
+    rows = conn.execute(
+        "SELECT trial_key, planner_name, path, trace, stats_json FROM trials"
+    ).fetchall()
 blobs = []
-for key, planner, path, trace in rows:
+for key, planner, path, trace, stats in rows:
     points = arrays.decode_path(path) if path else None
     columns = arrays.decode_trace(trace) if trace else None
+    if thin >= 0 and columns is not None:  # as today's colony reports them (untimed: the run's)
+        columns = {n: (v.round(RESOLUTIONS[n]) if n in RESOLUTIONS and planner.startswith("aco-")
+                       else v) for n, v in columns.items()}
     started = time.process_time()
+    if thin >= 0 and columns is not None:  # the harness's bound, as the worker applies it
+        columns, reported = thinned(columns, thin)
+        if reported is not None:
+            stats = json.dumps({**json.loads(stats), REPORTED_ROWS: reported}, sort_keys=True)
     path = arrays.encode_path(points) if points is not None else None
     trace = arrays.encode_trace(columns) if columns is not None else None
     spent = time.process_time() - started
     out["encode_s"][planner] = out["encode_s"].get(planner, 0.0) + spent
     out["trials"][planner] = out["trials"].get(planner, 0) + 1
-    blobs.append((path, trace, key))
+    blobs.append((path, trace, stats, key))
 if target:
     shutil.copyfile(source, target)
     with sqlite3.connect(target) as conn:
-        conn.executemany("UPDATE trials SET path = ?, trace = ? WHERE trial_key = ?", blobs)
+        conn.executemany(
+            "UPDATE trials SET path = ?, trace = ?, stats_json = ? WHERE trial_key = ?", blobs
+        )
         conn.execute(
             "UPDATE meta SET value = ? WHERE key = 'schema_version'", (schema.STORED_VERSION,)
         )
     with sqlite3.connect(target) as conn:
         conn.execute("VACUUM")
-    read = target
-else:
-    read = sys.argv[3]
 started = time.process_time()
-results = reader.load_results(read)
+results = reader.load_results(read or target)
 out["load_s"] = time.process_time() - started
 keys = [t.trial_key for t in results.trials]
 started = time.process_time()
@@ -228,14 +247,17 @@ def _in_checkout(checkout: Path, *argv: str) -> dict:
     return json.loads(done.stdout.splitlines()[-1])
 
 
-def _against(store: Path, other: Path, rounds: int, folder: Path) -> None:
-    """`store`'s trials as this checkout and `other` write them: bytes per trial, then CPU."""
+def _against(store: Path, other: Path, rounds: int, folder: Path, thin: int | None) -> None:
+    """`store`'s trials as this checkout and `other` write them (this one through the harness's
+    bound of `thin` rows and the colony's resolutions, when given): bytes per trial, then CPU."""
     checkouts = {"this": Path.cwd(), "other": other.resolve()}
+    bounds = {"this": -1 if thin is None else thin, "other": -1}
     copies = {name: folder / f"{name}.db" for name in checkouts}
     for name, checkout in checkouts.items():
-        _in_checkout(checkout, str(store.resolve()), str(copies[name]))
+        _in_checkout(checkout, str(store.resolve()), str(copies[name]), "", str(bounds[name]))
     sizes = {name: measured(copy) for name, copy in copies.items()}
-    print(f"{store}: written again by this checkout ({Path.cwd()}) and by {other}")
+    how = "" if thin is None else f", this one bounded to trace_rows = {thin}"
+    print(f"{store}: written again by this checkout ({Path.cwd()}) and by {other}{how}")
     for planner in sizes["this"]:
         mine, theirs = sizes["this"][planner], sizes["other"][planner]
         print(
@@ -244,9 +266,13 @@ def _against(store: Path, other: Path, rounds: int, folder: Path) -> None:
         )
     whole = {name: copy.stat().st_size for name, copy in copies.items()}
     print(f"  whole copy, compacted: {whole['other']:,} -> {whole['this']:,} bytes")
+    # each round writes the store's own blobs again (with `thin`, its whole traces through the
+    # bound: the worker's work) and reads the checkout's copy
     for round_ in range(rounds):
         for name, checkout in (("other", checkouts["other"]), ("this", checkouts["this"])):
-            cpu = _in_checkout(checkout, str(copies[name]), "", str(copies[name]))
+            cpu = _in_checkout(
+                checkout, str(store.resolve()), "", str(copies[name]), str(bounds[name])
+            )
             encode = ", ".join(
                 f"{planner} {1e3 * spent / cpu['trials'][planner]:.2f}"
                 for planner, spent in sorted(cpu["encode_s"].items())
@@ -329,6 +355,11 @@ def main(argv: list[str] | None = None) -> int:
         help="also the same trials as another checkout writes them (its own .venv), and the CPU",
     )  # fmt: skip
     parser.add_argument("--rounds", type=int, default=2, help="CPU rounds with --against")
+    parser.add_argument(
+        "--thin", type=int, metavar="ROWS",
+        help="with --against: this checkout writes the traces through the harness's bound "
+        "(trace_rows = ROWS) and the colonies' resolutions, as a run of it would store them",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     if args.colonies:
         _print_colonies(args.colonies)
@@ -345,7 +376,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.against:
             folder = Path(tempfile.mkdtemp(prefix="store-bytes-"))
             try:
-                _against(store, args.against, args.rounds, folder)
+                _against(store, args.against, args.rounds, folder, args.thin)
             finally:
                 shutil.rmtree(folder, ignore_errors=True)
     return 0
