@@ -297,7 +297,9 @@ def _encoded(
             if decimals is not None:
                 numbered["decimal"], whole, special = decimals
                 candidates.append(("decimal", [_narrowest(whole), _narrowest(special)]))
-            ratios = _ratios(array)
+            # a decimal column is whole numbers already: the search for ratios (a Fraction per
+            # distinct value, the dearest code to try) is left out for it
+            ratios = _ratios(array) if decimals is None else None
             if ratios is not None:
                 p, q = ratios
                 candidates.append(("ratio", [_narrowest(p), _narrowest(np.diff(q, prepend=0))]))
