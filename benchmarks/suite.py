@@ -384,8 +384,8 @@ class _Parser:
         rows = self.check.integer("trace_rows", value, minimum=ALL_ROWS)
         if ALL_ROWS < rows < FEWEST_ROWS:
             raise self.check.fail(
-                "trace_rows", value, f"must be 0 (every row) or at least {FEWEST_ROWS} (the first "
-                "row and the last)"
+                "trace_rows", value, f"must be {ALL_ROWS} (every row) or at least {FEWEST_ROWS} "
+                "(the first row and the last)"
             )  # fmt: skip
         return rows
 

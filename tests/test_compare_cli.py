@@ -125,7 +125,7 @@ def test_csv_output(stores, capsys, tmp_path):
     ("args", "message"),
     [
         (["missing.db"], "no such results file"),
-        (["{v1}"], "results schema version 1; this antbench reads versions 2, 3, 4, 5 and 6"),
+        (["{v1}"], "results schema version 1; this antbench reads versions 2, 3, 4, 5, 6 and 7"),
         (["{equal}", "--baseline", "astar"], "--baseline: unknown planner label 'astar'"),
         (["{equal}", "--candidate", "aco-classic"], "same label"),
         (["{equal}", "--metric", "lenght"], "unknown metric 'lenght'"),
