@@ -33,10 +33,10 @@ from antbench.benchmarks.sequence import (
     Timing,
     run_sequence,
 )
-from antbench.benchmarks.trace_rows import REPORTED_ROWS, thinned
+from antbench.benchmarks.trace_rows import REPORTED_ROWS, stored_trace
 from antbench.benchmarks.trials import Trial
 from antbench.planners.api import Result, Status
-from antbench.results.arrays import encode_path, encode_trace
+from antbench.results.arrays import encode_path
 from antbench.results.fields import encoded_extras
 from antbench.results.values import capped, now_iso
 
@@ -278,7 +278,7 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
     try:
         # the trace bounded to the suite's `trace_rows` (benchmarks.trace_rows); the judge read
         # every row
-        trace, reported = thinned(result.trace.columns(), trial.trace_rows)
+        trace, reported = stored_trace(result.trace.columns(), trial.trace_rows)
         stats = dict(result.stats)
         if reported is not None:
             stats[REPORTED_ROWS] = reported
@@ -287,7 +287,7 @@ def run_trial(trial: Trial, on_phase: Callable[[str, Any], None] | None = None) 
             error=result.message or None,
             peak_rss_since="trial" if observer.peak_reset else "process",
             stats_json=json.dumps(_plain(stats), sort_keys=True),
-            trace=encode_trace(trace),
+            trace=trace,
             fields=encoded_extras(result.extras),  # kept or not by the store (docs/suites.md)
             valid=None if verdict.valid is None else int(verdict.valid),
             invalid_reason=verdict.invalid_reason,

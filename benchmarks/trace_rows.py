@@ -18,6 +18,13 @@ knows which iterations the trace holds: a per-iteration count is a sample of tha
 cumulative column stays cumulative. The rows that change the best cost are never dropped, so a
 trace with more of them than the bound keeps them all (and the first and last) and no others.
 A thinned trial's stats say how many rows the planner reported (`REPORTED_ROWS`).
+
+A bound also caps the stored blob at TRACE_BYTES (`stored_trace`): rows are a proxy for bytes,
+and a row's bytes vary with what the planner reports (a MAX-MIN run's 200 rows on a MovingAI map
+took up to 4.3 KB where a 20x20 run's take 1.5 KB: full-precision costs, noisy counts), so a
+trace whose 200 rows encode above it is thinned again, to fewer rows by the same rule, until it
+fits or only the rows that change the best and the ends are left. That keeps a stored colony
+trial within 4 KB (issue 23) whatever the map; `trace_rows = 0` keeps every row and every byte.
 """
 
 from __future__ import annotations
@@ -37,6 +44,9 @@ REPORTED_ROWS = "trace_rows_reported"
 # The columns whose every change is kept: the best cost so far, and the best path's length the
 # report draws where a planner records it (antbench.results.reader.LengthCurve).
 CURVE_COLUMNS = ("best_cost", "best_length")
+# The most bytes a bounded trace's blob takes: a colony trial's path, stats, metrics and key take
+# about 0.6-1 KB beside it on a 512x512 map, and a trial is to stay within 4 KB (issue 23).
+TRACE_BYTES = 3_000
 
 
 def _changed(values: np.ndarray) -> np.ndarray:
@@ -84,3 +94,25 @@ def thinned(
         return dict(columns), None
     reported = len(next(iter(columns.values())))
     return {name: np.asarray(values)[rows] for name, values in columns.items()}, reported
+
+
+def stored_trace(columns: Mapping[str, np.ndarray], limit: int) -> tuple[bytes, int | None]:
+    """(the blob the harness stores for this trace, the rows the planner reported when some
+    were dropped, else None): bounded to `limit` rows, then, for a bounded trace, to TRACE_BYTES
+    by fewer rows (see the module's docstring). The same trace gives the same blob."""
+    from antbench.results.arrays import encode_trace
+
+    trace, reported = thinned(columns, limit)
+    blob = encode_trace(trace)
+    if limit == ALL_ROWS:
+        return blob, reported
+    total = len(next(iter(columns.values()), ()))
+    kept = len(next(iter(trace.values()), ()))
+    while len(blob) > TRACE_BYTES and kept > FEWEST_ROWS:
+        fewer = max(FEWEST_ROWS, min(kept - 1, math.floor(kept * TRACE_BYTES / len(blob))))
+        rows = kept_rows(columns, fewer)
+        if rows is None or len(rows) >= kept:  # only the improvements and the ends are left
+            break
+        trace = {name: np.asarray(values)[rows] for name, values in columns.items()}
+        blob, kept, reported = encode_trace(trace), len(rows), total
+    return blob, reported

@@ -38,8 +38,8 @@ and length curves of every trial, as the report does).
 `--thin ROWS` (with `--against`): this checkout writes the traces as a run of it would store them,
 the colonies' `stagnation` and `mean_ant_cost` to their resolutions
 (`antbench.planners.aco.engine.RESOLUTIONS`: the same np.round the colony applies after its run,
-on the same values) and every trace through the harness's bound of ROWS rows
-(`antbench.benchmarks.trace_rows`, a thinned trial's stats saying so); the other checkout writes
+on the same values) and every trace through the harness's bounds of ROWS rows and TRACE_BYTES
+(`antbench.benchmarks.trace_rows.stored_trace`, a thinned trial's stats saying so); the other checkout writes
 them as they are. Its CPU rounds time the bound and the encoding of the whole traces, as the
 worker does.
 (benchmarks/speed/test_report_scale.py and docs/results-schema.md, "Size".)
@@ -187,7 +187,7 @@ from antbench.results import arrays, reader, schema
 
 source, target, read, thin = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
 if thin >= 0:
-    from antbench.benchmarks.trace_rows import REPORTED_ROWS, thinned
+    from antbench.benchmarks.trace_rows import REPORTED_ROWS, stored_trace
     from antbench.planners.aco.engine import RESOLUTIONS
 out = {"encode_s": {}, "trials": {}}
 with sqlite3.connect(source) as conn:
@@ -202,12 +202,14 @@ for key, planner, path, trace, stats in rows:
         columns = {n: (v.round(RESOLUTIONS[n]) if n in RESOLUTIONS and planner.startswith("aco-")
                        else v) for n, v in columns.items()}
     started = time.process_time()
-    if thin >= 0 and columns is not None:  # the harness's bound, as the worker applies it
-        columns, reported = thinned(columns, thin)
+    trace = None
+    if thin >= 0 and columns is not None:  # the harness's bounds, as the worker applies them
+        trace, reported = stored_trace(columns, thin)
         if reported is not None:
             stats = json.dumps({**json.loads(stats), REPORTED_ROWS: reported}, sort_keys=True)
+    elif columns is not None:
+        trace = arrays.encode_trace(columns)
     path = arrays.encode_path(points) if points is not None else None
-    trace = arrays.encode_trace(columns) if columns is not None else None
     spent = time.process_time() - started
     out["encode_s"][planner] = out["encode_s"].get(planner, 0.0) + spent
     out["trials"][planner] = out["trials"].get(planner, 0) + 1

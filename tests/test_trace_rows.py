@@ -17,13 +17,15 @@ from antbench.benchmarks.suite import parse_suite
 from antbench.benchmarks.trace_rows import (
     DEFAULT_TRACE_ROWS,
     REPORTED_ROWS,
+    TRACE_BYTES,
     kept_rows,
+    stored_trace,
     thinned,
 )
 from antbench.report.build import build_report
 from antbench.report.figures.convergence import step_values
 from antbench.report.figures.frames import _best_lengths
-from antbench.results.arrays import decode_trace
+from antbench.results.arrays import TICK_S, decode_trace, encode_trace
 from antbench.results.export import export_ompl_logs
 from antbench.results.reader import load_results
 from antbench.results.store import ResultStore
@@ -93,6 +95,51 @@ def test_no_bound_or_a_short_trace_keeps_every_row():
     assert reported == 500 and len(out["iteration"]) <= DEFAULT_TRACE_ROWS
     ragged = {"iteration": np.arange(300), "other": np.arange(10.0)}  # no table of rows
     assert kept_rows(ragged, 20) is None
+
+
+def _noisy(rng: np.random.Generator, rows: int, improvements: int) -> dict[str, np.ndarray]:
+    """A trace whose rows cost many bytes: full-precision floats and counts in every column, as
+    a MAX-MIN run's on a 512x512 map (its 200 rows took up to 4.3 KB)."""
+    trace = _trace(rng, rows, improvements)
+    for name in ("iteration_best", "mean_ant_cost", "branching", "roulette_moves"):
+        trace[name] = rng.random(rows) * 1000.0
+    return trace
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_a_bounded_trace_fits_its_bytes_by_fewer_rows_of_the_same_rule(seed):
+    rng = np.random.default_rng(seed)
+    rows = int(rng.integers(150, 2000))
+    columns = _noisy(rng, rows, int(rng.integers(1, 30)))
+    blob, reported = stored_trace(columns, DEFAULT_TRACE_ROWS)
+    assert len(blob) <= TRACE_BYTES < len(encode_trace(thinned(columns, DEFAULT_TRACE_ROWS)[0]))
+    assert reported == rows
+    stored = decode_trace(blob)
+    kept = np.flatnonzero(np.isin(columns["iteration"], stored["iteration"]))
+    assert {0, rows - 1} <= set(kept.tolist())
+    assert set(_changes(columns["best_cost"]).tolist()) <= set(kept.tolist())
+    for name, values in columns.items():  # every kept row as the planner reported it
+        if name == "seconds":  # the store keeps seconds in its ticks (TICK_S)
+            np.testing.assert_allclose(stored[name], values[kept], rtol=0, atol=TICK_S)
+        else:
+            np.testing.assert_array_equal(stored[name], values[kept])
+    assert stored_trace(columns, DEFAULT_TRACE_ROWS) == (blob, reported)  # the same blob again
+
+
+def test_every_row_means_every_byte_and_improvements_beat_the_byte_bound():
+    rng = np.random.default_rng(5)
+    columns = _noisy(rng, 600, 10)
+    blob, reported = stored_trace(columns, 0)
+    assert reported is None and blob == encode_trace(columns) and len(blob) > TRACE_BYTES
+    # more changes of the best than fit in the bytes: all kept with the ends, nothing else
+    many = _noisy(rng, 900, 600)
+    blob, reported = stored_trace(many, DEFAULT_TRACE_ROWS)
+    stored = decode_trace(blob)
+    changes = set(_changes(many["best_cost"]).tolist()) | {0, 899}
+    assert reported == 900 and set((stored["iteration"] - 1).tolist()) == changes
+    # a short trace within both bounds is stored whole
+    short = _trace(rng, 50, 3)
+    assert stored_trace(short, DEFAULT_TRACE_ROWS) == (encode_trace(short), None)
 
 
 def test_more_improvements_than_the_bound_are_all_kept():
