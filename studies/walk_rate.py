@@ -1,43 +1,121 @@
-"""The bench's real-walk ratios without its assertion, to run in two checkouts in turn: the
-figures `measured.walk_rate_ratio_*` (docs/aco.md, "What a step costs").
+"""The bench's real-walk ratios without its assertion, for this checkout and, with `--against`,
+another one, interleaved round by round: the figures `measured.walk_rate_ratio_*` (docs/aco.md,
+"What a step costs").
 
-    python -m studies.walk_rate LABEL     # from each checkout's root, the checkouts in turn
+    python -m studies.walk_rate                                       # this checkout
+    python -m studies.walk_rate --against /work/wt/s6-walk-rate-base  # and a baseline, interleaved
 
 Per colony, exactly `test_real_walk_rate_512_within_1_5x_of_20`'s measurement
-(benchmarks/speed/test_colony_scaling.py: its problems, parameters and interleaved rounds):
-the best rate of each size in M ant steps per thread second, their ratio and the ant steps at
-512x512 (equal in two checkouts when their walks are the same).
+(benchmarks/speed/test_colony_scaling.py: its problems, scaled defaults, iterations and rounds):
+each round's rate of each size in M ant steps per thread second, the median of each size, their
+ratio (what the bench judges) with the range of the rounds' own ratios, and the ant steps at
+512x512 (equal in two checkouts when their walks are the same). Each checkout runs in a process
+of its own venv (`CHECKOUT/.venv/bin/python`), with this checkout's bench module, so both run the
+same measurement; the two take turns within every round, the first alternating.
 """
 
 from __future__ import annotations
 
+import argparse
+import importlib.util
+import json
+import statistics
+import subprocess
 import sys
+from pathlib import Path
 
-from antbench.planners.registry import make
-from benchmarks.speed.test_colony_scaling import (
-    COLONIES,
-    LARGE_ITERATIONS,
-    REAL_ROUNDS,
-    STEPPING_BACK,
-    _best_rates,
-    _paper_20x20,
-    _random_512,
-)
+HERE = Path(__file__).resolve()
+BENCH = HERE.parent.parent / "benchmarks" / "speed" / "test_colony_scaling.py"
+
+
+def _bench():
+    spec = importlib.util.spec_from_file_location("colony_scaling_bench", BENCH)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _worker() -> int:
+    """Read colony names from stdin; for each, one round of the bench's measurement as JSON."""
+    bench = _bench()
+    for line in sys.stdin:
+        name = line.strip()
+        rounds, results = bench.real_rounds(
+            name, 1, bench.LARGE_ITERATIONS[name], bench.SMALL_SECONDS
+        )
+        reply = dict(rounds[0], steps=int(results["512"].stats["ant_steps"]))
+        print(json.dumps(reply), flush=True)
+    return 0
+
+
+def _start(checkout: Path) -> subprocess.Popen:
+    python = checkout / ".venv" / "bin" / "python"
+    return subprocess.Popen(
+        [str(python), str(HERE), "--worker"],
+        cwd=checkout,
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _ask(worker: subprocess.Popen, name: str) -> dict:
+    assert worker.stdin is not None and worker.stdout is not None
+    worker.stdin.write(name + "\n")
+    worker.stdin.flush()
+    line = worker.stdout.readline()
+    if not line:
+        raise SystemExit(f"studies.walk_rate: the worker for {name} stopped (see its stderr)")
+    return json.loads(line)
+
+
+def _summary(label: str, name: str, rounds: list[dict]) -> str:
+    small = [r["20x20"] / 1e6 for r in rounds]
+    large = [r["512"] / 1e6 for r in rounds]
+    ratios = [r["20x20"] / r["512"] for r in rounds]
+    steps = sorted({r["steps"] for r in rounds})
+    return (
+        f"{label} {name}: median 20x20 {statistics.median(small):.2f} "
+        f"[{min(small):.2f}-{max(small):.2f}], 512x512 {statistics.median(large):.2f} "
+        f"[{min(large):.2f}-{max(large):.2f}] M steps/s; ratio of medians "
+        f"{statistics.median(small) / statistics.median(large):.2f}, rounds' ratios "
+        f"{min(ratios):.2f}-{max(ratios):.2f}; {len(rounds)} rounds; steps at 512x512 {steps}"
+    )
 
 
 def main(argv: list[str]) -> int:
-    label = argv[0] if argv else "this checkout"
-    small, large = _paper_20x20(), _random_512()
-    for name in COLONIES:
-        large_planner = make(name, iterations=LARGE_ITERATIONS[name], **STEPPING_BACK)
-        pairs = ((make(name, **STEPPING_BACK), small), (large_planner, large))
-        rates, results = _best_rates(pairs, REAL_ROUNDS)
-        steps = int(results["512"].stats["ant_steps"])
-        print(
-            f"{label} {name}: 20x20 {rates['20x20'] / 1e6:.2f}, 512x512 {rates['512'] / 1e6:.2f} "
-            f"M steps/s, ratio {rates['20x20'] / rates['512']:.2f}, {steps} steps at 512x512",
-            flush=True,
-        )
+    if argv[:1] == ["--worker"]:
+        return _worker()
+    bench = _bench()
+    parser = argparse.ArgumentParser(prog="python -m studies.walk_rate")
+    parser.add_argument("--against", type=Path, help="a baseline checkout with its own .venv")
+    parser.add_argument("--rounds", type=int, default=bench.REAL_ROUNDS)
+    parser.add_argument("colonies", nargs="*", default=list(bench.COLONIES))
+    args = parser.parse_args(argv)
+    checkouts = {"this": HERE.parent.parent}
+    if args.against is not None:
+        checkouts["against"] = args.against.resolve()
+    workers = {label: _start(path) for label, path in checkouts.items()}
+    rounds: dict[tuple[str, str], list[dict]] = {}
+    try:
+        for index in range(args.rounds):
+            for name in args.colonies:
+                order = list(workers) if index % 2 == 0 else list(workers)[::-1]
+                for label in order:
+                    reply = _ask(workers[label], name)
+                    rounds.setdefault((label, name), []).append(reply)
+                    print(f"round {index + 1} {label} {name} {json.dumps(reply)}", flush=True)
+    finally:
+        for worker in workers.values():
+            assert worker.stdin is not None
+            worker.stdin.close()
+            worker.wait()
+    for label, path in checkouts.items():
+        print(f"{label}: {path}")
+    for name in args.colonies:
+        for label in workers:
+            print(_summary(label, name, rounds[(label, name)]))
     return 0
 
 

@@ -5,19 +5,28 @@
 
 Two measurements, each the ratio (20x20 rate / 512x512 rate) that must be at most 1.5 when timed:
 
-- `test_real_walk_rate_512_within_1_5x_of_20`, the done-when's: a generated random 512x512 map
-  (density 0.2, corner to corner), where the ants' walks sweep the map and read arrays spread
-  over all of it, against paper-style-20a. Every colony steps back at a dead end
-  (`dead_end="backtrack"`, the modified colony's default), so that its walks are real walks and
-  not deaths a few steps from the start; the same parameters on both maps, 25 ants, 200
-  iterations on the 20x20 map and a few (`LARGE_ITERATIONS`, millions of steps) on the 512x512.
+- `test_real_walk_rate_512_within_1_5x_of_20`, the done-when's: a colony's rate in a real run at
+  each size, at its scaled defaults (`budget_rule="scaled"`, planners/aco/scaling.py, the scale
+  suite's parameters): paper-style-20a at the rule's 200 iterations, against a generated random
+  512x512 map (density 0.2, corner to corner) at the iterations that the 5 s a comparison gives
+  it there (`scaling.time_budget`) runs on the development VM (`LARGE_ITERATIONS`, measured by
+  `python -m studies.walk_budget`), not a run of a few iterations that is almost all first visits.
+  A fixed count, not the 5 s clock, so that a loaded machine does not shorten the large run (and
+  raise its share of first visits) and two checkouts run the same walks. Every colony steps back
+  at a dead end (`dead_end="backtrack"`, the modified colony's default), so that its walks are
+  real walks and not deaths a few steps from the start; the modified colony's stages follow the
+  budget (`stage_clock="budget"`, as in the scale suite; with no time budget the same as its
+  iterations).
 - `test_embedded_map_rate_512_within_1_5x_of_20`: the 512x512 map is paper-style-20a in its
   top-left corner with every other cell blocked, so the ants walk exactly the walks of the 20x20
   map (asserted) and the two rates differ only by what the map's size costs a solve besides its
   walks (setup, passes over the map, the field for the report). It isolates setup, not memory.
 
 The rate is ant steps per second of thread time of a whole `solve` after a warm-up solve on each
-map (no import, cache load or compile), the best of interleaved rounds. An ant step is the
+map (no import, cache load or compile). The real walks are judged on the median of
+`REAL_ROUNDS` interleaved rounds of each size (each round's 20x20 rate is that of repeated solves
+of at least `SMALL_SECONDS`, one 20x20 solve being a few milliseconds), every round in
+extra_info; the embedded map on the best of its rounds. An ant step is the
 kernel's `ant_steps`: every move of an ant from one cell to a neighbour, a step back at a dead
 end included (it is work the colony does: the walk re-reads the cell it returns to); a dead end
 that ends the walk, and the choice that finds no open move before a step back, are not steps of
@@ -45,20 +54,24 @@ from antbench.planners.registry import make
 
 COLONIES = ("aco-classic", "aco-modified", "aco-mmas", "aco-acs")
 MAX_RATIO = 1.5  # issue 23: the rate at 512x512 within 1.5x of the 20x20 rate
-ROUNDS = 7  # interleaved rounds when timing (the best of each size counts)
-REAL_ROUNDS = 3  # the same for the real walks (a 512x512 solve is seconds of thread time)
+ROUNDS = 7  # interleaved rounds when timing the embedded map (the best of each size counts)
+REAL_ROUNDS = 5  # the same for the real walks, judged on the median of each size
+SMALL_SECONDS = 0.25  # a round's 20x20 rate: repeated solves of at least this thread time
 LARGE = 512
 # the real 512x512 map: generate("random", ...) with these, corner to corner
 RANDOM_512 = {"height": LARGE, "width": LARGE, "seed": 1001, "density": 0.2}
-# iterations on it: millions of ant steps per solve, so that its setup is a small share (ACS's
-# walks run nearly straight to the goal, about 900 steps; the others sweep the map)
-LARGE_ITERATIONS = {"aco-classic": 4, "aco-modified": 4, "aco-mmas": 4, "aco-acs": 100}
-STEPPING_BACK = {"dead_end": "backtrack"}
+# the scaled defaults the bench runs each colony at (the scale suite's parameters, every colony
+# stepping back)
+SCALED = {"budget_rule": "scaled", "dead_end": "backtrack"}
+OWN = {"aco-modified": {"stage_clock": "budget"}}
+# iterations at 512x512: what the scaled rule's 5 s budget runs there with seed 0 on the
+# development VM, rounded (`python -m studies.walk_budget`: docs/aco.md, "What a step costs")
+LARGE_ITERATIONS = {"aco-classic": 900, "aco-modified": 400, "aco-mmas": 160, "aco-acs": 3500}
 
 
-def _timed_solve(planner, problem: Problem) -> tuple[float, object]:
+def _timed_solve(planner, problem: Problem, budget: Budget | None = None) -> tuple[float, object]:
     began = time.thread_time()
-    result = planner.solve(problem, Budget(), 0)
+    result = planner.solve(problem, budget or Budget(), 0)
     return time.thread_time() - began, result
 
 
@@ -86,6 +99,38 @@ def _best_rates(pairs, rounds: int) -> tuple[dict[str, float], dict[str, object]
     return best, results
 
 
+def real_planner(name: str):
+    """The colony at its scaled defaults, as the bench runs it at both sizes."""
+    return make(name, **SCALED, **OWN.get(name, {}))
+
+
+def real_rounds(
+    name: str, rounds: int, large_iterations: int, small_seconds: float
+) -> tuple[list[dict[str, float]], dict[str, object]]:
+    """Each round's rate (ant steps per thread second) at 20x20 and at 512x512, the sizes
+    interleaved, and each size's last result. A round's 20x20 rate is that of solves repeated
+    until they take `small_seconds` of thread time in all (at least one)."""
+    planner = real_planner(name)
+    small, large = _paper_20x20(), _random_512()
+    large_budget = Budget(iterations=large_iterations)
+    planner.solve(small, Budget(), 0)  # warm-up: the kernel loaded, the per-map tables cached
+    planner.solve(large, Budget(iterations=1), 0)
+    out, results = [], {}
+    for _ in range(rounds):
+        steps = seconds = 0.0
+        while seconds == 0.0 or seconds < small_seconds:
+            took, results["20x20"] = _timed_solve(planner, small)
+            steps, seconds = steps + results["20x20"].stats["ant_steps"], seconds + took
+        took, results["512"] = _timed_solve(planner, large, large_budget)
+        out.append({"20x20": steps / seconds, "512": results["512"].stats["ant_steps"] / took})
+    return out, results
+
+
+def median_rates(rounds: list[dict[str, float]]) -> dict[str, float]:
+    """The median rate of each size over the rounds (what the bench judges)."""
+    return {size: float(np.median([r[size] for r in rounds])) for size in ("20x20", "512")}
+
+
 def _record(benchmark, name: str, rates: dict[str, float], steps: dict[str, int]) -> None:
     ratio = rates["20x20"] / rates["512"]
     benchmark.extra_info.update(
@@ -105,18 +150,25 @@ def _record(benchmark, name: str, rates: dict[str, float], steps: dict[str, int]
 @pytest.mark.benchmark(group="colony-scaling")
 @pytest.mark.parametrize("name", COLONIES)
 def test_real_walk_rate_512_within_1_5x_of_20(benchmark, name):
-    small, large = _paper_20x20(), _random_512()
-    iterations = 1 if benchmark.disabled else LARGE_ITERATIONS[name]
-    planner_small = make(name, **STEPPING_BACK)
-    planner_large = make(name, iterations=iterations, **STEPPING_BACK)
-    pairs = ((planner_small, small), (planner_large, large))
-    rates, results = _best_rates(pairs, 1 if benchmark.disabled else REAL_ROUNDS)
+    timed = not benchmark.disabled
+    iterations = LARGE_ITERATIONS[name] if timed else 1
+    rounds, results = real_rounds(
+        name, REAL_ROUNDS if timed else 1, iterations, SMALL_SECONDS if timed else 0.0
+    )
     steps = {key: int(result.stats["ant_steps"]) for key, result in results.items()}
-    walks = int(results["512"].stats["iterations_run"]) * 25
+    assert int(results["512"].stats["iterations_run"]) == iterations
+    walks = iterations * 25
     # real walks: on average at least the 511 moves from corner to corner, not deaths near the start
     assert steps["512"] >= (LARGE - 1) * walks, f"{name}: {steps['512']} steps in {walks} walks"
-    benchmark.pedantic(planner_large.solve, args=(large, Budget(), 0), rounds=1, iterations=1)
-    _record(benchmark, name, rates, steps)
+    benchmark.extra_info.update(
+        iterations_512=iterations,
+        rounds_M_per_s=[{size: rate / 1e6 for size, rate in r.items()} for r in rounds],
+    )
+    # the benchmark's own time: one 20x20 solve (a 512x512 one would add seconds; the rates are
+    # the rounds')
+    small = _paper_20x20()
+    benchmark.pedantic(real_planner(name).solve, args=(small, Budget(), 0), rounds=1, iterations=1)
+    _record(benchmark, name, median_rates(rounds), steps)
 
 
 def _embedded_512() -> Problem:
