@@ -25,13 +25,12 @@ from collections.abc import Sequence
 
 from antbench.planners.aco import arena, kernel
 from antbench.planners.api import Budget
-from antbench.planners.registry import make
 from benchmarks.speed.test_colony_scaling import (
     COLONIES,
     LARGE_ITERATIONS,
-    STEPPING_BACK,
     _paper_20x20,
     _random_512,
+    real_planner,
 )
 
 PHASES = ("walk_ns", "path_ns", "update_ns")
@@ -53,15 +52,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for name in COLONIES:
         for problem in problems:
-            params = dict(STEPPING_BACK)
-            if problem.name == "512":
-                params["iterations"] = LARGE_ITERATIONS[name]
-            planner = make(name, **params)
-            planner.solve(problem, Budget(), 0)  # compiled, the map's tables cached
+            planner = real_planner(name)
+            budget = (
+                Budget(iterations=LARGE_ITERATIONS[name]) if problem.name == "512" else Budget()
+            )
+            planner.solve(problem, budget, 0)  # compiled, the map's tables cached
             fewest, best, stats = None, 0.0, {}
             for _ in range(args.rounds):
                 began, cycles = time.thread_time(), _cycles()
-                result = planner.solve(problem, Budget(), 0)
+                result = planner.solve(problem, budget, 0)
                 spent = _cycles() - cycles
                 if fewest is None or spent < fewest:
                     fewest, best, stats = spent, time.thread_time() - began, dict(result.stats)

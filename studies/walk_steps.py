@@ -22,12 +22,11 @@ import time
 from collections.abc import Sequence
 
 from antbench.planners.api import Budget
-from antbench.planners.registry import make
 from benchmarks.speed.test_colony_scaling import (
     LARGE_ITERATIONS,
-    STEPPING_BACK,
     _paper_20x20,
     _random_512,
+    real_planner,
 )
 
 CYCLES = ("walk_ns", "cand_ns", "choice_ns", "dead_ns", "mark_ns", "path_ns", "update_ns")
@@ -44,16 +43,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     print("| --- " * (4 + len(CYCLES) + len(PER_STEP)) + "|")
     for name in args.colonies:
         for problem in (_paper_20x20(), _random_512()):
-            params = dict(STEPPING_BACK)
-            if problem.name == "512":
-                params["iterations"] = LARGE_ITERATIONS[name]
-            planner = make(name, **params)
-            if "cand_ns" not in planner.solve(problem, Budget(), 0).stats:
+            planner = real_planner(name)
+            budget = (
+                Budget(iterations=LARGE_ITERATIONS[name]) if problem.name == "512" else Budget()
+            )
+            if "cand_ns" not in planner.solve(problem, budget, 0).stats:
                 raise SystemExit("no walk clocks: git apply studies/walk_steps.patch first")
             best, stats = None, {}
             for _ in range(args.rounds):
                 began = time.thread_time()
-                result = planner.solve(problem, Budget(), 0)
+                result = planner.solve(problem, budget, 0)
                 spent = time.thread_time() - began
                 if best is None or spent < best:
                     best, stats = spent, dict(result.stats)
