@@ -7,11 +7,12 @@ another one, interleaved round by round: the figures `measured.walk_rate_ratio_*
 
 Per colony, exactly `test_real_walk_rate_512_within_1_5x_of_20`'s measurement
 (benchmarks/speed/test_colony_scaling.py: its problems, scaled defaults, iterations and rounds):
-each round's rate of each size in M ant steps per thread second, the median of each size, their
-ratio (what the bench judges) with the range of the rounds' own ratios, and the ant steps at
-512x512 (equal in two checkouts when their walks are the same). Each checkout runs in a process
-of its own venv (`CHECKOUT/.venv/bin/python`), with this checkout's bench module, so both run the
-same measurement; the two take turns within every round, the first alternating.
+each round's rate of each size in M ant steps per thread second and their ratio, the median and
+range of the rounds' ratios (the median is what the bench judges) and of each size's rates, and
+the ant steps at 512x512 (equal in two checkouts when their walks are the same). Each checkout
+runs in a process of its own venv (`CHECKOUT/.venv/bin/python`) with this checkout's bench
+module, so both run the same measurement; the two take turns within every round, the first
+alternating.
 """
 
 from __future__ import annotations
@@ -73,14 +74,14 @@ def _ask(worker: subprocess.Popen, name: str) -> dict:
 def _summary(label: str, name: str, rounds: list[dict]) -> str:
     small = [r["20x20"] / 1e6 for r in rounds]
     large = [r["512"] / 1e6 for r in rounds]
-    ratios = [r["20x20"] / r["512"] for r in rounds]
+    ratios = [r["ratio"] for r in rounds]
     steps = sorted({r["steps"] for r in rounds})
     return (
-        f"{label} {name}: median 20x20 {statistics.median(small):.2f} "
-        f"[{min(small):.2f}-{max(small):.2f}], 512x512 {statistics.median(large):.2f} "
-        f"[{min(large):.2f}-{max(large):.2f}] M steps/s; ratio of medians "
-        f"{statistics.median(small) / statistics.median(large):.2f}, rounds' ratios "
-        f"{min(ratios):.2f}-{max(ratios):.2f}; {len(rounds)} rounds; steps at 512x512 {steps}"
+        f"{label} {name}: ratio median {statistics.median(ratios):.2f} "
+        f"[{min(ratios):.2f}-{max(ratios):.2f}]; M steps/s median 20x20 "
+        f"{statistics.median(small):.2f} [{min(small):.2f}-{max(small):.2f}], 512x512 "
+        f"{statistics.median(large):.2f} [{min(large):.2f}-{max(large):.2f}]; {len(rounds)} "
+        f"rounds; steps at 512x512 {steps}"
     )
 
 

@@ -23,20 +23,19 @@ Two measurements, each the ratio (20x20 rate / 512x512 rate) that must be at mos
   walks (setup, passes over the map, the field for the report). It isolates setup, not memory.
 
 The rate is ant steps per second of thread time of a whole `solve` after a warm-up solve on each
-map (no import, cache load or compile). The real walks are judged on the median of
-`REAL_ROUNDS` interleaved rounds of each size (each round's 20x20 rate is that of repeated solves
-of at least `SMALL_SECONDS`, one 20x20 solve being a few milliseconds), every round in
-extra_info; the embedded map on the best of its rounds. An ant step is the
-kernel's `ant_steps`: every move of an ant from one cell to a neighbour, a step back at a dead
-end included (it is work the colony does: the walk re-reads the cell it returns to); a dead end
-that ends the walk, and the choice that finds no open move before a step back, are not steps of
-their own. On the 512x512 map about a third of the steps are steps back (Ant System 34%, MAX-MIN
-35%, the modified colony 29%) against 0-14% on paper-style-20a, so the two rates compare steps
-of two mixes; `python -m studies.walk_phases` splits a step's time into its phases (docs/aco.md,
-"What a step costs"). The ratios measured: docs/aco.md, "What a step costs"
-(`measured.walk_rate_ratio_*`). With
-`--benchmark-disable` one short round of each checks that the runs work (a few seconds in all).
-Figures: docs/aco.md, "Scale".
+map (no import, cache load or compile). The real walks are judged on the median of the ratios of
+`REAL_ROUNDS` rounds, each a 512x512 solve between two halves of `SMALL_SECONDS` of repeated
+20x20 solves (one of those takes a few milliseconds, and the VM's pace drifts: `real_rounds`),
+every round in extra_info; the embedded map on the best of its interleaved rounds.
+
+An ant step is the kernel's `ant_steps`: every move of an ant from one cell to a neighbour, a step
+back at a dead end included (it is work the colony does: the walk re-reads the cell it returns
+to); a dead end that ends the walk, and the choice that finds no open move before a step back,
+are not steps of their own. The two maps' mixes of steps differ (steps back are a large share
+at 512x512, few on paper-style-20a); `python -m studies.walk_phases` gives each mix and splits a
+step's time into its phases (docs/aco.md, "What a step costs", with the ratios measured:
+`measured.walk_rate_ratio_*`). With `--benchmark-disable` one short round of each checks that
+the runs work (a few seconds in all). Figures: docs/aco.md, "Scale".
 """
 
 from __future__ import annotations
@@ -55,8 +54,8 @@ from antbench.planners.registry import make
 COLONIES = ("aco-classic", "aco-modified", "aco-mmas", "aco-acs")
 MAX_RATIO = 1.5  # issue 23: the rate at 512x512 within 1.5x of the 20x20 rate
 ROUNDS = 7  # interleaved rounds when timing the embedded map (the best of each size counts)
-REAL_ROUNDS = 5  # the same for the real walks, judged on the median of each size
-SMALL_SECONDS = 0.25  # a round's 20x20 rate: repeated solves of at least this thread time
+REAL_ROUNDS = 5  # the same for the real walks, judged on the median of the rounds' ratios
+SMALL_SECONDS = 1.0  # a round's 20x20 rate: repeated solves of this thread time, around its 512
 LARGE = 512
 # the real 512x512 map: generate("random", ...) with these, corner to corner
 RANDOM_512 = {"height": LARGE, "width": LARGE, "seed": 1001, "density": 0.2}
@@ -104,12 +103,25 @@ def real_planner(name: str):
     return make(name, **SCALED, **OWN.get(name, {}))
 
 
+def _small_rate(planner, small: Problem, seconds: float) -> tuple[float, float, object]:
+    """Solves of `small` repeated until they took `seconds` of thread time (at least one): their
+    ant steps, thread seconds and last result."""
+    steps = spent = 0.0
+    result = None
+    while result is None or spent < seconds:
+        took, result = _timed_solve(planner, small)
+        steps, spent = steps + result.stats["ant_steps"], spent + took
+    return steps, spent, result
+
+
 def real_rounds(
     name: str, rounds: int, large_iterations: int, small_seconds: float
 ) -> tuple[list[dict[str, float]], dict[str, object]]:
-    """Each round's rate (ant steps per thread second) at 20x20 and at 512x512, the sizes
-    interleaved, and each size's last result. A round's 20x20 rate is that of solves repeated
-    until they take `small_seconds` of thread time in all (at least one)."""
+    """Each round's rate (ant steps per thread second) at 20x20 and at 512x512 and their ratio,
+    and each size's last result. A round is 20x20 solves of `small_seconds` / 2, the 512x512
+    solve, and 20x20 solves of `small_seconds` / 2 again: its 20x20 rate is that of both halves,
+    so that the machine's pace drifting during the large solve (this VM's rate moves up to 2x
+    from minute to minute) weighs on both sizes alike."""
     planner = real_planner(name)
     small, large = _paper_20x20(), _random_512()
     large_budget = Budget(iterations=large_iterations)
@@ -117,22 +129,26 @@ def real_rounds(
     planner.solve(large, Budget(iterations=1), 0)
     out, results = [], {}
     for _ in range(rounds):
-        steps = seconds = 0.0
-        while seconds == 0.0 or seconds < small_seconds:
-            took, results["20x20"] = _timed_solve(planner, small)
-            steps, seconds = steps + results["20x20"].stats["ant_steps"], seconds + took
+        steps, spent, _result = _small_rate(planner, small, small_seconds / 2)
         took, results["512"] = _timed_solve(planner, large, large_budget)
-        out.append({"20x20": steps / seconds, "512": results["512"].stats["ant_steps"] / took})
+        more_steps, more_spent, results["20x20"] = _small_rate(planner, small, small_seconds / 2)
+        rates = {
+            "20x20": (steps + more_steps) / (spent + more_spent),
+            "512": results["512"].stats["ant_steps"] / took,
+        }
+        out.append(dict(rates, ratio=rates["20x20"] / rates["512"]))
     return out, results
 
 
 def median_rates(rounds: list[dict[str, float]]) -> dict[str, float]:
-    """The median rate of each size over the rounds (what the bench judges)."""
-    return {size: float(np.median([r[size] for r in rounds])) for size in ("20x20", "512")}
+    """The median over the rounds of each size's rate and of the rounds' ratios (the ratio is
+    what the bench judges)."""
+    return {key: float(np.median([r[key] for r in rounds])) for key in ("20x20", "512", "ratio")}
 
 
 def _record(benchmark, name: str, rates: dict[str, float], steps: dict[str, int]) -> None:
-    ratio = rates["20x20"] / rates["512"]
+    """extra_info and the assertion: the ratio given in `rates`, else that of its two rates."""
+    ratio = rates.get("ratio", rates["20x20"] / rates["512"])
     benchmark.extra_info.update(
         ant_steps_20x20=steps["20x20"],
         ant_steps_512=steps["512"],
@@ -143,7 +159,7 @@ def _record(benchmark, name: str, rates: dict[str, float], steps: dict[str, int]
     if not benchmark.disabled:
         assert ratio <= MAX_RATIO, (
             f"{name}: {rates['20x20'] / 1e6:.1f} M steps/s at 20x20, {rates['512'] / 1e6:.1f} at "
-            f"512x512: ratio {ratio:.2f} > {MAX_RATIO}"
+            f"512x512 (medians): ratio {ratio:.2f} > {MAX_RATIO}"
         )
 
 
@@ -162,7 +178,10 @@ def test_real_walk_rate_512_within_1_5x_of_20(benchmark, name):
     assert steps["512"] >= (LARGE - 1) * walks, f"{name}: {steps['512']} steps in {walks} walks"
     benchmark.extra_info.update(
         iterations_512=iterations,
-        rounds_M_per_s=[{size: rate / 1e6 for size, rate in r.items()} for r in rounds],
+        rounds=[
+            {"20x20_M_per_s": r["20x20"] / 1e6, "512_M_per_s": r["512"] / 1e6, "ratio": r["ratio"]}
+            for r in rounds
+        ],
     )
     # the benchmark's own time: one 20x20 solve (a 512x512 one would add seconds; the rates are
     # the rounds')
