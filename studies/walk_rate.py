@@ -12,7 +12,9 @@ range of the rounds' ratios (the median is what the bench judges) and of each si
 the ant steps at 512x512 (equal in two checkouts when their walks are the same). Each checkout
 runs in a process of its own venv (`CHECKOUT/.venv/bin/python`) with this checkout's bench
 module, so both run the same measurement; the two take turns within every round, the first
-alternating.
+alternating. `--cpu N` keeps both on one CPU: on the shared 2-core VM, unpinned, one checkout's
+rates at both sizes were once a third above the other's in all 8 rounds while another session
+loaded a core, which the ratio cancels but a comparison of two checkouts' rates does not.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -37,8 +40,10 @@ def _bench():
     return module
 
 
-def _worker() -> int:
+def _worker(cpu: int | None) -> int:
     """Read colony names from stdin; for each, one round of the bench's measurement as JSON."""
+    if cpu is not None:
+        os.sched_setaffinity(0, {cpu})
     bench = _bench()
     for line in sys.stdin:
         name = line.strip()
@@ -50,10 +55,10 @@ def _worker() -> int:
     return 0
 
 
-def _start(checkout: Path) -> subprocess.Popen:
+def _start(checkout: Path, cpu: int | None) -> subprocess.Popen:
     python = checkout / ".venv" / "bin" / "python"
     return subprocess.Popen(
-        [str(python), str(HERE), "--worker"],
+        [str(python), str(HERE), "--worker", *([] if cpu is None else [str(cpu)])],
         cwd=checkout,
         stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
@@ -87,17 +92,20 @@ def _summary(label: str, name: str, rounds: list[dict]) -> str:
 
 def main(argv: list[str]) -> int:
     if argv[:1] == ["--worker"]:
-        return _worker()
+        return _worker(int(argv[1]) if len(argv) > 1 else None)
     bench = _bench()
     parser = argparse.ArgumentParser(prog="python -m studies.walk_rate")
     parser.add_argument("--against", type=Path, help="a baseline checkout with its own .venv")
     parser.add_argument("--rounds", type=int, default=bench.REAL_ROUNDS)
+    parser.add_argument(
+        "--cpu", type=int, help="run both checkouts on this CPU (else where the OS puts them)"
+    )
     parser.add_argument("colonies", nargs="*", default=list(bench.COLONIES))
     args = parser.parse_args(argv)
     checkouts = {"this": HERE.parent.parent}
     if args.against is not None:
         checkouts["against"] = args.against.resolve()
-    workers = {label: _start(path) for label, path in checkouts.items()}
+    workers = {label: _start(path, args.cpu) for label, path in checkouts.items()}
     rounds: dict[tuple[str, str], list[dict]] = {}
     try:
         for index in range(args.rounds):
