@@ -1225,6 +1225,10 @@ def _walk(
             ant_mode = MODE_RANDOM
         elif mode_late and u < late_greedy:
             ant_mode = MODE_GREEDY
+    # a walk drawn uniform for all its moves (the staged choice per ant) never reads a weight:
+    # its candidates' loop reads only the stamps (at 512x512 the early stage's random walks are
+    # about 40% of the modified colony's steps, each weight line a miss; the same moves and draws)
+    weighs = not (stage_per_ant and ant_mode == MODE_RANDOM)
     while True:
         if cur == goal:
             break
@@ -1246,6 +1250,18 @@ def _walk(
         base = cur * n_moves
         if variant:
             count, total = _variant_candidates(run, work, cur, heading, walk, floor_w)
+        elif not weighs:
+            bits = move_bits[cur]
+            for k in range(n_moves):
+                nxt = cur + move_delta[k] * ((bits >> k) & 1)
+                ok = closed[nxt] < walk
+                if ok:  # the lines of the next step's stamps and `_init_cell`, as below
+                    prefetch(closed, nxt + move_delta[k])
+                    if closed[nxt] < walk_base:
+                        prefetch(eta_beta, nxt * n_moves)
+                        prefetch(tau_stored, nxt * n_moves)
+                count += ok
+                cand_ok[k] = ok
         else:
             bits = move_bits[cur]  # the legal moves: one byte per cell, not one per move
             for k in range(n_moves):
