@@ -31,9 +31,9 @@ every round in extra_info; the embedded map on the best of its interleaved round
 An ant step is the kernel's `ant_steps`: every move of an ant from one cell to a neighbour, a step
 back at a dead end included (it is work the colony does: the walk re-reads the cell it returns
 to); a dead end that ends the walk, and the choice that finds no open move before a step back,
-are not steps of their own. The two maps' mixes of steps differ (steps back are a large share
-at 512x512, few on paper-style-20a); `python -m studies.walk_phases` gives each mix and splits a
-step's time into its phases (docs/aco.md, "What a step costs", with the ratios measured:
+are not steps of their own. The two maps' mixes of steps differ (steps back 0-19% of the steps
+at 512x512, 0-14% on paper-style-20a); `python -m studies.walk_phases` gives each mix and splits
+a step's time into its phases (docs/aco.md, "What a step costs", with the ratios measured:
 `measured.walk_rate_ratio_*`). With `--benchmark-disable` one short round of each checks that
 the runs work (a few seconds in all). Figures: docs/aco.md, "Scale".
 """
