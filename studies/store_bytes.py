@@ -39,9 +39,9 @@ and length curves of every trial, as the report does).
 the colonies' `stagnation` and `mean_ant_cost` to their resolutions
 (`antbench.planners.aco.engine.RESOLUTIONS`: the same np.round the colony applies after its run,
 on the same values) and every trace through the harness's bounds of ROWS rows and TRACE_BYTES
-(`antbench.benchmarks.trace_rows.stored_trace`, a thinned trial's stats saying so); the other checkout writes
-them as they are. Its CPU rounds time the bound and the encoding of the whole traces, as the
-worker does.
+(`antbench.benchmarks.trace_rows.stored_trace`, a thinned trial's stats saying so); the other
+checkout writes them as they are. Its CPU rounds time the bound and the encoding of the whole
+traces, as the worker does.
 (benchmarks/speed/test_report_scale.py and docs/results-schema.md, "Size".)
 """
 
