@@ -92,8 +92,12 @@ def thinned(
     rows = kept_rows(columns, limit)
     if rows is None:
         return dict(columns), None
-    reported = len(next(iter(columns.values())))
-    return {name: np.asarray(values)[rows] for name, values in columns.items()}, reported
+    return _taken(columns, rows), len(next(iter(columns.values())))
+
+
+def _taken(columns: Mapping[str, np.ndarray], rows: np.ndarray) -> dict[str, np.ndarray]:
+    """The trace's rows `rows`, every column."""
+    return {name: np.asarray(values)[rows] for name, values in columns.items()}
 
 
 def stored_trace(columns: Mapping[str, np.ndarray], limit: int) -> tuple[bytes, int | None]:
@@ -113,6 +117,5 @@ def stored_trace(columns: Mapping[str, np.ndarray], limit: int) -> tuple[bytes, 
         rows = kept_rows(columns, fewer)
         if rows is None or len(rows) >= kept:  # only the improvements and the ends are left
             break
-        trace = {name: np.asarray(values)[rows] for name, values in columns.items()}
-        blob, kept, reported = encode_trace(trace), len(rows), total
+        blob, kept, reported = encode_trace(_taken(columns, rows)), len(rows), total
     return blob, reported

@@ -224,15 +224,13 @@ class AStar(Planner):
     def prepare(self, problem: Problem) -> None:
         """Build (or find) the map's graph in this process's cache, so that the timed `solve`
         is the search alone (none for start == goal, which needs no graph)."""
-        if not isinstance(problem, Problem):
-            raise InvalidProblemError(f"problem must be a Problem, got {type(problem).__name__}")
+        _check_problem(problem)
         if problem.start != problem.goal:
             cached_graph(problem.map)
 
     def solve(self, problem: Problem, budget: Budget, seed: int) -> Result:
         """Shortest (or, weighted, bounded) cell-centre path; `seed` is unused (deterministic)."""
-        if not isinstance(problem, Problem):
-            raise InvalidProblemError(f"problem must be a Problem, got {type(problem).__name__}")
+        _check_problem(problem)
         import networkx as nx
 
         deadline = budget.start()
@@ -260,6 +258,11 @@ class AStar(Planner):
             return _result(Status.INFEASIBLE, [], *_counts(counter), *counted, message)
         cells = [divmod(node, width) for node in nodes]
         return _result(Status.SOLVED, cells, *_counts(counter), *counted)
+
+
+def _check_problem(problem: object) -> None:
+    if not isinstance(problem, Problem):
+        raise InvalidProblemError(f"problem must be a Problem, got {type(problem).__name__}")
 
 
 def _counts(counter: _CountingAdjacency) -> tuple[int, int]:

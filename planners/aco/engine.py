@@ -98,16 +98,32 @@ def prepare_colony(settings: ColonySettings, problem: Problem, variant: bool = F
     A variant's own tables depend on the run's iterations and stay in its solve."""
     grid = problem.map
     setup_cache.move_tables(grid)
-    setup_cache.turn_tables(
-        grid.motion.offsets, settings.turning_operator, settings.beta, PAPER_TURNING_OPERATOR
-    )
+    _turn_tables(settings, grid.motion.offsets)
     if not variant and problem.start != problem.goal:
-        setup_cache.heuristic_weight(
-            grid, problem.goal, settings.heuristic, settings.beta, settings.goal_distance
-        )
-        setup_cache.heuristic_positive(
-            grid, problem.goal, settings.heuristic, settings.beta, settings.goal_distance
-        )
+        _eta_beta(settings, grid, problem.goal)
+        _eta_positive(settings, grid, problem.goal)
+
+
+# The setup cache's tables as a solve reads them, one call each, so that `prepare_colony` builds
+# exactly the entries `_run` looks up (a mismatch would build them again inside the timed solve).
+def _eta_beta(settings: ColonySettings, grid: GridMap, goal: tuple[int, int]) -> np.ndarray:
+    return setup_cache.heuristic_weight(
+        grid, goal, settings.heuristic, settings.beta, settings.goal_distance
+    )
+
+
+def _eta_positive(settings: ColonySettings, grid: GridMap, goal: tuple[int, int]) -> bool:
+    return setup_cache.heuristic_positive(
+        grid, goal, settings.heuristic, settings.beta, settings.goal_distance
+    )
+
+
+def _turn_tables(
+    settings: ColonySettings, offsets: tuple[tuple[int, int], ...]
+) -> tuple[np.ndarray, np.ndarray]:
+    return setup_cache.turn_tables(
+        offsets, settings.turning_operator, settings.beta, PAPER_TURNING_OPERATOR
+    )
 
 
 def pheromone_after(
@@ -229,12 +245,8 @@ def _run(
     if tables is not None and tables.distance is not None:
         eta_beta = legal.astype(np.float64)  # the walk computes eta per candidate (hooks)
     else:
-        eta_beta = setup_cache.heuristic_weight(
-            grid, problem.goal, settings.heuristic, settings.beta, settings.goal_distance
-        )
-    turn_beta, turn_cost = setup_cache.turn_tables(
-        offsets, settings.turning_operator, settings.beta, PAPER_TURNING_OPERATOR
-    )
+        eta_beta = _eta_beta(settings, grid, problem.goal)
+    turn_beta, turn_cost = _turn_tables(settings, offsets)
     if tables is not None and tables.turn_cost is not None:
         turn_cost = tables.turn_cost
     early_end, late_start = _stage_bounds(settings, iterations)
@@ -309,9 +321,7 @@ def _run(
     field = kernel.incoming_field(
         work.tau, scratch.closed, walk_base, scratch.init_cells, int(scratch.walks[2]), run.tables,
         moves.incoming, scratch.bases,
-        setup_cache.heuristic_positive(
-            grid, problem.goal, settings.heuristic, settings.beta, settings.goal_distance
-        ),
+        _eta_positive(settings, grid, problem.goal),
     )  # fmt: skip
     tau = None
     if want_tau:
