@@ -58,6 +58,29 @@ def test_per_edge_tables_and_arena_arrays_are_aligned():
         arena.give_back(work)
 
 
+@pytest.mark.parametrize("kind", ["goal", "step"])
+@pytest.mark.parametrize("connectivity, corner_cutting", [(4, False), (8, False), (8, True)])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_floor_factors_give_eta_beta_exactly(kind, connectivity, corner_cutting, seed):
+    """MAX-MIN's floor reads eta^beta as eta_cell[target] * eta_move[k]: on every legal move it
+    must be the per-edge table's value to the bit (one factor is 1.0), or the floor changes."""
+    loaded = generate("random", height=23, width=31, seed=seed, density=0.3)
+    motion = MotionModel(connectivity=connectivity, corner_cutting=corner_cutting)
+    grid = GridMap(loaded.map.blocked, motion=motion)
+    goal = loaded.default_goal
+    eta = setup_cache.heuristic_weight(grid, goal, kind, 6.0).reshape(grid.height * grid.width, -1)
+    per_cell, per_move = setup_cache.heuristic_factors(grid, goal, kind, 6.0)
+    moves = setup_cache.move_tables(grid)
+    legal = moves.legal.reshape(eta.shape).astype(bool)
+    cells, ks = np.nonzero(legal)
+    product = per_cell[cells + moves.move_delta[ks]] * per_move[ks]
+    assert np.array_equal(product, eta[cells, ks])  # exact, not close
+    assert (eta[~legal] == 0.0).all() and legal.any()
+    assert (per_cell == 1.0).all() or (per_move == 1.0).all()
+    assert per_cell.ctypes.data % layout.CACHE_LINE == 0
+    assert not per_cell.flags.writeable and not per_move.flags.writeable
+
+
 @njit(cache=True)
 def _sum_with_prefetch(values, at):
     total = 0.0

@@ -45,6 +45,8 @@ def _rule(grid: GridMap):
         reverse_move=moves.reverse_move,
         step_len=moves.step_len,
         eta_beta=np.ones(moves.legal.size),
+        eta_cell=np.ones(1),
+        eta_move=np.ones(1),
         turn_beta=turn_beta,
         turn_cost=turn_cost,
         move_rc=moves.move_rc,

@@ -102,6 +102,7 @@ def prepare_colony(settings: ColonySettings, problem: Problem, variant: bool = F
     if not variant and problem.start != problem.goal:
         _eta_beta(settings, grid, problem.goal)
         _eta_positive(settings, grid, problem.goal)
+        _floor_factors(settings, grid, problem.goal)
 
 
 # The setup cache's tables as a solve reads them, one call each, so that `prepare_colony` builds
@@ -110,6 +111,34 @@ def _eta_beta(settings: ColonySettings, grid: GridMap, goal: tuple[int, int]) ->
     return setup_cache.heuristic_weight(
         grid, goal, settings.heuristic, settings.beta, settings.goal_distance
     )
+
+
+def _floor_factors(
+    settings: ColonySettings, grid: GridMap, goal: tuple[int, int]
+) -> tuple[np.ndarray, np.ndarray]:
+    """eta^beta's factors for MAX-MIN's floor (`kernel.MapTables.eta_cell`); unbounded
+    colonies never read them and get no table built."""
+    if not settings.kernel["bounded"]:
+        return _UNREAD, _UNREAD
+    return setup_cache.heuristic_factors(
+        grid, goal, settings.heuristic, settings.beta, settings.goal_distance
+    )
+
+
+_UNREAD = np.ones(1)
+_UNREAD.flags.writeable = False  # read-only as the cached tables, so that one compiled loop serves
+
+
+def _unit_factors(
+    settings: ColonySettings, cells: int, moves: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The floor's factors when a variant's hook weighs eta itself (eta_beta is 1 on legal
+    moves): ones, built only for a bounded colony."""
+    if not settings.kernel["bounded"]:
+        return _UNREAD, _UNREAD
+    ones = np.ones(cells + moves)
+    ones.flags.writeable = False
+    return ones[:cells], ones[cells:]
 
 
 def _eta_positive(settings: ColonySettings, grid: GridMap, goal: tuple[int, int]) -> bool:
@@ -244,8 +273,10 @@ def _run(
     tables = hooks.checked(name, tables, legal, n_moves, iterations)
     if tables is not None and tables.distance is not None:
         eta_beta = legal.astype(np.float64)  # the walk computes eta per candidate (hooks)
+        eta_cell, eta_move = _unit_factors(settings, h * w, n_moves)
     else:
         eta_beta = _eta_beta(settings, grid, problem.goal)
+        eta_cell, eta_move = _floor_factors(settings, grid, problem.goal)
     turn_beta, turn_cost = _turn_tables(settings, offsets)
     if tables is not None and tables.turn_cost is not None:
         turn_cost = tables.turn_cost
@@ -280,6 +311,8 @@ def _run(
             reverse_move=moves.reverse_move,
             step_len=step_len,
             eta_beta=eta_beta,
+            eta_cell=eta_cell,
+            eta_move=eta_move,
             turn_beta=turn_beta,
             turn_cost=turn_cost,
             move_rc=moves.move_rc,

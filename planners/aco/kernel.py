@@ -512,6 +512,11 @@ class MapTables(NamedTuple):
     reverse_move: np.ndarray  # int64 (moves): the move that undoes move k
     step_len: np.ndarray  # float64 (moves)
     eta_beta: np.ndarray  # float64 (cells * moves): static heuristic ** beta, 0 where illegal
+    # eta_beta as a product on a legal move k from cell c: eta_cell[c + delta_k] * eta_move[k],
+    # one factor all ones (`tables.heuristic_factors`); what MAX-MIN's floor reads on each step,
+    # 2 MB at 512x512 instead of eta_beta's 16 MB. Read only when settings.bounded (ones(1) else).
+    eta_cell: np.ndarray  # float64 (cells)
+    eta_move: np.ndarray  # float64 (moves)
     turn_beta: np.ndarray  # float64 (moves + 1, moves): turning operator ** beta by heading
     turn_cost: np.ndarray  # float64 (moves + 1, moves): 1 - h(theta) for the path cost
     move_rc: np.ndarray  # int64 (moves, 2): (row, column) step of each move
@@ -1091,8 +1096,8 @@ def _variant_candidates(
     (`tier`), each weighed tau^alpha (distance + turn_add[heading, k]) ** -beta when `additive`.
     Fills work.cand_w, work.cum and hooks.cand_ok; returns (open candidates, total weight)."""
     tables, hooks, settings = run.tables, run.hooks, run.settings
-    legal, move_delta, eta_beta, turn_beta = (
-        tables.legal, tables.move_delta, tables.eta_beta, tables.turn_beta,
+    legal, move_delta, eta_cell, eta_move, turn_beta = (
+        tables.legal, tables.move_delta, tables.eta_cell, tables.eta_move, tables.turn_beta,
     )  # fmt: skip
     closed, weight, cum, cand_w, cand_ok = (
         work.closed,
@@ -1123,7 +1128,7 @@ def _variant_candidates(
             count += 1
             w = weight[edge]
             if settings.bounded:
-                w = max(w, floor_w * eta_beta[edge])
+                w = max(w, floor_w * (eta_cell[cur + move_delta[k]] * eta_move[k]))
             if hooks.additive:
                 w = w * (distance[edge] + turn_add[heading, k]) ** neg_beta
             if settings.use_turn:
@@ -1138,8 +1143,8 @@ def _variant_candidates(
 @njit(cache=True, inline="always", _nrt=False)
 def _prefetch_cell(tables: MapTables, work: Work, cell: int, bounded: bool) -> None:
     """Ask for the lines a step at `cell` reads: its legal-move bits, the three rows of its
-    ring's tabu stamps and its weights (and eta^beta for MAX-MIN's bound). A step back's cell is
-    known a step ahead, unlike a forward step's random choice."""
+    ring's tabu stamps and its weights (and its ring's eta^beta factor for MAX-MIN's bound). A
+    step back's cell is known a step ahead, unlike a forward step's random choice."""
     width, n_moves = tables.width, tables.move_delta.size
     prefetch(tables.move_bits, cell)
     prefetch(work.closed, cell - width)
@@ -1147,7 +1152,9 @@ def _prefetch_cell(tables: MapTables, work: Work, cell: int, bounded: bool) -> N
     prefetch(work.closed, cell + width)
     prefetch(work.weight, cell * n_moves)
     if bounded:
-        prefetch(tables.eta_beta, cell * n_moves)
+        prefetch(tables.eta_cell, cell - width)
+        prefetch(tables.eta_cell, cell)
+        prefetch(tables.eta_cell, cell + width)
 
 
 # How a walk ended (`_walk`).
@@ -1178,6 +1185,7 @@ def _walk(
     """
     tables, settings, query = run.tables, run.settings, run.query
     move_bits, move_delta, eta_beta = tables.move_bits, tables.move_delta, tables.eta_beta
+    eta_cell, eta_move = tables.eta_cell, tables.eta_move
     turn_beta, reverse_move = tables.turn_beta, tables.reverse_move
     closed, path, path_dir = work.closed, work.path, work.path_dir
     weight, cum, cand_w = work.weight, work.cum, work.cand_w
@@ -1273,13 +1281,14 @@ def _walk(
                     # the lines the next step reads if it goes there: asked for now
                     prefetch(weight, nxt * n_moves)
                     prefetch(closed, nxt + move_delta[k])
-                    if bounded or closed[nxt] < walk_base:  # MAX-MIN's bound, or `_init_cell`
-                        prefetch(eta_beta, nxt * n_moves)
+                    if bounded:  # MAX-MIN's bound there: its ring's factors, as the stamps
+                        prefetch(eta_cell, nxt + move_delta[k])
                     if closed[nxt] < walk_base:  # not yet set up: `_init_cell` writes its tau
+                        prefetch(eta_beta, nxt * n_moves)
                         prefetch(tau_stored, nxt * n_moves)
                     w = weight[edge]
-                    if bounded:
-                        w = max(w, floor_w * eta_beta[edge])
+                    if bounded:  # == floor_w * eta_beta[edge] exactly (one factor is 1.0)
+                        w = max(w, floor_w * (eta_cell[nxt] * eta_move[k]))
                     w = w * turn_beta[heading, k] if use_turn else w
                 count += ok
                 cand_ok[k] = ok

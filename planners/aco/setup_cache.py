@@ -110,6 +110,22 @@ def heuristic_weight(
     return eta  # type: ignore[return-value]
 
 
+def heuristic_factors(
+    grid: GridMap, goal: tuple[int, int], kind: str, beta: float, goal_distance: float = 0.5
+) -> tuple[np.ndarray, np.ndarray]:
+    """`tables.heuristic_factors(...)`, read-only and cached: eta^beta per target cell and per
+    move, what MAX-MIN's floor reads (2 MB at 512x512 beside the 16 MB per-edge table)."""
+    key = ("eta-factors", grid.key, None if kind == "step" else tuple(goal), kind, float(beta))
+    key += (float(goal_distance),) if kind == "goal" else ()
+
+    def build() -> tuple[np.ndarray, np.ndarray]:
+        per_cell, per_move = tables.heuristic_factors(grid, goal, kind, float(beta), goal_distance)
+        return _read_only(layout.aligned_copy(per_cell)), _read_only(per_move)
+
+    found, _cached = _cache.get_or_build(key, build, lambda pair: sum(a.nbytes for a in pair))
+    return found  # type: ignore[return-value]
+
+
 def heuristic_positive(
     grid: GridMap, goal: tuple[int, int], kind: str, beta: float, goal_distance: float = 0.5
 ) -> bool:

@@ -47,13 +47,27 @@ def heuristic_weight(
     h, w = grid.shape
     offsets = grid.motion.offsets
     legal = np.moveaxis(grid.move_mask, 0, -1)  # (h, w, moves)
+    per_cell, per_move = heuristic_factors(grid, goal, kind, beta, goal_distance)
+    if kind == "step":
+        return np.where(legal, per_move, 0.0).reshape(-1)
+    padded = np.pad(per_cell.reshape(h, w), 1, constant_values=0.0)
+    shifted = [padded[1 + dr : 1 + dr + h, 1 + dc : 1 + dc + w] for dr, dc in offsets]
+    return np.where(legal, np.stack(shifted, axis=-1), 0.0).reshape(-1)
+
+
+def heuristic_factors(
+    grid: GridMap, goal: tuple[int, int], kind: str, beta: float, goal_distance: float = 0.5
+) -> tuple[np.ndarray, np.ndarray]:
+    """eta^beta as (per target cell, per move), one of them all ones: on every legal move k from
+    cell c, `heuristic_weight`[c * moves + k] == per_cell[c + delta_k] * per_move[k] exactly
+    (a product with 1.0 is exact). MAX-MIN's floor reads these, 2 MB at 512x512, instead of the
+    16 MB per-edge table beside the weights on every step (docs/aco.md, "What a step costs")."""
+    h, w = grid.shape
+    offsets = grid.motion.offsets
     if kind == "step":
         per_move = np.array([step_cost(dr, dc) ** -beta for dr, dc in offsets])
-        return np.where(legal, per_move, 0.0).reshape(-1)
+        return np.ones(h * w, dtype=np.float64), per_move
     rows, cols = np.indices((h, w))
     dist = np.hypot(rows - goal[0], cols - goal[1])
     dist[goal] = goal_distance
-    cell_weight = dist**-beta
-    padded = np.pad(cell_weight, 1, constant_values=0.0)
-    per_move = [padded[1 + dr : 1 + dr + h, 1 + dc : 1 + dc + w] for dr, dc in offsets]
-    return np.where(legal, np.stack(per_move, axis=-1), 0.0).reshape(-1)
+    return (dist**-beta).reshape(-1), np.ones(len(offsets), dtype=np.float64)
