@@ -1283,6 +1283,7 @@ def _walk(
                     prefetch(closed, nxt + move_delta[k])
                     if bounded:  # MAX-MIN's bound there: its ring's factors, as the stamps
                         prefetch(eta_cell, nxt + move_delta[k])
+                        prefetch(weight, (nxt + move_delta[k]) * n_moves)
                     if closed[nxt] < walk_base:  # not yet set up: `_init_cell` writes its tau
                         prefetch(eta_beta, nxt * n_moves)
                         prefetch(tau_stored, nxt * n_moves)

@@ -25,7 +25,9 @@ if TYPE_CHECKING:
     from antbench.maps.grid import GridMap
 
 SETUP_CACHE_SIZE = 32  # entries: a map's move table and one heuristic per (goal, kind, beta)
-SETUP_CACHE_BYTES = 256 * 2**20  # a 512x512 8-connected map: 2 MB of moves, 16 MB per heuristic
+# a 512x512 8-connected map: 2 MB of moves, 16 MB per heuristic (and 2 MB of its per-cell factor
+# for a bounded colony's floor)
+SETUP_CACHE_BYTES = 256 * 2**20
 
 
 @dataclass(frozen=True)
