@@ -96,13 +96,21 @@ def _incoming_counts(mask: np.ndarray, offsets: tuple[tuple[int, int], ...]) -> 
     return padded[1:-1, 1:-1].reshape(-1).copy()
 
 
+def _heuristic_key(
+    table: str, grid: GridMap, goal: tuple[int, int], kind: str, beta: float, goal_distance: float
+) -> tuple:
+    """A heuristic table's cache key: the "step" kind does not depend on the goal, nor on
+    `goal_distance`, so all goals share its entry."""
+    key = (table, grid.key, None if kind == "step" else tuple(goal), kind, float(beta))
+    return key + ((float(goal_distance),) if kind == "goal" else ())
+
+
 def heuristic_weight(
     grid: GridMap, goal: tuple[int, int], kind: str, beta: float, goal_distance: float = 0.5
 ) -> np.ndarray:
     """`tables.heuristic_weight(grid, goal, kind, beta, goal_distance)`, read-only and cached.
     The "step" kind does not depend on the goal, so all goals share one entry."""
-    key = ("eta", grid.key, None if kind == "step" else tuple(goal), kind, float(beta))
-    key += (float(goal_distance),) if kind == "goal" else ()
+    key = _heuristic_key("eta", grid, goal, kind, beta, goal_distance)
 
     def build() -> np.ndarray:
         eta = tables.heuristic_weight(grid, goal, kind, float(beta), goal_distance)
@@ -117,8 +125,7 @@ def heuristic_factors(
 ) -> tuple[np.ndarray, np.ndarray]:
     """`tables.heuristic_factors(...)`, read-only and cached: eta^beta per target cell and per
     move, what MAX-MIN's floor reads (2 MB at 512x512 beside the 16 MB per-edge table)."""
-    key = ("eta-factors", grid.key, None if kind == "step" else tuple(goal), kind, float(beta))
-    key += (float(goal_distance),) if kind == "goal" else ()
+    key = _heuristic_key("eta-factors", grid, goal, kind, beta, goal_distance)
 
     def build() -> tuple[np.ndarray, np.ndarray]:
         per_cell, per_move = tables.heuristic_factors(grid, goal, kind, float(beta), goal_distance)
@@ -134,8 +141,7 @@ def heuristic_positive(
     """Whether eta^beta is above 0 on every legal move (it underflows to 0 only for a huge beta):
     then MAX-MIN's final floor holds on every untouched legal edge (`kernel.incoming_field`).
     Of the same table the solve reads (its `goal_distance` too, not a second table's)."""
-    key = ("eta>0", grid.key, None if kind == "step" else tuple(goal), kind, float(beta))
-    key += (float(goal_distance),) if kind == "goal" else ()
+    key = _heuristic_key("eta>0", grid, goal, kind, beta, goal_distance)
 
     def build() -> bool:
         eta = heuristic_weight(grid, goal, kind, beta, goal_distance)
